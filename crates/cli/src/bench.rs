@@ -1,0 +1,63 @@
+//! `linkbots bench`: bot-steps per second on the standard scenes, for a fixed amount of work.
+
+use linkbots_sim::standard::standard_scenes;
+use linkbots_sim::{Batch, Plan};
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Replicas per batch (SIMD lanes).
+pub const LANES: usize = 8;
+
+/// Runs every (or one) standard scene and prints `<name> <number> bot-steps/s`.
+pub fn run(only: Option<&str>, threads: Option<usize>, work: u64) -> Result<(), String> {
+    let scenes = standard_scenes();
+    if let Some(name) = only
+        && !scenes.iter().any(|(n, _)| *n == name)
+    {
+        let names: Vec<&str> = scenes.iter().map(|(n, _)| *n).collect();
+        return Err(format!(
+            "unknown bench scene {name}; known: {}",
+            names.join(", ")
+        ));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("cannot start {threads:?} threads: {e}"))?;
+    let nthreads = pool.current_num_threads();
+    for (name, scene) in scenes {
+        if only.is_some_and(|o| o != name) {
+            continue;
+        }
+        let plan = Plan::compile(&scene);
+        let bots = plan.topo.bots as u64;
+        // Batches of LANES replicas, 10 000 steps each, enough batches to cover the work and
+        // keep every thread busy.
+        let steps = 10_000u64;
+        let per_batch = bots * LANES as u64 * steps;
+        let batches = work.div_ceil(per_batch).max(nthreads as u64);
+        let t0 = Instant::now();
+        let failures: usize = pool.install(|| {
+            (0..batches)
+                .into_par_iter()
+                .map(|k| {
+                    let reps: Vec<u64> = (0..LANES as u64).map(|l| k * LANES as u64 + l).collect();
+                    let Ok(mut b) = Batch::new(&plan, 1, &reps) else {
+                        return LANES;
+                    };
+                    for _ in 0..steps {
+                        b.step(&plan);
+                    }
+                    b.failed.iter().filter(|f| f.is_some()).count()
+                })
+                .sum()
+        });
+        let secs = t0.elapsed().as_secs_f64();
+        let rate = (batches * per_batch) as f64 / secs;
+        println!(
+            "{name} {rate:.4e} bot-steps/s  ({nthreads} threads, {:.2} s, {failures} failed)",
+            secs
+        );
+    }
+    Ok(())
+}

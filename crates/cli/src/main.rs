@@ -1,0 +1,195 @@
+//! `linkbots`: the command line. Wires scene files, the engine and HDF5 output together; every
+//! user-facing error is printed as one line naming the file and field, with a non-zero exit.
+
+mod bench;
+mod output;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use linkbots_scene::{Overrides, load, with_overrides};
+use linkbots_sim::{Plan, Scheme, run_one};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "linkbots",
+    version,
+    about = "Simulate link-bots: V-shaped chains of self-propelled vibrated bots"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SchemeArg {
+    Consistent,
+    Paper,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scene with one seed and write its trajectory to HDF5.
+    Simulate {
+        /// Scene file (TOML).
+        scene: PathBuf,
+        /// Random seed.
+        #[arg(long)]
+        seed: u64,
+        /// Replica id within the seed (ensembles use 0, 1, 2, ...).
+        #[arg(long, default_value_t = 0)]
+        replica: u64,
+        /// Simulated time in s (overrides the scene).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Time step in s (overrides the scene).
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Record every k-th step (overrides the scene).
+        #[arg(long)]
+        record_every: Option<u64>,
+        /// Dynamics (overrides the scene).
+        #[arg(long, value_enum)]
+        scheme: Option<SchemeArg>,
+        /// Output HDF5 file.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Check a scene file and print the kernels it compiles to and its stability limit.
+    Validate {
+        /// Scene file (TOML).
+        scene: PathBuf,
+    },
+    /// Print every model parameter with unit, default and allowed range.
+    Params {
+        /// Print the Markdown table embedded in docs/model.md.
+        #[arg(long)]
+        markdown: bool,
+    },
+    /// Measure bot-steps/s on the standard scenes.
+    Bench {
+        /// Only this standard scene.
+        #[arg(long)]
+        scene: Option<String>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Bot-steps of work per scene.
+        #[arg(long, default_value_t = 50_000_000)]
+        work: u64,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("linkbots: error: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Simulate {
+            scene,
+            seed,
+            replica,
+            duration,
+            dt,
+            record_every,
+            scheme,
+            out,
+        } => {
+            let loaded = load(&scene).map_err(|e| e.to_string())?;
+            let overrides = Overrides {
+                dt,
+                duration,
+                record_every,
+                scheme: scheme.map(|s| match s {
+                    SchemeArg::Consistent => Scheme::Consistent,
+                    SchemeArg::Paper => Scheme::Paper,
+                }),
+            };
+            let sc = with_overrides(loaded.scene, &overrides).map_err(|e| e.to_string())?;
+            let plan = Plan::compile(&sc);
+            let every = sc.integrator.record_every;
+            let track = run_one(&plan, seed, replica, every)
+                .map_err(|e| format!("{}: {e}", scene.display()))?;
+            let file = output::run_file(
+                &plan,
+                &track,
+                &output::RunInfo {
+                    scene_file: &scene.display().to_string(),
+                    scene_text: &loaded.text,
+                    seed,
+                    replica,
+                },
+            );
+            linkbots_h5::write_atomic(&out, &file).map_err(|e| e.to_string())?;
+            if let Some(f) = track.failure {
+                return Err(format!(
+                    "run went unstable: scene {}, seed {seed}, replica {replica}, step {}, first non-finite bot {} (the {} finite frames before it were written to {} with status = \"failed\")",
+                    scene.display(),
+                    f.step,
+                    f.bot,
+                    track.frames(),
+                    out.display()
+                ));
+            }
+            println!(
+                "wrote {} ({} frames, {} bots, {} steps)",
+                out.display(),
+                track.frames(),
+                plan.topo.bots,
+                plan.steps
+            );
+            Ok(())
+        }
+        Command::Validate { scene } => {
+            let loaded = load(&scene).map_err(|e| e.to_string())?;
+            let plan = Plan::compile(&loaded.scene);
+            let lim = plan.stability_limit();
+            println!("{}: ok", scene.display());
+            println!(
+                "  bots {}, kernels: {}",
+                plan.topo.bots,
+                plan.kernels
+                    .iter()
+                    .map(|k| k.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            println!(
+                "  dt {} s, stability limit {:.4e} s ({}), {} steps",
+                plan.dt, lim.dt_max, lim.effect, plan.steps
+            );
+            Ok(())
+        }
+        Command::Params { markdown } => {
+            if markdown {
+                print!("{}", linkbots_sim::params::markdown_table());
+            } else {
+                for p in linkbots_sim::params::PARAMS {
+                    println!(
+                        "[{}] {} = {} {}  allowed {}  {}",
+                        p.section.table(),
+                        p.key,
+                        p.default,
+                        p.unit,
+                        p.range_text(),
+                        p.doc
+                    );
+                }
+            }
+            Ok(())
+        }
+        Command::Bench {
+            scene,
+            threads,
+            work,
+        } => bench::run(scene.as_deref(), threads, work),
+    }
+}

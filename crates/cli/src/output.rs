@@ -1,0 +1,272 @@
+//! One run's trajectory as an HDF5 file in H5MD layout (see `docs/data-format.md`).
+
+use linkbots_h5::{Attr, Data, Dataset, FileSpec};
+use linkbots_sim::params::{PARAMS, Section};
+use linkbots_sim::scene::{NotchForm, Scene, Scheme};
+use linkbots_sim::{Plan, Track};
+
+/// The layout version written to every file (bump on any change of `docs/data-format.md`).
+pub const FORMAT_VERSION: i64 = 1;
+
+/// Identity of a run, recorded as root attributes.
+pub struct RunInfo<'a> {
+    /// The scene file's path as given.
+    pub scene_file: &'a str,
+    /// The scene file's text, verbatim.
+    pub scene_text: &'a str,
+    /// Seed.
+    pub seed: u64,
+    /// Replica id within the seed.
+    pub replica: u64,
+}
+
+fn s(v: &str) -> Attr {
+    Attr::Str(v.to_string())
+}
+
+/// Seconds since the epoch as an ISO 8601 UTC timestamp (civil-from-days, no time crate).
+pub fn iso_utc(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+fn now() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    iso_utc(secs)
+}
+
+/// Every resolved parameter of the scene in interface units, as attributes.
+fn parameter_attrs(scene: &Scene) -> Vec<(String, Attr)> {
+    let ph = &scene.physics;
+    let it = &scene.integrator;
+    let mut v = Vec::new();
+    for p in PARAMS {
+        let val = match (p.section, p.key) {
+            (Section::Physics, "d") => ph.d,
+            (Section::Physics, "v0") => ph.v0,
+            (Section::Physics, "d_t") => ph.d_t,
+            (Section::Physics, "d_r") => ph.d_r,
+            (Section::Physics, "link_rate") => ph.link_rate,
+            (Section::Physics, "steric_rate") => ph.steric_rate,
+            (Section::Physics, "notch_rate") => ph.notch_rate,
+            (Section::Physics, "notch_onset") => ph.notch_onset.to_degrees(),
+            (Section::Physics, "align_length") => ph.align_length,
+            (Section::Physics, "contact_rate") => ph.contact_rate,
+            (Section::Integrator, "dt") => it.dt,
+            (Section::Integrator, "duration") => it.duration,
+            (Section::Integrator, "record_every") => it.record_every as f64,
+            (Section::Paper, "k") => scene.paper.k,
+            (Section::Paper, "noise") => scene.paper.noise,
+            _ => continue, // per-chain parameters go on each chain's group
+        };
+        v.push((format!("{}.{}", p.section.table(), p.key), Attr::F64(val)));
+    }
+    v.push((
+        "integrator.scheme".into(),
+        s(match it.scheme {
+            Scheme::Consistent => "consistent",
+            Scheme::Paper => "paper",
+        }),
+    ));
+    v.push((
+        "physics.notch_form".into(),
+        s(match ph.notch_form {
+            NotchForm::Literal => "literal",
+            NotchForm::Continuous => "continuous",
+        }),
+    ));
+    v
+}
+
+/// Builds the file for one replica's track.
+pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
+    let scene = &plan.scene;
+    let frames = track.frames();
+    let nb = plan.topo.bots;
+    let dt = plan.dt;
+    let steps: Vec<i64> = track.steps.iter().map(|&k| k as i64).collect();
+    let times: Vec<f64> = track.steps.iter().map(|&k| k as f64 * dt).collect();
+    let (status, fail_step, fail_bot) = match track.failure {
+        None => ("ok", -1, -1),
+        Some(f) => ("failed", f.step as i64, f.bot as i64),
+    };
+    let mut spec = FileSpec {
+        root_attrs: vec![
+            ("linkbots_version".into(), s(linkbots_sim::VERSION)),
+            ("format_version".into(), Attr::I64(FORMAT_VERSION)),
+            ("created".into(), s(&now())),
+            ("scene_file".into(), s(info.scene_file)),
+            ("scene_name".into(), s(&scene.name)),
+            ("scene_text".into(), s(info.scene_text)),
+            ("seed".into(), Attr::I64(info.seed as i64)),
+            ("replica".into(), Attr::I64(info.replica as i64)),
+            ("steps".into(), Attr::I64(plan.steps as i64)),
+            (
+                "kernels".into(),
+                s(&plan
+                    .kernels
+                    .iter()
+                    .map(|k| k.name())
+                    .collect::<Vec<_>>()
+                    .join(",")),
+            ),
+            ("status".into(), s(status)),
+            ("failure_step".into(), Attr::I64(fail_step)),
+            ("failure_bot".into(), Attr::I64(fail_bot)),
+        ],
+        groups: vec![
+            (
+                "h5md".into(),
+                vec![("version".into(), Attr::I64s(vec![1, 1]))],
+            ),
+            ("h5md/author".into(), vec![("name".into(), s("linkbots"))]),
+            (
+                "h5md/creator".into(),
+                vec![
+                    ("name".into(), s("linkbots")),
+                    ("version".into(), s(linkbots_sim::VERSION)),
+                ],
+            ),
+            ("parameters".into(), parameter_attrs(scene)),
+        ],
+        datasets: Vec::new(),
+    };
+    let chunk_t = frames.clamp(1, 1024);
+    let series =
+        |spec: &mut FileSpec, base: &str, shape: Vec<usize>, data: Vec<f64>, unit: &str| {
+            let mut chunk = shape.clone();
+            chunk[0] = chunk_t;
+            spec.datasets.push(Dataset {
+                path: format!("{base}/step"),
+                shape: vec![frames],
+                data: Data::I64(steps.clone()),
+                chunk: Some(vec![chunk_t]),
+                compress: true,
+                attrs: vec![],
+            });
+            spec.datasets.push(Dataset {
+                path: format!("{base}/time"),
+                shape: vec![frames],
+                data: Data::F64(times.clone()),
+                chunk: Some(vec![chunk_t]),
+                compress: true,
+                attrs: vec![("unit".into(), s("s"))],
+            });
+            spec.datasets.push(Dataset {
+                path: format!("{base}/value"),
+                shape,
+                data: Data::F64(data),
+                chunk: Some(chunk),
+                compress: true,
+                attrs: vec![("unit".into(), s(unit))],
+            });
+        };
+    for (ci, ch) in scene.linkbots.iter().enumerate() {
+        let (start, n) = (plan.topo.chain_start[ci], ch.n);
+        let group = format!("particles/linkbot{ci}");
+        let mut pos = Vec::with_capacity(frames * n * 2);
+        let mut head = Vec::with_capacity(frames * n);
+        for f in 0..frames {
+            for b in start..start + n {
+                pos.push(track.x[f * nb + b]);
+                pos.push(track.y[f * nb + b]);
+                head.push(track.phi[f * nb + b]);
+            }
+        }
+        spec.groups.push((
+            group.clone(),
+            vec![
+                ("n".into(), Attr::I64(n as i64)),
+                ("l".into(), Attr::F64(ch.l)),
+                ("theta_c".into(), Attr::F64(ch.theta_c.to_degrees())),
+                ("theta_s".into(), Attr::F64(ch.theta_s.to_degrees())),
+                ("alpha_s".into(), Attr::F64(ch.alpha_s.to_degrees())),
+                (
+                    "alpha_c".into(),
+                    Attr::F64(ch.alpha_c(scene.physics.d).to_degrees()),
+                ),
+                (
+                    "inverted_links".into(),
+                    Attr::I64s(ch.inverted.iter().map(|&k| k as i64).collect()),
+                ),
+                ("centre_bot".into(), Attr::I64(((n - 1) / 2) as i64)),
+            ],
+        ));
+        series(
+            &mut spec,
+            &format!("{group}/position"),
+            vec![frames, n, 2],
+            pos,
+            "cm",
+        );
+        series(
+            &mut spec,
+            &format!("{group}/heading"),
+            vec![frames, n],
+            head,
+            "rad",
+        );
+    }
+    let no = plan.objects.len();
+    if no > 0 {
+        let mut pos = Vec::with_capacity(frames * no * 2);
+        let mut ang = Vec::with_capacity(frames * no);
+        for f in 0..frames {
+            for o in 0..no {
+                let k = (f * no + o) * 3;
+                pos.extend([track.objects[k], track.objects[k + 1]]);
+                ang.push(track.objects[k + 2]);
+            }
+        }
+        let kinds: Vec<&str> = plan.objects.iter().map(|o| o.spec.kind.as_str()).collect();
+        spec.groups.push((
+            "particles/objects".into(),
+            vec![("kinds".into(), s(&kinds.join(",")))],
+        ));
+        series(
+            &mut spec,
+            "particles/objects/position",
+            vec![frames, no, 2],
+            pos,
+            "cm",
+        );
+        series(
+            &mut spec,
+            "particles/objects/angle",
+            vec![frames, no],
+            ang,
+            "rad",
+        );
+    }
+    spec
+}
+
+#[cfg(test)]
+mod tests {
+    use super::iso_utc;
+
+    #[test]
+    fn iso_dates() {
+        assert_eq!(iso_utc(0), "1970-01-01T00:00:00Z");
+        assert_eq!(iso_utc(1_765_631_851), "2025-12-13T13:17:31Z");
+        assert_eq!(iso_utc(951_782_400), "2000-02-29T00:00:00Z");
+    }
+}

@@ -1,0 +1,189 @@
+//! The one error type of this crate.
+//!
+//! Every variant carries the file it concerns and the object (dataset, group
+//! or attribute) inside it, because a simulation run writes many files and an
+//! error that only says "invalid shape" is useless in a log of thousands.
+//! Backend errors are kept as boxed trait objects so that no `hdf5_pure` type
+//! leaks into the public API: swapping the backend must not change it.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A boxed backend or I/O error, kept opaque so the backend can be swapped.
+type Source = Box<dyn std::error::Error + Send + Sync + 'static>;
+
+/// Everything that can go wrong writing or reading an HDF5 file.
+///
+/// Why one enum with a file path in every variant: callers (the CLI, analysis
+/// code) mostly just print the error, and the printed line must be enough to
+/// find the offending file and object without a debugger.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum H5Error {
+    /// The [`FileSpec`](crate::FileSpec) was rejected before anything was
+    /// written: bad shape, bad chunk, bad path, duplicate name. Nothing on disk
+    /// changed.
+    Invalid {
+        /// The file that would have been written.
+        file: PathBuf,
+        /// The dataset, group or attribute (`object@attr`) at fault.
+        object: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// F64 data held a NaN or infinity and the dataset did not opt in with
+    /// the attribute `("allow_nonfinite", I64(1))`. Refused because a
+    /// non-finite value in simulation output almost always means a blown-up
+    /// integrator, and silently storing it hides the bug.
+    NonFinite {
+        /// The file that would have been written.
+        file: PathBuf,
+        /// The dataset path.
+        dataset: String,
+        /// Flat (row-major) index of the first offending element.
+        index: usize,
+        /// The offending value (NaN, inf or -inf).
+        value: f64,
+    },
+    /// An operating-system I/O operation failed (create, write, fsync,
+    /// rename, read).
+    Io {
+        /// The file concerned (for a write: the final path, not the `.partial`).
+        file: PathBuf,
+        /// What was being done, e.g. `"fsync"` or `"rename .partial into place"`.
+        op: &'static str,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The file could not be opened as HDF5: not HDF5 at all, truncated, or
+    /// corrupt metadata.
+    Open {
+        /// The file.
+        file: PathBuf,
+        /// The backend's explanation.
+        source: Source,
+    },
+    /// No object (group or dataset) exists at the given path.
+    NotFound {
+        /// The file.
+        file: PathBuf,
+        /// The object path that was looked up.
+        object: String,
+    },
+    /// The object exists but has no attribute of that name.
+    AttrNotFound {
+        /// The file.
+        file: PathBuf,
+        /// The object path (`/` for the root group).
+        object: String,
+        /// The attribute name.
+        name: String,
+    },
+    /// The object or attribute exists but holds a type this API cannot
+    /// return losslessly (e.g. reading an f32 dataset through `f64s`).
+    TypeMismatch {
+        /// The file.
+        file: PathBuf,
+        /// The dataset path, or `object@attr` for an attribute.
+        object: String,
+        /// What the caller asked for.
+        expected: &'static str,
+        /// What the file holds.
+        found: String,
+    },
+    /// The backend failed while serializing or reading a specific object
+    /// (corrupt chunk, decompression failure, unsupported layout, ...).
+    Backend {
+        /// The file.
+        file: PathBuf,
+        /// The dataset, group or attribute involved (`(whole file)` if none).
+        object: String,
+        /// The backend's error.
+        source: Source,
+    },
+}
+
+impl H5Error {
+    /// The file this error concerns; handy for callers that want to e.g.
+    /// quarantine a bad output file.
+    pub fn file(&self) -> &Path {
+        match self {
+            H5Error::Invalid { file, .. }
+            | H5Error::NonFinite { file, .. }
+            | H5Error::Io { file, .. }
+            | H5Error::Open { file, .. }
+            | H5Error::NotFound { file, .. }
+            | H5Error::AttrNotFound { file, .. }
+            | H5Error::TypeMismatch { file, .. }
+            | H5Error::Backend { file, .. } => file,
+        }
+    }
+}
+
+impl fmt::Display for H5Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            H5Error::Invalid {
+                file,
+                object,
+                reason,
+            } => write!(f, "{}: invalid object `{object}`: {reason}", file.display()),
+            H5Error::NonFinite {
+                file,
+                dataset,
+                index,
+                value,
+            } => write!(
+                f,
+                "{}: dataset `{dataset}` holds non-finite value {value} at flat index {index} \
+                 (set attribute allow_nonfinite=1 on the dataset to permit this)",
+                file.display()
+            ),
+            H5Error::Io { file, op, source } => {
+                write!(
+                    f,
+                    "{}: (whole file) I/O error during {op}: {source}",
+                    file.display()
+                )
+            }
+            H5Error::Open { file, source } => write!(
+                f,
+                "{}: (whole file) cannot open as HDF5 (not HDF5, truncated or corrupt): {source}",
+                file.display()
+            ),
+            H5Error::NotFound { file, object } => {
+                write!(f, "{}: no group or dataset `{object}`", file.display())
+            }
+            H5Error::AttrNotFound { file, object, name } => write!(
+                f,
+                "{}: object `{object}` has no attribute `{name}`",
+                file.display()
+            ),
+            H5Error::TypeMismatch {
+                file,
+                object,
+                expected,
+                found,
+            } => write!(
+                f,
+                "{}: `{object}` holds {found}, expected {expected}",
+                file.display()
+            ),
+            H5Error::Backend {
+                file,
+                object,
+                source,
+            } => write!(f, "{}: HDF5 error at `{object}`: {source}", file.display()),
+        }
+    }
+}
+
+impl std::error::Error for H5Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            H5Error::Io { source, .. } => Some(source),
+            H5Error::Open { source, .. } | H5Error::Backend { source, .. } => Some(source.as_ref()),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,71 @@
+//! A scene runs only the kernels it needs.
+
+mod common;
+
+use linkbots_sim::Kernel::*;
+use linkbots_sim::Plan;
+use linkbots_sim::scene::{ObjectShape, ObjectSpec, Scene};
+
+#[test]
+fn free_bot_runs_propulsion_and_noise_only() {
+    let plan = Plan::compile(&common::free_bot_scene(1.0));
+    assert_eq!(
+        plan.kernels,
+        vec![Propulsion, TranslationalNoise, RotationalNoise]
+    );
+}
+
+#[test]
+fn free_chain_runs_no_wall_object_or_inter_chain_code() {
+    let mut s = Scene::empty("chain");
+    s.linkbots
+        .push(common::chain(7, 20.0, 15.0, [0.0, 0.0], 90.0));
+    let plan = Plan::compile(&s);
+    assert_eq!(
+        plan.kernels,
+        vec![
+            Links,
+            Sterics,
+            Notch,
+            Propulsion,
+            TranslationalNoise,
+            RotationalNoise,
+            Crest
+        ]
+    );
+    assert!(plan.inter_pairs.is_empty());
+}
+
+#[test]
+fn wall_and_object_and_second_chain_add_their_kernels() {
+    let mut s = common::wall_scene(20.0, 15.0, 1.0);
+    assert!(Plan::compile(&s).runs(Walls));
+    assert!(!Plan::compile(&s).runs(Objects));
+    s.objects.push(ObjectSpec {
+        kind: "disc".into(),
+        shape: ObjectShape::Disc { radius: 2.0 },
+        x: 0.0,
+        y: 5.0,
+        angle: 0.0,
+        mobility: 0.5,
+        rot_mobility: 1.0,
+        jitter: Default::default(),
+    });
+    s.linkbots
+        .push(common::chain(7, 20.0, 15.0, [10.0, -3.0], 90.0));
+    let plan = Plan::compile(&s);
+    assert!(plan.runs(Objects) && plan.runs(InterChainSterics));
+    assert_eq!(plan.inter_pairs.len(), 49);
+}
+
+#[test]
+fn paper_map_stability_limit_matches_4_k_dt2_below_2() {
+    let mut s = common::wall_scene(20.0, 15.0, 1.0);
+    s.integrator.scheme = linkbots_sim::Scheme::Paper;
+    let lim = Plan::compile(&s).stability_limit();
+    assert!(
+        (lim.dt_max - (0.5f64 / 2e5).sqrt()).abs() < 1e-12,
+        "{lim:?}"
+    );
+    assert_eq!(lim.effect, "links");
+}
