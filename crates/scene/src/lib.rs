@@ -522,7 +522,7 @@ impl Cx<'_> {
             scene.linkbots.push(b);
         }
         for (i, t) in self.array_of_tables(root, "wall")?.into_iter().enumerate() {
-            scene.walls.push(self.wall(t, i)?);
+            scene.walls.extend(self.wall(t, i)?);
         }
         for (i, t) in self
             .array_of_tables(root, "object")?
@@ -657,9 +657,18 @@ impl Cx<'_> {
             .collect()
     }
 
-    fn wall(&self, t: &Table, i: usize) -> Result<Wall, SceneError> {
+    /// One `[[wall]]` entry. A segment may have a centred `gap` (cm) at `gap_at` (fraction of
+    /// its length, default 0.5): it then becomes two segments, so a gap width is one number a
+    /// sweep can vary.
+    fn wall(&self, t: &Table, i: usize) -> Result<Vec<Wall>, SceneError> {
         let at = Path_::item("wall", i, "");
-        self.unknown_keys(t, &["segment", "arc"], &at)?;
+        self.unknown_keys(t, &["segment", "arc", "gap", "gap_at"], &at)?;
+        if t.get("arc").is_some() && (t.get("gap").is_some() || t.get("gap_at").is_some()) {
+            return Err(self.err(
+                &Path_::item("wall", i, "gap"),
+                "gap applies to segment walls only".into(),
+            ));
+        }
         match (t.get("segment"), t.get("arc")) {
             (Some(Value::Array(ab)), None) if ab.len() == 2 => {
                 let p = Path_::item("wall", i, "segment");
@@ -668,7 +677,28 @@ impl Cx<'_> {
                 if a == b {
                     return Err(self.err(&p, "segment has zero length; give two distinct end points".into()));
                 }
-                Ok(Wall::Segment { a, b })
+                let len = linkbots_sim::geometry::dist2(a, b).sqrt();
+                let gap = self.ranged(t, "gap", 0.0, (0.0, len), "cm", &at)?;
+                let gap_at = self.ranged(t, "gap_at", 0.5, (0.0, 1.0), "-", &at)?;
+                if gap == 0.0 {
+                    return Ok(vec![Wall::Segment { a, b }]);
+                }
+                let lerp = |f: f64| [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+                let (f0, f1) = (gap_at - 0.5 * gap / len, gap_at + 0.5 * gap / len);
+                if f0 < 0.0 || f1 > 1.0 {
+                    return Err(self.err(
+                        &Path_::item("wall", i, "gap"),
+                        format!("a gap of {gap} cm at gap_at = {gap_at} does not fit inside the {len} cm segment"),
+                    ));
+                }
+                let mut out = Vec::new();
+                if f0 > 0.0 {
+                    out.push(Wall::Segment { a, b: lerp(f0) });
+                }
+                if f1 < 1.0 {
+                    out.push(Wall::Segment { a: lerp(f1), b });
+                }
+                Ok(out)
             }
             (None, Some(Value::Table(arc))) => {
                 let p = Path_::item("wall", i, "arc");
@@ -685,12 +715,12 @@ impl Cx<'_> {
                 }
                 let start = self.ranged(arc, "start", 0.0, (-360.0, 360.0), "deg", &p)?;
                 let sweep = self.ranged(arc, "sweep", 360.0, (1e-6, 360.0), "deg", &p)?;
-                Ok(Wall::Arc {
+                Ok(vec![Wall::Arc {
                     center,
                     radius,
                     start: start.to_radians(),
                     sweep: sweep.to_radians(),
-                })
+                }])
             }
             _ => Err(self.err(
                 &at,

@@ -126,3 +126,30 @@ fn unknown_object_and_wall_forms() {
     let e = err_of(&format!("{GOOD}\n[[wall]]\nline = [[0,0],[1,1]]\n"));
     assert!(e.to_string().contains("unknown field `line`"), "{e}");
 }
+
+#[test]
+fn gap_splits_a_segment() {
+    let s = parse(
+        &format!("{GOOD}\n[[wall]]\nsegment = [[-10, 0], [10, 0]]\ngap = 4.5\n"),
+        "g.toml",
+        "g",
+    )
+    .expect("parses");
+    assert_eq!(
+        s.walls,
+        vec![
+            Wall::Segment {
+                a: [-10.0, 0.0],
+                b: [-2.25, 0.0]
+            },
+            Wall::Segment {
+                a: [2.25, 0.0],
+                b: [10.0, 0.0]
+            }
+        ]
+    );
+    let e = err_of(&format!(
+        "{GOOD}\n[[wall]]\nsegment = [[-10, 0], [10, 0]]\ngap = 4\ngap_at = 0.95\n"
+    ));
+    assert!(e.to_string().contains("does not fit"), "{e}");
+}

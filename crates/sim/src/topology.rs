@@ -255,7 +255,12 @@ mod tests {
     #[test]
     fn neutral_v_angle_is_twice_alpha_c() {
         let d = 1.5;
-        for &(tc, as_) in &[(20.0_f64, 15.0_f64), (90.0, 75.0), (10.0, 45.0), (180.0, 90.0)] {
+        for &(tc, as_) in &[
+            (20.0_f64, 15.0_f64),
+            (90.0, 75.0),
+            (10.0, 45.0),
+            (180.0, 90.0),
+        ] {
             let ch = chain(7, tc, as_);
             let pos = neutral_positions(&ch, d);
             let expect = 2.0 * ((d / (2.0 * 1.6_f64)).asin() + tc.to_radians() / 2.0);
