@@ -1,5 +1,6 @@
 //! `linkbots bench`: bot-steps per second on the standard scenes, for a fixed amount of work.
 
+use linkbots_sim::dispatch::Isa;
 use linkbots_sim::standard::standard_scenes;
 use linkbots_sim::{Batch, Plan};
 use rayon::prelude::*;
@@ -9,7 +10,16 @@ use std::time::Instant;
 pub const LANES: usize = 8;
 
 /// Runs every (or one) standard scene and prints `<name> <number> bot-steps/s`.
-pub fn run(only: Option<&str>, threads: Option<usize>, work: u64) -> Result<(), String> {
+pub fn run(
+    only: Option<&str>,
+    threads: Option<usize>,
+    work: u64,
+    isa: Option<Isa>,
+) -> Result<(), String> {
+    let isa = isa.unwrap_or_else(Isa::best);
+    if !isa.available() {
+        return Err(format!("this CPU cannot run {} code", isa.name()));
+    }
     let scenes = standard_scenes();
     if let Some(name) = only
         && !scenes.iter().any(|(n, _)| *n == name)
@@ -46,9 +56,9 @@ pub fn run(only: Option<&str>, threads: Option<usize>, work: u64) -> Result<(), 
                         return LANES;
                     };
                     for _ in 0..steps {
-                        b.step(&plan);
+                        b.step_with(&plan, isa);
                     }
-                    b.failed.iter().filter(|f| f.is_some()).count()
+                    b.failures().iter().filter(|f| f.is_some()).count()
                 })
                 .sum()
         });

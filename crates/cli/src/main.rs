@@ -22,6 +22,13 @@ struct Cli {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum IsaArg {
+    Baseline,
+    Avx2,
+    Avx512,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum SchemeArg {
     Consistent,
     Paper,
@@ -77,6 +84,9 @@ enum Command {
         /// Bot-steps of work per scene.
         #[arg(long, default_value_t = 50_000_000)]
         work: u64,
+        /// SIMD instruction set (default: the widest this CPU has).
+        #[arg(long, value_enum)]
+        isa: Option<IsaArg>,
     },
 }
 
@@ -190,6 +200,16 @@ fn run(cli: Cli) -> Result<(), String> {
             scene,
             threads,
             work,
-        } => bench::run(scene.as_deref(), threads, work),
+            isa,
+        } => bench::run(
+            scene.as_deref(),
+            threads,
+            work,
+            isa.map(|i| match i {
+                IsaArg::Baseline => linkbots_sim::dispatch::Isa::Baseline,
+                IsaArg::Avx2 => linkbots_sim::dispatch::Isa::Avx2,
+                IsaArg::Avx512 => linkbots_sim::dispatch::Isa::Avx512,
+            }),
+        ),
     }
 }

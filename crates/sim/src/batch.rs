@@ -1,64 +1,33 @@
-//! Structure-of-arrays state of a batch of replicas of one scene, and the step.
+//! Structure-of-arrays state of a batch of up to [`LANES`] replicas of one scene, and the step.
 //!
-//! Every per-bot quantity is one contiguous `Vec<f64>` indexed `bot * lanes + lane`: the kernels
-//! loop over bots (and links, pairs, joints) outside and over lanes inside, so the inner loops
-//! run the same arithmetic on adjacent memory and the compiler can put lanes into SIMD registers.
-//! Lanes never interact: a lane's trajectory depends only on its own (seed, replica) stream.
+//! Every per-bot quantity is a `Vec<[f64; LANES]>` indexed by bot: the kernels loop over bots
+//! (links, pairs, joints) outside and over the eight lanes inside, so the inner loops run the same
+//! arithmetic on adjacent memory and compile to SIMD code. Lanes never interact: a lane's
+//! trajectory depends only on its own (seed, replica) stream. A batch of fewer than eight
+//! replicas fills the spare lanes with copies of its first replica, whose results are discarded.
 //!
 //! The step (see [`Batch::step`]) is, in order: forces from positions at the start of the step
 //! (links, sterics, notches, objects), then the position and heading update (propulsion, noise,
-//! alignment), then walls, then the crest clamp at the new positions.
+//! alignment), objects move, walls, then the crest clamp at the new positions.
 
+use crate::dispatch;
 use crate::geometry::{dist2, nearest_on_wall, signed_distance};
 use crate::kernels;
 use crate::plan::{Kernel, Plan};
-use crate::rng::Stream;
+use crate::rng::{LANES, LaneRng};
 use crate::scene::Shape;
 use crate::topology::{neutral_positions, shape_positions, straight_positions};
+
+/// One value per lane.
+pub type Lane = [f64; LANES];
 
 /// Where and when a lane went non-finite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Failure {
-    /// Step at which the first non-finite value appeared (1-based: after that many steps).
+    /// Steps taken when the first non-finite value appeared.
     pub step: u64,
     /// First offending bot (global index).
     pub bot: usize,
-}
-
-/// A batch of replicas stepping together.
-#[derive(Debug, Clone)]
-pub struct Batch {
-    /// Number of replicas (SIMD lanes).
-    pub lanes: usize,
-    /// Replica id of each lane.
-    pub replicas: Vec<u64>,
-    /// Run seed shared by the lanes.
-    pub seed: u64,
-    /// Steps taken.
-    pub step: u64,
-    /// Bot x (cm), `bot * lanes + lane`.
-    pub x: Vec<f64>,
-    /// Bot y (cm).
-    pub y: Vec<f64>,
-    /// Bot heading (rad, not wrapped).
-    pub phi: Vec<f64>,
-    /// Object centroid x (cm), `object * lanes + lane`.
-    pub ox: Vec<f64>,
-    /// Object centroid y (cm).
-    pub oy: Vec<f64>,
-    /// Object orientation (rad).
-    pub oa: Vec<f64>,
-    /// First failure of each lane.
-    pub failed: Vec<Option<Failure>>,
-    pub(crate) streams: Vec<Stream>,
-    pub(crate) fx: Vec<f64>,
-    pub(crate) fy: Vec<f64>,
-    pub(crate) nx: Vec<f64>,
-    pub(crate) ny: Vec<f64>,
-    pub(crate) nr: Vec<f64>,
-    pub(crate) ofx: Vec<f64>,
-    pub(crate) ofy: Vec<f64>,
-    pub(crate) otq: Vec<f64>,
 }
 
 /// Initial conditions could not be drawn.
@@ -76,6 +45,41 @@ impl std::fmt::Display for InitError {
 
 impl std::error::Error for InitError {}
 
+/// A batch of replicas stepping together.
+#[derive(Debug, Clone)]
+pub struct Batch {
+    pub(crate) replicas: Vec<u64>,
+    pub(crate) seed: u64,
+    pub(crate) step: u64,
+    pub(crate) x: Vec<Lane>,
+    pub(crate) y: Vec<Lane>,
+    pub(crate) phi: Vec<Lane>,
+    pub(crate) ox: Vec<Lane>,
+    pub(crate) oy: Vec<Lane>,
+    pub(crate) oa: Vec<Lane>,
+    pub(crate) failed: Vec<Option<Failure>>,
+    pub(crate) rng: LaneRng,
+    pub(crate) fx: Vec<Lane>,
+    pub(crate) fy: Vec<Lane>,
+    /// Per bot: x noise, y noise, heading noise (3 entries per bot).
+    pub(crate) noise: Vec<Lane>,
+    /// A normal drawn but not yet used (Box-Muller gives two at a time).
+    pub(crate) spare: Option<Lane>,
+    /// Bar angle of every link at the current positions (kept by the crest kernel for the next
+    /// step's notch kernel).
+    pub(crate) psi: Vec<Lane>,
+    pub(crate) ofx: Vec<Lane>,
+    pub(crate) ofy: Vec<Lane>,
+    pub(crate) otq: Vec<Lane>,
+    /// Candidate steric pairs within d + skin in some lane at the last rebuild.
+    pub(crate) near: Vec<[usize; 2]>,
+    /// Positions at the last neighbour-list rebuild.
+    pub(crate) ref_x: Vec<Lane>,
+    pub(crate) ref_y: Vec<Lane>,
+    /// Instruction set chosen once, at creation.
+    isa: dispatch::Isa,
+}
+
 /// Attempts at redrawing a jittered initial condition that overlaps before giving up.
 const MAX_REDRAWS: usize = 1000;
 
@@ -86,7 +90,7 @@ struct Initial {
     obj: Vec<[f64; 3]>,
 }
 
-fn draw_initial(plan: &Plan, s: &mut Stream) -> Initial {
+fn draw_initial(plan: &Plan, mut uniform: impl FnMut() -> f64) -> Initial {
     let d = plan.d;
     let mut pos = Vec::with_capacity(plan.topo.bots);
     let mut phi = Vec::with_capacity(plan.topo.bots);
@@ -94,11 +98,11 @@ fn draw_initial(plan: &Plan, s: &mut Stream) -> Initial {
         let j = &ch.jitter;
         let mut c = ch.clone();
         // Fixed draw order: x, y, heading, then one shape draw per link.
-        c.x += j.position * s.symmetric();
-        c.y += j.position * s.symmetric();
-        c.heading += j.heading * s.symmetric();
+        c.x += j.position * uniform();
+        c.y += j.position * uniform();
+        c.heading += j.heading * uniform();
         let deltas: Vec<f64> = (0..c.n.saturating_sub(1))
-            .map(|_| j.shape * s.symmetric())
+            .map(|_| j.shape * uniform())
             .collect();
         let p = match c.shape {
             Shape::Neutral if j.shape == 0.0 => neutral_positions(&c, d),
@@ -114,9 +118,9 @@ fn draw_initial(plan: &Plan, s: &mut Stream) -> Initial {
         .map(|o| {
             let j = &o.spec.jitter;
             [
-                o.spec.x + j.position * s.symmetric(),
-                o.spec.y + j.position * s.symmetric(),
-                o.spec.angle + j.heading * s.symmetric(),
+                o.spec.x + j.position * uniform(),
+                o.spec.y + j.position * uniform(),
+                o.spec.angle + j.heading * uniform(),
             ]
         })
         .collect();
@@ -182,8 +186,7 @@ pub fn check_initial_overlap(plan: &Plan) -> Result<(), InitError> {
     for o in &mut unjittered.objects {
         o.spec.jitter = Default::default();
     }
-    let mut s = Stream::new(0, 0);
-    let init = draw_initial(&unjittered, &mut s);
+    let init = draw_initial(&unjittered, || 0.0);
     match overlap(&unjittered, &init) {
         Some(message) => Err(InitError { message }),
         None => Ok(()),
@@ -191,37 +194,47 @@ pub fn check_initial_overlap(plan: &Plan) -> Result<(), InitError> {
 }
 
 impl Batch {
-    /// Draws the initial state of each replica from its own stream.
+    /// Draws the initial state of each replica (at most [`LANES`]) from its own stream.
     pub fn new(plan: &Plan, seed: u64, replicas: &[u64]) -> Result<Batch, InitError> {
-        let lanes = replicas.len();
+        assert!(
+            !replicas.is_empty() && replicas.len() <= LANES,
+            "a batch holds 1 to {LANES} replicas"
+        );
         let nb = plan.topo.bots;
         let no = plan.objects.len();
+        let mut keys = [replicas[0]; LANES];
+        keys[..replicas.len()].copy_from_slice(replicas);
+        let z = || vec![[0.0; LANES]; nb];
+        let zo = || vec![[0.0; LANES]; no];
         let mut b = Batch {
-            lanes,
             replicas: replicas.to_vec(),
             seed,
             step: 0,
-            x: vec![0.0; nb * lanes],
-            y: vec![0.0; nb * lanes],
-            phi: vec![0.0; nb * lanes],
-            ox: vec![0.0; no * lanes],
-            oy: vec![0.0; no * lanes],
-            oa: vec![0.0; no * lanes],
-            failed: vec![None; lanes],
-            streams: replicas.iter().map(|&r| Stream::new(seed, r)).collect(),
-            fx: vec![0.0; nb * lanes],
-            fy: vec![0.0; nb * lanes],
-            nx: vec![0.0; nb * lanes],
-            ny: vec![0.0; nb * lanes],
-            nr: vec![0.0; nb * lanes],
-            ofx: vec![0.0; no * lanes],
-            ofy: vec![0.0; no * lanes],
-            otq: vec![0.0; no * lanes],
+            x: z(),
+            y: z(),
+            phi: z(),
+            ox: zo(),
+            oy: zo(),
+            oa: zo(),
+            failed: vec![None; replicas.len()],
+            rng: LaneRng::new(seed, &keys),
+            fx: z(),
+            fy: z(),
+            noise: vec![[0.0; LANES]; 3 * nb],
+            spare: None,
+            psi: vec![[0.0; LANES]; plan.topo.links.len()],
+            ofx: zo(),
+            ofy: zo(),
+            otq: zo(),
+            near: Vec::new(),
+            ref_x: z(),
+            ref_y: z(),
+            isa: dispatch::Isa::best(),
         };
-        for l in 0..lanes {
+        for l in 0..replicas.len() {
             let mut tries = 0;
             let init = loop {
-                let init = draw_initial(plan, &mut b.streams[l]);
+                let init = draw_initial(plan, || b.rng.symmetric_lane(l));
                 match overlap(plan, &init) {
                     None => break init,
                     Some(msg) if tries + 1 >= MAX_REDRAWS => {
@@ -236,38 +249,71 @@ impl Batch {
                 }
             };
             for (i, (p, h)) in init.pos.iter().zip(&init.phi).enumerate() {
-                b.x[i * lanes + l] = p[0];
-                b.y[i * lanes + l] = p[1];
-                b.phi[i * lanes + l] = *h;
+                b.x[i][l] = p[0];
+                b.y[i][l] = p[1];
+                b.phi[i][l] = *h;
             }
             for (k, o) in init.obj.iter().enumerate() {
-                b.ox[k * lanes + l] = o[0];
-                b.oy[k * lanes + l] = o[1];
-                b.oa[k * lanes + l] = o[2];
+                b.ox[k][l] = o[0];
+                b.oy[k][l] = o[1];
+                b.oa[k][l] = o[2];
             }
         }
+        // Spare lanes repeat lane 0 exactly (state and stream).
+        for l in replicas.len()..LANES {
+            b.rng.copy_lane(0, l);
+            for v in [
+                &mut b.x, &mut b.y, &mut b.phi, &mut b.ox, &mut b.oy, &mut b.oa,
+            ] {
+                for e in v.iter_mut() {
+                    e[l] = e[0];
+                }
+            }
+        }
+        kernels::rebuild_neighbours(plan, &mut b);
         // Headings start inside their windows, like every later step.
         if plan.runs(Kernel::Crest) {
+            kernels::bar_angles(plan, &mut b);
             kernels::crest(plan, &mut b);
         }
         Ok(b)
     }
 
-    /// Advances every lane by one step.
+    /// Advances every lane by one step, with the widest SIMD instruction set this CPU has.
     pub fn step(&mut self, plan: &Plan) {
-        self.fx.fill(0.0);
-        self.fy.fill(0.0);
+        dispatch::step(plan, self, self.isa);
+    }
+
+    /// Advances every lane by one step with a chosen instruction set (for tests that prove the
+    /// result does not depend on it). Falls back to the baseline if the CPU lacks it.
+    pub fn step_with(&mut self, plan: &Plan, isa: dispatch::Isa) {
+        dispatch::step(plan, self, isa);
+    }
+
+    /// The step itself; `#[inline(always)]` so each dispatch target compiles its own copy.
+    #[inline(always)]
+    pub(crate) fn step_body(&mut self, plan: &Plan) {
+        if plan.has_forces() {
+            for f in self.fx.iter_mut().chain(self.fy.iter_mut()) {
+                *f = [0.0; LANES];
+            }
+        }
         for &k in &plan.kernels {
             match k {
                 Kernel::Links => kernels::links(plan, self),
-                Kernel::Sterics => kernels::sterics(plan, self, &plan.pairs),
-                Kernel::InterChainSterics => kernels::sterics(plan, self, &plan.inter_pairs),
+                Kernel::Sterics | Kernel::InterChainSterics => {}
                 Kernel::Notch => kernels::notch(plan, self),
                 Kernel::Objects => kernels::object_forces(plan, self),
-                // Propulsion and the noises are applied by the update below.
-                Kernel::Propulsion | Kernel::TranslationalNoise | Kernel::RotationalNoise => {}
-                Kernel::Walls | Kernel::Crest => {}
+                // Applied by the update, walls and crest stages below.
+                Kernel::Propulsion
+                | Kernel::TranslationalNoise
+                | Kernel::RotationalNoise
+                | Kernel::Walls
+                | Kernel::Crest => {}
             }
+        }
+        if plan.runs(Kernel::Sterics) || plan.runs(Kernel::InterChainSterics) {
+            kernels::sterics(plan, self);
         }
         kernels::draw_noise(plan, self);
         kernels::update(plan, self);
@@ -278,20 +324,65 @@ impl Batch {
             kernels::walls(plan, self);
         }
         if plan.runs(Kernel::Crest) {
+            kernels::bar_angles(plan, self);
             kernels::crest(plan, self);
         }
         self.step += 1;
         kernels::check_finite(self);
+        kernels::maybe_rebuild_neighbours(plan, self);
+    }
+
+    /// Number of real replicas.
+    pub fn lanes(&self) -> usize {
+        self.replicas.len()
+    }
+
+    /// Replica id of each lane.
+    pub fn replicas(&self) -> &[u64] {
+        &self.replicas
+    }
+
+    /// Run seed shared by the lanes.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Steps taken.
+    pub fn steps_taken(&self) -> u64 {
+        self.step
+    }
+
+    /// First failure of each lane.
+    pub fn failures(&self) -> &[Option<Failure>] {
+        &self.failed
     }
 
     /// Position of bot `bot` in lane `lane`.
     pub fn pos(&self, bot: usize, lane: usize) -> [f64; 2] {
-        let i = bot * self.lanes + lane;
-        [self.x[i], self.y[i]]
+        [self.x[bot][lane], self.y[bot][lane]]
     }
 
-    /// Heading of bot `bot` in lane `lane`.
+    /// Heading of bot `bot` in lane `lane` (rad, unwrapped).
     pub fn heading(&self, bot: usize, lane: usize) -> f64 {
-        self.phi[bot * self.lanes + lane]
+        self.phi[bot][lane]
+    }
+
+    /// Pose (x, y, angle) of object `object` in lane `lane`.
+    pub fn object(&self, object: usize, lane: usize) -> [f64; 3] {
+        [
+            self.ox[object][lane],
+            self.oy[object][lane],
+            self.oa[object][lane],
+        ]
+    }
+
+    /// Number of bots.
+    pub fn bots(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Number of objects.
+    pub fn objects(&self) -> usize {
+        self.ox.len()
     }
 }

@@ -1,140 +1,252 @@
 //! The effect kernels. Each is a plain function over the batch's arrays, with bots (links,
-//! pairs, joints) in the outer loop and lanes in the inner loop. Force kernels only add to the
-//! force buffers and never touch positions, so their order does not matter.
+//! pairs, joints) in the outer loop and the eight lanes in the inner loop. Inner loops are free
+//! of calls and of lane-dependent control flow (conditions become selects), so they compile to
+//! SIMD code; every function is `#[inline(always)]` so it is compiled inside each dispatch
+//! target (see `dispatch.rs`). Force kernels only add to the force buffers and never touch
+//! positions.
 //!
 //! Forces are mobility-weighted: a "force" here is the velocity (cm/s) it produces.
 
-use crate::batch::{Batch, Failure};
-use crate::geometry::{nearest_on_wall, signed_distance};
+use crate::batch::{Batch, Failure, Lane};
+use crate::geometry::signed_distance;
+use crate::math::{atan2, exp, round, sin_cos, wrap_half};
 use crate::plan::{HeadingRule, Plan};
+use crate::rng::LANES;
 use crate::scene::{NotchForm, Wall};
-use crate::topology::wrap_half;
 use std::f64::consts::PI;
 
 /// Link springs: `F_i = k_link (|r_ij| - L) r_ij / |r_ij|` on both ends, equal and opposite.
+#[inline(always)]
 pub fn links(plan: &Plan, b: &mut Batch) {
-    let n = b.lanes;
     let k = plan.link_rate;
     for link in &plan.topo.links {
-        let (i, j) = (link.inner * n, link.outer * n);
-        for l in 0..n {
-            let dx = b.x[j + l] - b.x[i + l];
-            let dy = b.y[j + l] - b.y[i + l];
+        let (i, j) = (link.inner, link.outer);
+        let (mut fxi, mut fyi) = (b.fx[i], b.fy[i]);
+        let (mut fxj, mut fyj) = (b.fx[j], b.fy[j]);
+        for l in 0..LANES {
+            let dx = b.x[j][l] - b.x[i][l];
+            let dy = b.y[j][l] - b.y[i][l];
             let r = (dx * dx + dy * dy).sqrt();
             // r = 0 only for coincident bots: push them apart along x rather than divide by 0.
-            let (ux, uy) = if r > 0.0 {
-                (dx / r, dy / r)
+            let pos = r > 0.0;
+            let inv = if pos { 1.0 / r } else { 0.0 };
+            let (ux, uy) = if pos {
+                (dx * inv, dy * inv)
             } else {
                 (1.0, 0.0)
             };
             let f = k * (r - link.rest);
-            b.fx[i + l] += f * ux;
-            b.fy[i + l] += f * uy;
-            b.fx[j + l] -= f * ux;
-            b.fy[j + l] -= f * uy;
+            fxi[l] += f * ux;
+            fyi[l] += f * uy;
+            fxj[l] -= f * ux;
+            fyj[l] -= f * uy;
         }
+        (b.fx[i], b.fy[i], b.fx[j], b.fy[j]) = (fxi, fyi, fxj, fyj);
     }
 }
 
-/// One-sided overlap springs between every listed pair closer than d.
-pub fn sterics(plan: &Plan, b: &mut Batch, pairs: &[[usize; 2]]) {
-    let n = b.lanes;
+/// Neighbour lists pay off once there are more pairs than bots (N >= 5 chains): only about
+/// one pair per bot is ever close.
+fn uses_neighbour_list(plan: &Plan) -> bool {
+    plan.pairs.len() + plan.inter_pairs.len() > plan.topo.bots
+}
+
+/// Extra distance beyond d kept in the neighbour list (cm).
+const SKIN: f64 = 0.3;
+
+/// Rebuilds the steric candidate list: every pair closer than d + skin in any lane, in the
+/// (i, j) order of the full pair list. A lane adds a pair's force only when that pair overlaps
+/// in that lane, so the force sums are term for term those of the full list: the result is the
+/// same whatever the batch holds.
+#[inline(always)]
+pub fn rebuild_neighbours(plan: &Plan, b: &mut Batch) {
+    b.near.clear();
+    let cut = plan.d + SKIN;
+    let mut all: Vec<[usize; 2]> = plan
+        .pairs
+        .iter()
+        .chain(&plan.inter_pairs)
+        .copied()
+        .collect();
+    all.sort_unstable();
+    if !uses_neighbour_list(plan) {
+        b.near = all;
+        return;
+    }
+    for [i, j] in all {
+        let mut close = false;
+        for l in 0..LANES {
+            let dx = b.x[j][l] - b.x[i][l];
+            let dy = b.y[j][l] - b.y[i][l];
+            close |= dx * dx + dy * dy < cut * cut;
+        }
+        if close {
+            b.near.push([i, j]);
+        }
+    }
+    b.ref_x.clone_from(&b.x);
+    b.ref_y.clone_from(&b.y);
+}
+
+/// Rebuilds the list once some bot in some lane has moved more than skin/2 since the last build
+/// (so no pair can have come within d unseen).
+#[inline(always)]
+pub fn maybe_rebuild_neighbours(plan: &Plan, b: &mut Batch) {
+    if !uses_neighbour_list(plan) {
+        return;
+    }
+    let lim = 0.25 * SKIN * SKIN;
+    let mut far = false;
+    for i in 0..b.x.len() {
+        for l in 0..LANES {
+            let dx = b.x[i][l] - b.ref_x[i][l];
+            let dy = b.y[i][l] - b.ref_y[i][l];
+            far |= dx * dx + dy * dy > lim;
+        }
+    }
+    if far {
+        rebuild_neighbours(plan, b);
+    }
+}
+
+/// One-sided overlap springs between every pair closer than d (same chain and between chains).
+#[inline(always)]
+pub fn sterics(plan: &Plan, b: &mut Batch) {
     let (k, d) = (plan.steric_rate, plan.d);
-    for &[pi, pj] in pairs {
-        let (i, j) = (pi * n, pj * n);
-        for l in 0..n {
-            let dx = b.x[j + l] - b.x[i + l];
-            let dy = b.y[j + l] - b.y[i + l];
+    for idx in 0..b.near.len() {
+        let [i, j] = b.near[idx];
+        let mut any = false;
+        for l in 0..LANES {
+            let dx = b.x[j][l] - b.x[i][l];
+            let dy = b.y[j][l] - b.y[i][l];
+            any |= dx * dx + dy * dy < d * d;
+        }
+        if !any {
+            continue; // no lane in contact: nothing to add
+        }
+        let (mut fxi, mut fyi) = (b.fx[i], b.fy[i]);
+        let (mut fxj, mut fyj) = (b.fx[j], b.fy[j]);
+        for l in 0..LANES {
+            let dx = b.x[j][l] - b.x[i][l];
+            let dy = b.y[j][l] - b.y[i][l];
             let r2 = dx * dx + dy * dy;
-            if r2 >= d * d {
-                continue;
-            }
             let r = r2.sqrt();
-            let (ux, uy) = if r > 0.0 {
-                (dx / r, dy / r)
+            let touch = r2 < d * d;
+            let pos = r > 0.0;
+            let inv = if pos { 1.0 / r } else { 0.0 };
+            let (ux, uy) = if pos {
+                (dx * inv, dy * inv)
             } else {
                 (1.0, 0.0)
             };
             let f = k * (d - r);
-            b.fx[i + l] -= f * ux;
-            b.fy[i + l] -= f * uy;
-            b.fx[j + l] += f * ux;
-            b.fy[j + l] += f * uy;
+            // Selects, not additions of zero, so a pair that does not touch leaves the sums
+            // bit for bit unchanged.
+            fxi[l] = if touch { fxi[l] - f * ux } else { fxi[l] };
+            fyi[l] = if touch { fyi[l] - f * uy } else { fyi[l] };
+            fxj[l] = if touch { fxj[l] + f * ux } else { fxj[l] };
+            fyj[l] = if touch { fyj[l] + f * uy } else { fyj[l] };
         }
+        (b.fx[i], b.fy[i], b.fx[j], b.fy[j]) = (fxi, fyi, fxj, fyj);
     }
 }
 
-/// Bar direction of a link and the gradient of that direction with respect to its outer bot,
-/// `(-dy, dx) / r^2` (the inner bot's gradient is the negative).
-#[inline]
-fn bar(b: &Batch, inner: usize, outer: usize) -> (f64, f64, f64) {
-    let dx = b.x[outer] - b.x[inner];
-    let dy = b.y[outer] - b.y[inner];
+/// Bar angle of every link at the current positions.
+#[inline(always)]
+pub fn bar_angles(plan: &Plan, b: &mut Batch) {
+    for (k, link) in plan.topo.links.iter().enumerate() {
+        let (i, j) = (link.inner, link.outer);
+        let mut psi = [0.0; LANES];
+        for l in 0..LANES {
+            psi[l] = atan2(b.y[j][l] - b.y[i][l], b.x[j][l] - b.x[i][l]);
+        }
+        b.psi[k] = psi;
+    }
+}
+
+/// Gradient of a bar angle with respect to its outer bot, `(-dy, dx) / r^2` (the inner bot's
+/// gradient is the negative).
+#[inline(always)]
+fn bar_gradient(b: &Batch, inner: usize, outer: usize, l: usize) -> (f64, f64) {
+    let dx = b.x[outer][l] - b.x[inner][l];
+    let dy = b.y[outer][l] - b.y[inner][l];
     let r2 = (dx * dx + dy * dy).max(1e-300);
-    (dy.atan2(dx), -dy / r2, dx / r2)
+    (-dy / r2, dx / r2)
 }
 
 /// Notch barrier: when the two crest windows of a joint stop overlapping by the excess
-/// `g = |wrap_half(c_b - c_a)| - (theta_a + theta_b)/2` (crest axes, modulo pi), every bot of the two links is pushed along
-/// `-kappa f(g) grad g`. The gradients of a bar angle sum to zero over its two bots, so the
-/// barrier exerts no net force (momentum-conserving, as a bending force must be).
+/// `g = |wrap_half(c_b - c_a)| - (theta_a + theta_b)/2` (crest axes, modulo pi), every bot of the
+/// two links is pushed along `-kappa f(g) grad g`. The gradients of a bar angle sum to zero over
+/// its two bots, so the barrier exerts no net force (momentum-conserving, as a bending force
+/// must be). Uses the bar angles left by the previous step's crest kernel (same positions).
+#[inline(always)]
 pub fn notch(plan: &Plan, b: &mut Batch) {
-    let n = b.lanes;
     let kappa = plan.notch_rate;
     let onset = plan.notch_onset;
+    let literal = plan.notch_form == NotchForm::Literal;
     let links = &plan.topo.links;
     for joint in &plan.topo.joints {
         let la = links[joint.a];
         let lb = links[joint.b];
         let half = 0.5 * (la.width + lb.width);
-        for l in 0..n {
-            let (ai, ao) = (la.inner * n + l, la.outer * n + l);
-            let (bi, bo) = (lb.inner * n + l, lb.outer * n + l);
-            let (psi_a, gax, gay) = bar(b, ai, ao);
-            let (psi_b, gbx, gby) = bar(b, bi, bo);
-            let delta = wrap_half(psi_b + lb.offset - psi_a - la.offset);
-            let g = delta.abs() - half + onset;
-            if g <= 0.0 {
+        let (pa, pb) = (b.psi[joint.a], b.psi[joint.b]);
+        let (mut delta, mut g) = ([0.0; LANES], [0.0; LANES]);
+        let mut any = false;
+        for l in 0..LANES {
+            delta[l] = wrap_half(pb[l] + lb.offset - pa[l] - la.offset);
+            g[l] = delta[l].abs() - half + onset;
+            any |= g[l] > 0.0;
+        }
+        if !any {
+            continue; // common case: every lane inside its limits
+        }
+        let mut mag = [0.0; LANES];
+        for l in 0..LANES {
+            let f = if literal { exp(g[l]) } else { exp(g[l]) - 1.0 };
+            let s = if delta[l] < 0.0 { -1.0 } else { 1.0 };
+            mag[l] = if g[l] > 0.0 { kappa * f * s } else { 0.0 };
+        }
+        // grad g = sign(delta) (grad psi_b - grad psi_a); force = -kappa f(g) grad g.
+        for l in 0..LANES {
+            let m = mag[l];
+            if m == 0.0 {
                 continue;
             }
-            let mag = match plan.notch_form {
-                NotchForm::Literal => g.exp(),
-                NotchForm::Continuous => g.exp_m1(),
-            } * kappa
-                * delta.signum();
-            // grad g = sign(delta) (grad psi_b - grad psi_a); force = -kappa f(g) grad g.
-            b.fx[bo] -= mag * gbx;
-            b.fy[bo] -= mag * gby;
-            b.fx[bi] += mag * gbx;
-            b.fy[bi] += mag * gby;
-            b.fx[ao] += mag * gax;
-            b.fy[ao] += mag * gay;
-            b.fx[ai] -= mag * gax;
-            b.fy[ai] -= mag * gay;
+            let (gbx, gby) = bar_gradient(b, lb.inner, lb.outer, l);
+            let (gax, gay) = bar_gradient(b, la.inner, la.outer, l);
+            b.fx[lb.outer][l] -= m * gbx;
+            b.fy[lb.outer][l] -= m * gby;
+            b.fx[lb.inner][l] += m * gbx;
+            b.fy[lb.inner][l] += m * gby;
+            b.fx[la.outer][l] += m * gax;
+            b.fy[la.outer][l] += m * gay;
+            b.fx[la.inner][l] -= m * gax;
+            b.fy[la.inner][l] -= m * gay;
         }
     }
 }
 
 /// Contact springs between bots and objects; accumulates the reaction on each object as a
 /// velocity and an angular velocity (overdamped rigid body).
+#[inline(always)]
 pub fn object_forces(plan: &Plan, b: &mut Batch) {
-    let n = b.lanes;
     let k = plan.contact_rate;
     let rad = plan.radius;
-    b.ofx.fill(0.0);
-    b.ofy.fill(0.0);
-    b.otq.fill(0.0);
     for (oi, o) in plan.objects.iter().enumerate() {
         let reach = o.bound + rad;
+        let (mut ofx, mut ofy, mut otq) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let mut rot = [(0.0, 0.0); LANES];
+        for l in 0..LANES {
+            rot[l] = sin_cos(b.oa[oi][l]);
+        }
         for bot in 0..plan.topo.bots {
-            for l in 0..n {
-                let (i, io) = (bot * n + l, oi * n + l);
-                let rx = b.x[i] - b.ox[io];
-                let ry = b.y[i] - b.oy[io];
+            for l in 0..LANES {
+                let rx = b.x[bot][l] - b.ox[oi][l];
+                let ry = b.y[bot][l] - b.oy[oi][l];
                 if rx * rx + ry * ry >= reach * reach {
                     continue;
                 }
-                let (sn, cs) = b.oa[io].sin_cos();
+                let (sn, cs) = rot[l];
                 let body = [cs * rx + sn * ry, -sn * rx + cs * ry];
                 let (sd, q) = signed_distance(body, &o.spec.shape);
                 if sd >= rad {
@@ -156,146 +268,254 @@ pub fn object_forces(plan: &Plan, b: &mut Batch) {
                 let wx = cs * nx - sn * ny;
                 let wy = sn * nx + cs * ny;
                 let f = k * (rad - sd);
-                b.fx[i] += f * wx;
-                b.fy[i] += f * wy;
+                b.fx[bot][l] += f * wx;
+                b.fy[bot][l] += f * wy;
                 let m = o.spec.mobility;
-                b.ofx[io] -= m * f * wx;
-                b.ofy[io] -= m * f * wy;
+                ofx[l] -= m * f * wx;
+                ofy[l] -= m * f * wy;
                 // Torque of the reaction about the centroid, lever to the contact point.
                 let qx = cs * q[0] - sn * q[1];
                 let qy = sn * q[0] + cs * q[1];
-                b.otq[io] += o.rot_gain * (qx * (-f * wy) - qy * (-f * wx));
+                otq[l] += o.rot_gain * (qx * (-f * wy) - qy * (-f * wx));
             }
         }
+        (b.ofx[oi], b.ofy[oi], b.otq[oi]) = (ofx, ofy, otq);
     }
 }
 
 /// Draws this step's noise for every bot of every lane, in the fixed per-replica order
-/// (x, y, heading per bot).
+/// (x, y, heading per bot), two normals per Box-Muller pair.
+#[inline(always)]
 pub fn draw_noise(plan: &Plan, b: &mut Batch) {
-    let n = b.lanes;
     let trans = plan.trans_amp > 0.0;
     let rot = plan.rot_amp > 0.0;
     if !trans && !rot {
         return;
     }
-    for bot in 0..plan.topo.bots {
-        for l in 0..n {
-            let i = bot * n + l;
-            let s = &mut b.streams[l];
-            if trans {
-                b.nx[i] = s.normal();
-                b.ny[i] = s.normal();
-            }
-            if rot {
-                b.nr[i] = s.normal();
-            }
+    let nb = plan.topo.bots;
+    // Slots used per bot: x and y if translational, heading if rotational. Normals come in
+    // Box-Muller pairs; an odd one left over is kept for the next step, so every normal of a
+    // replica's stream is used, in order.
+    let per = 2 * usize::from(trans) + usize::from(rot);
+    let total = per * nb;
+    let mut k = 0;
+    if let Some(z) = b.spare.take() {
+        b.noise[0] = z;
+        k = 1;
+    }
+    while k < total {
+        let (z0, z1) = b.rng.normal_pair();
+        b.noise[k] = z0;
+        if k + 1 < total {
+            b.noise[k + 1] = z1;
+        } else {
+            b.spare = Some(z1);
         }
+        k += 2;
     }
     if let Some(f) = plan.noise_frame {
-        for i in 0..b.nx.len() {
-            let (x, y) = (b.nx[i], b.ny[i]);
-            b.nx[i] = f.m[0] * x + f.m[1] * y;
-            b.ny[i] = f.m[2] * x + f.m[3] * y;
-            b.nr[i] *= f.rot_sign;
-        }
-    }
-}
-
-/// Position and heading update: propulsion, forces, noise, and the heading rule.
-pub fn update(plan: &Plan, b: &mut Batch) {
-    let dt = plan.dt;
-    let v0 = plan.v0;
-    let ta = plan.trans_amp;
-    let ra = plan.rot_amp;
-    let forces = plan.has_forces();
-    match plan.heading {
-        HeadingRule::Align { inv_length } => {
-            let turn = if forces { inv_length * dt } else { 0.0 };
-            for i in 0..b.x.len() {
-                let (s, c) = b.phi[i].sin_cos();
-                let (fx, fy) = (b.fx[i], b.fy[i]);
-                b.x[i] += (v0 * c + fx) * dt + ta * b.nx[i];
-                b.y[i] += (v0 * s + fy) * dt + ta * b.ny[i];
-                b.phi[i] += turn * (c * fy - s * fx) + ra * b.nr[i];
-            }
-        }
-        HeadingRule::FollowVelocity => {
-            let vn = ta / dt;
-            for i in 0..b.x.len() {
-                let (s, c) = b.phi[i].sin_cos();
-                let vx = v0 * c + b.fx[i] + vn * b.nx[i];
-                let vy = v0 * s + b.fy[i] + vn * b.ny[i];
-                b.x[i] += vx * dt;
-                b.y[i] += vy * dt;
-                if vx != 0.0 || vy != 0.0 {
-                    b.phi[i] = vy.atan2(vx);
+        for bot in 0..nb {
+            let base = bot * per;
+            for l in 0..LANES {
+                if trans {
+                    let (x, y) = (b.noise[base][l], b.noise[base + 1][l]);
+                    b.noise[base][l] = f.m[0] * x + f.m[1] * y;
+                    b.noise[base + 1][l] = f.m[2] * x + f.m[3] * y;
+                }
+                if rot {
+                    b.noise[base + per - 1][l] *= f.rot_sign;
                 }
             }
         }
     }
 }
 
-/// Moves objects by their accumulated velocities, then keeps them out of walls.
-pub fn move_objects(plan: &Plan, b: &mut Batch) {
+/// Position and heading update: propulsion, forces, noise, and the heading rule.
+#[inline(always)]
+pub fn update(plan: &Plan, b: &mut Batch) {
     let dt = plan.dt;
-    for i in 0..b.ox.len() {
-        b.ox[i] += b.ofx[i] * dt;
-        b.oy[i] += b.ofy[i] * dt;
-        b.oa[i] += b.otq[i] * dt;
-    }
-    let n = b.lanes;
-    for (oi, o) in plan.objects.iter().enumerate() {
-        for w in &plan.walls {
-            for l in 0..n {
-                let i = oi * n + l;
-                let (x, y) = push_out([b.ox[i], b.oy[i]], w, o.bound);
-                b.ox[i] = x;
-                b.oy[i] = y;
+    let v0 = plan.v0;
+    let trans = plan.trans_amp > 0.0;
+    let rot = plan.rot_amp > 0.0;
+    let per = 2 * usize::from(trans) + usize::from(rot);
+    let ta = if trans { plan.trans_amp } else { 0.0 };
+    let ra = if rot { plan.rot_amp } else { 0.0 };
+    let forces = plan.has_forces();
+    let zero = [0.0; LANES];
+    let noise = |b: &Batch, i: usize| {
+        let (nx, ny) = if trans {
+            (b.noise[i * per], b.noise[i * per + 1])
+        } else {
+            (zero, zero)
+        };
+        let nr = if rot {
+            b.noise[i * per + per - 1]
+        } else {
+            zero
+        };
+        (nx, ny, nr)
+    };
+    match plan.heading {
+        HeadingRule::Align { inv_length } => {
+            let turn = if forces { inv_length * dt } else { 0.0 };
+            for i in 0..b.x.len() {
+                let (nx, ny, nr) = noise(b, i);
+                let (fx, fy) = (b.fx[i], b.fy[i]);
+                let (mut x, mut y, mut phi) = (b.x[i], b.y[i], b.phi[i]);
+                for l in 0..LANES {
+                    let (s, c) = sin_cos(phi[l]);
+                    x[l] += (v0 * c + fx[l]) * dt + ta * nx[l];
+                    y[l] += (v0 * s + fy[l]) * dt + ta * ny[l];
+                    phi[l] += turn * (c * fy[l] - s * fx[l]) + ra * nr[l];
+                }
+                (b.x[i], b.y[i], b.phi[i]) = (x, y, phi);
+            }
+        }
+        HeadingRule::FollowVelocity => {
+            let vn = ta / dt;
+            for i in 0..b.x.len() {
+                let (nx, ny, _) = noise(b, i);
+                let (fx, fy) = (b.fx[i], b.fy[i]);
+                let (mut x, mut y, mut phi) = (b.x[i], b.y[i], b.phi[i]);
+                for l in 0..LANES {
+                    let (s, c) = sin_cos(phi[l]);
+                    let vx = v0 * c + fx[l] + vn * nx[l];
+                    let vy = v0 * s + fy[l] + vn * ny[l];
+                    x[l] += vx * dt;
+                    y[l] += vy * dt;
+                    let moving = (vx != 0.0) | (vy != 0.0);
+                    phi[l] = if moving { atan2(vy, vx) } else { phi[l] };
+                }
+                (b.x[i], b.y[i], b.phi[i]) = (x, y, phi);
             }
         }
     }
 }
 
-/// Moves point `p` out to distance `r` from wall `w` if it is closer.
-#[inline]
-fn push_out(p: [f64; 2], w: &Wall, r: f64) -> (f64, f64) {
-    let q = nearest_on_wall(p, w);
-    let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
-    let d2 = dx * dx + dy * dy;
-    if d2 >= r * r {
-        return (p[0], p[1]);
+/// Moves objects by their accumulated velocities, then keeps them out of walls.
+#[inline(always)]
+pub fn move_objects(plan: &Plan, b: &mut Batch) {
+    let dt = plan.dt;
+    for o in 0..b.ox.len() {
+        for l in 0..LANES {
+            b.ox[o][l] += b.ofx[o][l] * dt;
+            b.oy[o][l] += b.ofy[o][l] * dt;
+            b.oa[o][l] += b.otq[o][l] * dt;
+        }
     }
-    let d = d2.sqrt();
-    let (ux, uy) = if d > 1e-12 {
-        (dx / d, dy / d)
-    } else {
-        // Exactly on the wall: leave along its normal.
-        match *w {
-            Wall::Segment { a, b } => {
-                let (tx, ty) = (b[0] - a[0], b[1] - a[1]);
-                let t = (tx * tx + ty * ty).sqrt().max(1e-300);
-                (-ty / t, tx / t)
-            }
-            Wall::Arc { center, .. } => {
-                let (cx, cy) = (q[0] - center[0], q[1] - center[1]);
-                let t = (cx * cx + cy * cy).sqrt().max(1e-300);
-                (-cx / t, -cy / t)
+    for (oi, o) in plan.objects.iter().enumerate() {
+        for w in &plan.walls {
+            push_out(w, o.bound, &mut b.ox[oi], &mut b.oy[oi]);
+        }
+    }
+}
+
+/// Nearest point on a wall for every lane.
+#[inline(always)]
+fn nearest_lanes(w: &Wall, x: &Lane, y: &Lane) -> (Lane, Lane) {
+    let (mut qx, mut qy) = ([0.0; LANES], [0.0; LANES]);
+    match *w {
+        Wall::Segment { a, b } => {
+            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+            let inv = 1.0 / (ex * ex + ey * ey);
+            for l in 0..LANES {
+                let t = (((x[l] - a[0]) * ex + (y[l] - a[1]) * ey) * inv).clamp(0.0, 1.0);
+                qx[l] = a[0] + t * ex;
+                qy[l] = a[1] + t * ey;
             }
         }
+        Wall::Arc {
+            center,
+            radius,
+            start,
+            sweep,
+        } => {
+            let (s0, c0) = start.sin_cos();
+            let (s1, c1) = (start + sweep).sin_cos();
+            let e0 = [center[0] + radius * c0, center[1] + radius * s0];
+            let e1 = [center[0] + radius * c1, center[1] + radius * s1];
+            let full = sweep >= 2.0 * PI;
+            for l in 0..LANES {
+                let (dx, dy) = (x[l] - center[0], y[l] - center[1]);
+                let r = (dx * dx + dy * dy).sqrt();
+                let on = r > 0.0;
+                let (ux, uy) = if on { (dx / r, dy / r) } else { (1.0, 0.0) };
+                // Angle past the start, in [0, 2 pi).
+                let rel0 = atan2(uy, ux) - start;
+                let rel = rel0 - 2.0 * PI * round((rel0 - PI) * (0.5 / PI));
+                let inside = full || rel <= sweep;
+                let d0 = (x[l] - e0[0]).powi(2) + (y[l] - e0[1]).powi(2);
+                let d1 = (x[l] - e1[0]).powi(2) + (y[l] - e1[1]).powi(2);
+                let (ex, ey) = if d0 <= d1 {
+                    (e0[0], e0[1])
+                } else {
+                    (e1[0], e1[1])
+                };
+                qx[l] = if inside { center[0] + radius * ux } else { ex };
+                qy[l] = if inside { center[1] + radius * uy } else { ey };
+            }
+        }
+    }
+    (qx, qy)
+}
+
+/// Moves every lane's point out to distance `r` from wall `w` where it is closer.
+#[inline(always)]
+fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane) {
+    let (qx, qy) = nearest_lanes(w, x, y);
+    // Direction used when a point sits exactly on the wall: the segment's left normal, or toward
+    // an arc's centre. Precomputed so the lane loop has no branches.
+    let (nx0, ny0, arc_c, inv_radius) = match *w {
+        Wall::Segment { a, b } => {
+            let (tx, ty) = (b[0] - a[0], b[1] - a[1]);
+            let t = (tx * tx + ty * ty).sqrt();
+            (-ty / t, tx / t, [0.0, 0.0], 0.0)
+        }
+        Wall::Arc { center, radius, .. } => (0.0, 0.0, center, 1.0 / radius),
     };
-    (q[0] + r * ux, q[1] + r * uy)
+    let is_arc = inv_radius > 0.0;
+    // Most bots are far from most walls: skip the square root and division unless some lane
+    // is in contact (a whole-vector test, so it cannot change any lane's result).
+    let mut any = false;
+    for l in 0..LANES {
+        let (dx, dy) = (x[l] - qx[l], y[l] - qy[l]);
+        any |= dx * dx + dy * dy < r * r;
+    }
+    if !any {
+        return;
+    }
+    for l in 0..LANES {
+        let (dx, dy) = (x[l] - qx[l], y[l] - qy[l]);
+        let d2 = dx * dx + dy * dy;
+        let d = d2.sqrt();
+        let tiny = d <= 1e-12;
+        let inv = 1.0 / if tiny { 1.0 } else { d };
+        let fbx = if is_arc {
+            (arc_c[0] - qx[l]) * inv_radius
+        } else {
+            nx0
+        };
+        let fby = if is_arc {
+            (arc_c[1] - qy[l]) * inv_radius
+        } else {
+            ny0
+        };
+        let ux = if tiny { fbx } else { dx * inv };
+        let uy = if tiny { fby } else { dy * inv };
+        let inside = d2 < r * r;
+        x[l] = if inside { qx[l] + r * ux } else { x[l] };
+        y[l] = if inside { qy[l] + r * uy } else { y[l] };
+    }
 }
 
 /// Walls: a bot closer than d/2 to a wall is moved out along the wall normal; its heading is left
 /// alone, so bots keep pushing into walls (which is what makes the stationary gait possible).
+#[inline(always)]
 pub fn walls(plan: &Plan, b: &mut Batch) {
     let r = plan.radius;
     for w in &plan.walls {
         for i in 0..b.x.len() {
-            let (x, y) = push_out([b.x[i], b.y[i]], w, r);
-            b.x[i] = x;
-            b.y[i] = y;
+            push_out(w, r, &mut b.x[i], &mut b.y[i]);
         }
     }
 }
@@ -307,91 +527,99 @@ pub fn walls(plan: &Plan, b: &mut Batch) {
 /// heading moves to its nearest point (a projection), by the smallest axis rotation, so a bot
 /// never flips to face backwards. When the intersection is empty (a joint past its notch limit)
 /// the target is the midpoint of the gap between the windows, which is continuous with the single
-/// point left at g = 0. A window of width pi or more admits every heading.
-#[inline]
+/// point left at g = 0. A window of width pi or more admits every heading. Written with selects
+/// and non-short-circuit `&`/`|` only, so a loop over lanes vectorises.
+#[inline(always)]
 pub fn clamp_heading(phi: f64, ca: f64, wa: f64, second: Option<(f64, f64)>) -> f64 {
     let (ha, a) = (0.5 * wa, wrap_half(phi - ca));
-    let in_a = |x: f64| wa >= PI || x.abs() <= ha;
+    let full_a = wa >= PI;
     let Some((cb, wb)) = second else {
-        if in_a(a) {
-            return phi;
-        }
-        let target = if a > 0.0 { ha } else { -ha };
+        let inside = full_a | (a.abs() <= ha);
+        let edge = if a > 0.0 { ha } else { -ha };
+        let target = if inside { a } else { edge };
         return phi + wrap_half(target - a);
     };
     let (hb, delta) = (0.5 * wb, wrap_half(cb - ca));
-    let in_b = |x: f64| wb >= PI || wrap_half(x - delta).abs() <= hb;
-    if in_a(a) && in_b(a) {
-        return phi;
-    }
-    let mut best: Option<(f64, f64)> = None;
-    let mut consider = |t: f64| {
+    let full_b = wb >= PI;
+    let in_a = |x: f64| full_a | (x.abs() <= ha);
+    let in_b = |x: f64| full_b | (wrap_half(x - delta).abs() <= hb);
+    // Candidate nearest points: the window edges that lie in the other window. The 1e-12 nudge
+    // toward the other window's centre keeps an edge that lies exactly on the other window's
+    // edge (g = 0).
+    let shrink = 1.0 - 1e-12;
+    let c1 = (ha, !full_a & in_b(ha * shrink + delta * 1e-12));
+    let c2 = (-ha, !full_a & in_b(-ha * shrink + delta * 1e-12));
+    let c3 = (delta + hb, !full_b & in_a(wrap_half(delta + hb) * shrink));
+    let c4 = (delta - hb, !full_b & in_a(wrap_half(delta - hb) * shrink));
+    let mut best = f64::INFINITY;
+    let mut target = 0.0;
+    for (t, ok) in [c1, c2, c3, c4] {
         let dist = wrap_half(t - a).abs();
-        if best.is_none_or(|(d, _)| dist < d) {
-            best = Some((dist, t));
-        }
-    };
-    let candidates = [
-        (wa < PI).then_some(ha),
-        (wa < PI).then_some(-ha),
-        (wb < PI).then_some(delta + hb),
-        (wb < PI).then_some(delta - hb),
-    ];
-    for t in candidates.into_iter().flatten() {
-        // Tiny tolerance: an end point of one window lies exactly on the other's edge at g = 0.
-        if in_a(wrap_half(t) * (1.0 - 1e-12)) && in_b(t - 1e-12 * (t - delta)) {
-            consider(t);
-        }
+        let better = ok & (dist < best);
+        best = if better { dist } else { best };
+        target = if better { t } else { target };
     }
-    let target = match best {
-        Some((_, t)) => t,
-        // Disjoint windows: the midpoint of the gap between them.
-        None if delta > 0.0 => 0.5 * (ha + delta - hb),
-        None => 0.5 * (-ha + delta + hb),
+    let any = c1.1 | c2.1 | c3.1 | c4.1;
+    // Disjoint windows: the midpoint of the gap between them.
+    let gap = if delta > 0.0 {
+        0.5 * (ha + delta - hb)
+    } else {
+        0.5 * (-ha + delta + hb)
     };
+    let target = if any { target } else { gap };
+    let target = if in_a(a) & in_b(a) { a } else { target };
     phi + wrap_half(target - a)
 }
 
-/// Crest limits at the current positions, for every joint and end bot of every lane.
+/// Crest limits at the current positions (bar angles already computed), for every joint and end
+/// bot of every lane.
+#[inline(always)]
 pub fn crest(plan: &Plan, b: &mut Batch) {
-    let n = b.lanes;
     let links = &plan.topo.links;
     for joint in &plan.topo.joints {
         let (la, lb) = (links[joint.a], links[joint.b]);
-        for l in 0..n {
-            let (psi_a, _, _) = bar(b, la.inner * n + l, la.outer * n + l);
-            let (psi_b, _, _) = bar(b, lb.inner * n + l, lb.outer * n + l);
-            let i = joint.bot * n + l;
-            b.phi[i] = clamp_heading(
-                b.phi[i],
-                psi_a + la.offset,
+        let (pa, pb) = (b.psi[joint.a], b.psi[joint.b]);
+        let phi = &mut b.phi[joint.bot];
+        for l in 0..LANES {
+            phi[l] = clamp_heading(
+                phi[l],
+                pa[l] + la.offset,
                 la.width,
-                Some((psi_b + lb.offset, lb.width)),
+                Some((pb[l] + lb.offset, lb.width)),
             );
         }
     }
     for end in &plan.topo.ends {
         let lk = links[end.link];
-        for l in 0..n {
-            let (psi, _, _) = bar(b, lk.inner * n + l, lk.outer * n + l);
-            let i = end.bot * n + l;
-            b.phi[i] = clamp_heading(b.phi[i], psi + lk.offset, lk.width, None);
+        let p = b.psi[end.link];
+        let phi = &mut b.phi[end.bot];
+        for l in 0..LANES {
+            phi[l] = clamp_heading(phi[l], p[l] + lk.offset, lk.width, None);
         }
     }
 }
 
-/// Records the first non-finite position or heading of each lane.
+/// Records the first non-finite position or heading of each real lane.
+#[inline(always)]
 pub fn check_finite(b: &mut Batch) {
-    let n = b.lanes;
-    for l in 0..n {
-        if b.failed[l].is_some() {
+    let mut bad = [false; LANES];
+    for i in 0..b.x.len() {
+        for l in 0..LANES {
+            let ok = b.x[i][l].is_finite() & b.y[i][l].is_finite() & b.phi[i][l].is_finite();
+            bad[l] |= !ok;
+        }
+    }
+    if !bad.iter().any(|&x| x) {
+        return;
+    }
+    for l in 0..b.failed.len() {
+        if b.failed[l].is_some() || !bad[l] {
             continue;
         }
-        let bad = (0..b.x.len() / n).find(|&bot| {
-            let i = bot * n + l;
-            !(b.x[i].is_finite() && b.y[i].is_finite() && b.phi[i].is_finite())
+        let bot = (0..b.x.len()).find(|&i| {
+            !(b.x[i][l].is_finite() && b.y[i][l].is_finite() && b.phi[i][l].is_finite())
         });
-        if let Some(bot) = bad {
+        if let Some(bot) = bot {
             b.failed[l] = Some(Failure { step: b.step, bot });
         }
     }
@@ -400,7 +628,6 @@ pub fn check_finite(b: &mut Batch) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
 
     #[test]
     fn clamp_single_window() {

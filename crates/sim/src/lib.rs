@@ -14,8 +14,10 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod batch;
+pub mod dispatch;
 pub mod geometry;
 pub mod kernels;
+pub mod math;
 pub mod params;
 pub mod plan;
 pub mod rng;
@@ -26,6 +28,7 @@ pub mod topology;
 
 pub use batch::{Batch, Failure, InitError, check_initial_overlap};
 pub use plan::{Kernel, Plan, StabilityLimit};
+pub use rng::LANES;
 pub use run::{Track, run_batch, run_one};
 pub use scene::{LinkbotSpec, Scene, Scheme};
 

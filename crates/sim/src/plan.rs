@@ -133,6 +133,8 @@ pub struct Plan {
     pub objects: Vec<PlannedObject>,
     /// Optional noise transform (symmetry tests).
     pub noise_frame: Option<NoiseFrame>,
+    /// Whether any force kernel runs (cached: asked every step).
+    forces: bool,
 }
 
 /// Why a time step cannot be used.
@@ -227,6 +229,7 @@ impl Plan {
         }
         Plan {
             topo,
+            forces: Self::any_force_kernel(&kernels),
             kernels,
             dt,
             steps: it.steps(),
@@ -262,7 +265,11 @@ impl Plan {
 
     /// Whether any force acts on bots (so headings can be turned by forces).
     pub fn has_forces(&self) -> bool {
-        self.kernels.iter().any(|k| {
+        self.forces
+    }
+
+    fn any_force_kernel(kernels: &[Kernel]) -> bool {
+        kernels.iter().any(|k| {
             matches!(
                 k,
                 Kernel::Links

@@ -1,17 +1,17 @@
-//! Random streams keyed by (seed, replica).
+//! Random streams keyed by (seed, replica), eight replicas side by side.
 //!
-//! Every replica owns one Xoshiro256++ stream derived from its (seed, replica) key and consumes it
-//! in a fixed order (initial jitter first, then per step and per bot: x noise, y noise, heading
-//! noise). A replica therefore draws exactly the same numbers whether it runs alone, in any lane
-//! of any batch, or on any thread: batching and threading cannot change a trajectory.
+//! Every replica owns one xoshiro256++ stream derived from its (seed, replica) key by SplitMix64
+//! mixing, and consumes it in a fixed order (initial jitter first, then per step and per bot:
+//! x noise, y noise, heading noise). The eight lanes of a batch keep their states in
+//! structure-of-arrays form so one call advances all of them with SIMD integer operations, and
+//! normals come from a Box-Muller transform built on [`crate::math`], so the whole noise kernel
+//! vectorises. A replica therefore draws exactly the same numbers alone, in any lane of any
+//! batch, on any thread and at any SIMD width.
 
-use rand::SeedableRng;
-use rand_distr::{Distribution, StandardNormal, Uniform};
-use rand_xoshiro::Xoshiro256PlusPlus;
+use crate::math::{ln, sin_cos};
 
-/// One replica's random stream.
-#[derive(Debug, Clone)]
-pub struct Stream(Xoshiro256PlusPlus);
+/// Replicas stepped together in one batch (SIMD lanes).
+pub const LANES: usize = 8;
 
 /// SplitMix64 finaliser: a bijective mixer, so distinct keys give distinct seeds.
 fn mix(mut z: u64) -> u64 {
@@ -21,30 +21,111 @@ fn mix(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-impl Stream {
-    /// The stream of replica `replica` of run seed `seed`.
-    pub fn new(seed: u64, replica: u64) -> Stream {
-        let a = mix(seed);
-        let b = mix(a ^ mix(replica ^ 0x6A09_E667_F3BC_C909));
-        let mut s = [0u8; 32];
-        for (k, chunk) in s.chunks_mut(8).enumerate() {
-            chunk.copy_from_slice(&mix(b.wrapping_add(k as u64)).to_le_bytes());
+/// The xoshiro256++ state of one replica, derived from its key.
+fn seed_state(seed: u64, replica: u64) -> [u64; 4] {
+    let a = mix(seed);
+    let b = mix(a ^ mix(replica ^ 0x6A09_E667_F3BC_C909));
+    let mut s = [0u64; 4];
+    for (k, v) in s.iter_mut().enumerate() {
+        *v = mix(b.wrapping_add(k as u64));
+    }
+    if s == [0; 4] {
+        s[0] = 1; // the all-zero state is a fixed point of xoshiro
+    }
+    s
+}
+
+/// Uniform double in [0, 1) from the top 52 bits, by bit manipulation (vectorises).
+#[inline(always)]
+fn unit(x: u64) -> f64 {
+    f64::from_bits(0x3FF0_0000_0000_0000 | (x >> 12)) - 1.0
+}
+
+/// Eight independent xoshiro256++ streams in structure-of-arrays form.
+#[derive(Debug, Clone)]
+pub struct LaneRng {
+    s: [[u64; LANES]; 4],
+}
+
+impl LaneRng {
+    /// Streams for the given (seed, replica) keys, one per lane.
+    pub fn new(seed: u64, replicas: &[u64; LANES]) -> LaneRng {
+        let mut s = [[0u64; LANES]; 4];
+        for (l, &r) in replicas.iter().enumerate() {
+            let st = seed_state(seed, r);
+            for k in 0..4 {
+                s[k][l] = st[k];
+            }
         }
-        Stream(Xoshiro256PlusPlus::from_seed(s))
+        LaneRng { s }
     }
 
-    /// A standard normal deviate (ziggurat).
-    #[inline]
-    pub fn normal(&mut self) -> f64 {
-        StandardNormal.sample(&mut self.0)
+    /// Copies lane `from`'s stream into lane `to` (padding lanes mirror a real one).
+    pub fn copy_lane(&mut self, from: usize, to: usize) {
+        for k in 0..4 {
+            self.s[k][to] = self.s[k][from];
+        }
     }
 
-    /// A uniform deviate in [-1, 1).
-    pub fn symmetric(&mut self) -> f64 {
-        match Uniform::new(-1.0, 1.0) {
-            Ok(u) => u.sample(&mut self.0),
-            Err(_) => 0.0,
+    /// Next 64-bit output of every lane.
+    #[inline(always)]
+    pub fn next_all(&mut self) -> [u64; LANES] {
+        let [s0, s1, s2, s3] = &mut self.s;
+        let mut out = [0u64; LANES];
+        for l in 0..LANES {
+            out[l] = s0[l]
+                .wrapping_add(s3[l])
+                .rotate_left(23)
+                .wrapping_add(s0[l]);
+            let t = s1[l] << 17;
+            s2[l] ^= s0[l];
+            s3[l] ^= s1[l];
+            s1[l] ^= s2[l];
+            s0[l] ^= s3[l];
+            s2[l] ^= t;
+            s3[l] = s3[l].rotate_left(45);
         }
+        out
+    }
+
+    /// Next output of one lane only (initial conditions, drawn lane by lane).
+    pub fn next_lane(&mut self, l: usize) -> u64 {
+        let [s0, s1, s2, s3] = &mut self.s;
+        let out = s0[l]
+            .wrapping_add(s3[l])
+            .rotate_left(23)
+            .wrapping_add(s0[l]);
+        let t = s1[l] << 17;
+        s2[l] ^= s0[l];
+        s3[l] ^= s1[l];
+        s1[l] ^= s2[l];
+        s0[l] ^= s3[l];
+        s2[l] ^= t;
+        s3[l] = s3[l].rotate_left(45);
+        out
+    }
+
+    /// A uniform deviate in [-1, 1) for one lane.
+    pub fn symmetric_lane(&mut self, l: usize) -> f64 {
+        2.0 * unit(self.next_lane(l)) - 1.0
+    }
+
+    /// Two independent standard normals per lane (Box-Muller).
+    #[inline(always)]
+    pub fn normal_pair(&mut self) -> ([f64; LANES], [f64; LANES]) {
+        let a = self.next_all();
+        let b = self.next_all();
+        let mut z0 = [0.0; LANES];
+        let mut z1 = [0.0; LANES];
+        for l in 0..LANES {
+            // u1 in (0, 1] so the logarithm is finite.
+            let u1 = 1.0 - unit(a[l]);
+            let r = (-2.0 * ln(u1)).sqrt();
+            let (s, c) = sin_cos(std::f64::consts::TAU * unit(b[l]));
+            z0[l] = r * c;
+            z1[l] = r * s;
+        }
+        (z0, z1)
     }
 }
 
@@ -53,33 +134,41 @@ mod tests {
     use super::*;
 
     #[test]
-    fn streams_are_reproducible_and_distinct() {
-        let mut a = Stream::new(7, 3);
-        let mut b = Stream::new(7, 3);
-        let mut c = Stream::new(7, 4);
-        let mut d = Stream::new(8, 3);
-        let xa: Vec<f64> = (0..8).map(|_| a.normal()).collect();
-        let xb: Vec<f64> = (0..8).map(|_| b.normal()).collect();
-        let xc: Vec<f64> = (0..8).map(|_| c.normal()).collect();
-        let xd: Vec<f64> = (0..8).map(|_| d.normal()).collect();
-        assert_eq!(xa, xb);
-        assert_ne!(xa, xc);
-        assert_ne!(xa, xd);
+    fn lanes_are_independent_of_their_neighbours() {
+        let a = LaneRng::new(7, &[0, 1, 2, 3, 4, 5, 6, 7]);
+        let b = LaneRng::new(7, &[9, 9, 9, 3, 9, 9, 9, 9]);
+        let (mut a, mut b) = (a, b);
+        for _ in 0..10 {
+            let (x, y) = (a.normal_pair(), b.normal_pair());
+            assert_eq!(x.0[3], y.0[3]);
+            assert_eq!(x.1[3], y.1[3]);
+            assert_ne!(x.0[2], y.0[2]);
+        }
+        let mut c = LaneRng::new(8, &[3; LANES]);
+        assert_ne!(
+            c.normal_pair().0[0],
+            LaneRng::new(7, &[3; LANES]).normal_pair().0[0]
+        );
     }
 
     #[test]
-    fn normal_has_unit_variance() {
-        let mut s = Stream::new(1, 0);
-        let n = 200_000;
-        let (mut m, mut v) = (0.0, 0.0);
-        for _ in 0..n {
-            let x = s.normal();
-            m += x;
-            v += x * x;
+    fn normals_have_the_first_four_moments() {
+        let mut r = LaneRng::new(1, &[0, 1, 2, 3, 4, 5, 6, 7]);
+        let (mut m1, mut m2, mut m3, mut m4, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0_f64);
+        for _ in 0..50_000 {
+            let (a, b) = r.normal_pair();
+            for x in a.into_iter().chain(b) {
+                m1 += x;
+                m2 += x * x;
+                m3 += x * x * x;
+                m4 += x * x * x * x;
+                n += 1.0;
+            }
         }
-        m /= n as f64;
-        v = v / n as f64 - m * m;
-        assert!(m.abs() < 5.0 / (n as f64).sqrt());
-        assert!((v - 1.0).abs() < 0.02);
+        let se = (1.0 / n).sqrt();
+        assert!((m1 / n).abs() < 5.0 * se);
+        assert!((m2 / n - 1.0).abs() < 5.0 * se * 2f64.sqrt());
+        assert!((m3 / n).abs() < 5.0 * se * 15f64.sqrt());
+        assert!((m4 / n - 3.0).abs() < 5.0 * se * 96f64.sqrt());
     }
 }

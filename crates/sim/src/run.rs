@@ -2,6 +2,7 @@
 
 use crate::batch::{Batch, Failure, InitError};
 use crate::plan::Plan;
+use crate::rng::LANES;
 
 /// The recorded trajectory of one replica.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,23 +31,34 @@ impl Track {
 }
 
 fn record(b: &Batch, lane: usize, t: &mut Track) {
-    let n = b.lanes;
-    t.steps.push(b.step);
-    for bot in 0..b.x.len() / n {
-        let i = bot * n + lane;
-        t.x.push(b.x[i]);
-        t.y.push(b.y[i]);
-        t.phi.push(b.phi[i]);
+    t.steps.push(b.steps_taken());
+    for bot in 0..b.bots() {
+        let [x, y] = b.pos(bot, lane);
+        t.x.push(x);
+        t.y.push(y);
+        t.phi.push(b.heading(bot, lane));
     }
-    for o in 0..b.ox.len() / n {
-        let i = o * n + lane;
-        t.objects.extend([b.ox[i], b.oy[i], b.oa[i]]);
+    for o in 0..b.objects() {
+        t.objects.extend(b.object(o, lane));
     }
 }
 
-/// Runs `replicas` of `plan` together in one batch for `plan.steps` steps, recording every
-/// `every`-th step (and step 0). A lane that fails stops recording; the others go on.
+/// Runs `replicas` of `plan` for `plan.steps` steps, in batches of [`LANES`] lanes, recording
+/// every `every`-th step (and step 0). A lane that fails stops recording; the others go on.
 pub fn run_batch(
+    plan: &Plan,
+    seed: u64,
+    replicas: &[u64],
+    every: u64,
+) -> Result<Vec<Track>, InitError> {
+    let mut out = Vec::with_capacity(replicas.len());
+    for chunk in replicas.chunks(LANES) {
+        out.extend(run_block(plan, seed, chunk, every)?);
+    }
+    Ok(out)
+}
+
+fn run_block(
     plan: &Plan,
     seed: u64,
     replicas: &[u64],
@@ -71,12 +83,12 @@ pub fn run_batch(
     let every = every.max(1);
     for _ in 0..plan.steps {
         b.step(plan);
-        let due = b.step % every == 0;
+        let due = b.steps_taken() % every == 0;
         for (l, t) in tracks.iter_mut().enumerate() {
             if t.failure.is_some() {
                 continue;
             }
-            if let Some(f) = b.failed[l] {
+            if let Some(f) = b.failures()[l] {
                 t.failure = Some(f);
             } else if due {
                 record(&b, l, t);
