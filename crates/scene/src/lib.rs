@@ -531,6 +531,25 @@ impl Cx<'_> {
         {
             scene.objects.push(self.object(t, i)?);
         }
+        // The barrier must switch off when a joint's windows are aligned, or it never vanishes
+        // and flips sign at delta = 0: the onset must stay below every joint's half-width sum.
+        for (i, ch) in scene.linkbots.iter().enumerate().filter(|(_, c)| c.n > 1) {
+            let limit = if ch.n > 3 {
+                ch.theta_c.min(ch.theta_s)
+            } else {
+                ch.theta_c
+            };
+            if scene.physics.notch_onset >= limit {
+                return Err(self.err(
+                    &Path_::key("physics", "notch_onset"),
+                    format!(
+                        "notch_onset = {} deg must be below the narrowest joint of linkbot {i} ({} deg: min(theta_c, theta_s))",
+                        scene.physics.notch_onset.to_degrees(),
+                        limit.to_degrees()
+                    ),
+                ));
+            }
+        }
         if scene.linkbots.is_empty() {
             return Err(self.err(
                 &Path_::top("linkbot"),
@@ -584,7 +603,14 @@ impl Cx<'_> {
     fn linkbot(&self, t: &Table, i: usize, d: f64) -> Result<LinkbotSpec, SceneError> {
         let at = Path_::item("linkbot", i, "");
         let mut keys = section_keys(Section::Linkbot);
-        keys.extend(["inverted", "position", "heading", "shape", "jitter"]);
+        keys.extend([
+            "inverted",
+            "position",
+            "heading",
+            "shape",
+            "positions",
+            "jitter",
+        ]);
         self.unknown_keys(t, &keys, &at)?;
         let g = |k| self.param(t, Section::Linkbot, k, &at);
         let n = g("n")? as usize;
@@ -604,13 +630,55 @@ impl Cx<'_> {
             ));
         }
         let (pos, heading, jitter) = self.placement(t, &at)?;
-        let shape = self.choice(
-            t,
-            "shape",
-            &[("neutral", Shape::Neutral), ("straight", Shape::Straight)],
-            Shape::Neutral,
-            &at,
-        )?;
+        let mut shape = self
+            .choice(t, "shape", &[("neutral", 0u8), ("straight", 1u8)], 0u8, &at)
+            .map(|k| {
+                if k == 0 {
+                    Shape::Neutral
+                } else {
+                    Shape::Straight
+                }
+            })?;
+        if let Some(v) = t.get("positions") {
+            let p = Path_::item("linkbot", i, "positions");
+            if t.get("shape").is_some() {
+                return Err(self.err(&p, "give either shape or positions, not both".into()));
+            }
+            let Value::Array(items) = v else {
+                return Err(self.err(
+                    &p,
+                    format!(
+                        "expected a list of {n} points [x, y] in cm, found {}",
+                        v.type_str()
+                    ),
+                ));
+            };
+            if items.len() != n {
+                return Err(self.err(
+                    &p,
+                    format!(
+                        "{} points given, but n = {n}: give one [x, y] per bot",
+                        items.len()
+                    ),
+                ));
+            }
+            let pts = items
+                .iter()
+                .map(|q| self.point(q, &p))
+                .collect::<Result<Vec<_>, _>>()?;
+            if jitter.shape != 0.0 {
+                return Err(self.err(
+                    &Path_::item("linkbot", i, "jitter"),
+                    "shape jitter needs a generated shape (neutral); explicit positions take position and heading jitter only".into(),
+                ));
+            }
+            shape = Shape::Explicit(pts);
+        }
+        // With explicit positions the chain's reference point is its centre bot.
+        let pos = match &shape {
+            Shape::Explicit(p) => p[(n - 1) / 2],
+            _ => pos,
+        };
         let inverted = self.inverted(t, i, n)?;
         Ok(LinkbotSpec {
             n,

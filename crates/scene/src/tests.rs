@@ -153,3 +153,22 @@ fn gap_splits_a_segment() {
     ));
     assert!(e.to_string().contains("does not fit"), "{e}");
 }
+
+#[test]
+fn notch_onset_must_leave_aligned_joints_free() {
+    let e = err_of(&format!("[physics]\nnotch_onset = 25\n{GOOD}"));
+    assert!(e.to_string().contains("narrowest joint"), "{e}");
+    assert_eq!(e.field, "physics.notch_onset");
+}
+
+#[test]
+fn explicit_positions() {
+    let text = GOOD.replace(
+        "position = [0, -5]",
+        "positions = [[-4.8, -6], [-3.2, -6], [-1.6, -6], [0, -5], [1.6, -6], [3.2, -6], [4.8, -6]]",
+    );
+    let s = parse(&text, "p.toml", "p").expect("parses");
+    assert_eq!((s.linkbots[0].x, s.linkbots[0].y), (0.0, -5.0));
+    let e = err_of(&GOOD.replace("position = [0, -5]", "positions = [[0, 0], [2, 0]]"));
+    assert!(e.to_string().contains("2 points given, but n = 7"), "{e}");
+}

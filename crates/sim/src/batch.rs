@@ -104,10 +104,26 @@ fn draw_initial(plan: &Plan, mut uniform: impl FnMut() -> f64) -> Initial {
         let deltas: Vec<f64> = (0..c.n.saturating_sub(1))
             .map(|_| j.shape * uniform())
             .collect();
-        let p = match c.shape {
+        let p = match &c.shape {
             Shape::Neutral if j.shape == 0.0 => neutral_positions(&c, d),
             Shape::Neutral => shape_positions(&c, d, |k| deltas[k]),
             Shape::Straight => straight_positions(&c),
+            Shape::Explicit(given) => {
+                // Rigid motion of the given shape: rotate about the (unjittered) centre bot by
+                // the heading jitter, then translate by the position jitter.
+                let centre = given[(given.len() - 1) / 2];
+                let (s, co) = (c.heading - ch.heading).sin_cos();
+                given
+                    .iter()
+                    .map(|q| {
+                        let (rx, ry) = (q[0] - centre[0], q[1] - centre[1]);
+                        [
+                            centre[0] + co * rx - s * ry + (c.x - ch.x),
+                            centre[1] + s * rx + co * ry + (c.y - ch.y),
+                        ]
+                    })
+                    .collect()
+            }
         };
         pos.extend(p);
         phi.extend(std::iter::repeat_n(c.heading, c.n));

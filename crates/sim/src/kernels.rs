@@ -175,7 +175,7 @@ fn bar_gradient(b: &Batch, inner: usize, outer: usize, l: usize) -> (f64, f64) {
 }
 
 /// Notch barrier: when the two crest windows of a joint stop overlapping by the excess
-/// `g = |wrap_half(c_b - c_a)| - (theta_a + theta_b)/2` (crest axes, modulo pi), every bot of the
+/// `g = |wrap_half(c_b - c_a)| - (theta_a + theta_b)/2 + onset` (crest axes, modulo pi), every bot of the
 /// two links is pushed along `-kappa f(g) grad g`. The gradients of a bar angle sum to zero over
 /// its two bots, so the barrier exerts no net force (momentum-conserving, as a bending force
 /// must be). Uses the bar angles left by the previous step's crest kernel (same positions).

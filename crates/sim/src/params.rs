@@ -194,7 +194,7 @@ pub const PARAMS: &[ParamSpec] = &[
         0.0,
         (0.0, CLOSED),
         (30.0, CLOSED),
-        "the notch barrier starts this far before the geometric limit (g > -onset)",
+        "the notch barrier starts this far before the geometric limit; must stay below min(theta_c, theta_s)",
     ),
     p(
         "align_length",

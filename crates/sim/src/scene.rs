@@ -123,12 +123,15 @@ impl Integrator {
 }
 
 /// The initial shape of a chain before jitter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
     /// Every link along its neutral direction: the V with all crests aligned.
     Neutral,
     /// All bots on one line perpendicular to the heading, spaced L (every link angle 180 deg).
     Straight,
+    /// Bot centres given one by one (cm, bot 0 first), e.g. a chain squeezed into a channel.
+    /// Position jitter translates them, heading jitter rotates them about the centre bot.
+    Explicit(Vec<[f64; 2]>),
 }
 
 /// Random perturbation of an initial condition, drawn from the replica's own stream.
@@ -327,6 +330,11 @@ impl Scene {
         let mut out = self.clone();
         for ch in &mut out.linkbots {
             [ch.x, ch.y] = point([ch.x, ch.y]);
+            if let Shape::Explicit(p) = &mut ch.shape {
+                for q in p.iter_mut() {
+                    *q = point(*q);
+                }
+            }
             ch.heading = angle(ch.heading);
             if mirror {
                 ch.chirality = -ch.chirality;

@@ -306,6 +306,35 @@ mod tests {
             if tc < 90.0 {
                 assert!(excess(lo - 1e-3) > 0.0, "theta_c {tc}");
                 assert!(excess(hi + 1e-3) > 0.0, "theta_c {tc}");
+                // Over the whole circle of signed V angles the windows overlap on exactly two
+                // bands: the breathing range and, because crests are axes, the snapped-through
+                // V 180 deg away (docs/model.md, "Crest axes").
+                for k in 0..3600 {
+                    let v = (k as f64 * 0.1).to_radians();
+                    // Band membership modulo a full turn.
+                    let inside = |a: f64, b: f64| {
+                        [v - 2.0 * PI, v, v + 2.0 * PI]
+                            .iter()
+                            .any(|&w| w > a + 1e-9 && w < b - 1e-9)
+                    };
+                    let outside = |a: f64, b: f64| {
+                        [v - 2.0 * PI, v, v + 2.0 * PI]
+                            .iter()
+                            .all(|&w| w < a - 1e-9 || w > b + 1e-9)
+                    };
+                    let g = excess(v);
+                    if inside(lo, hi) || inside(lo + PI, hi + PI) {
+                        assert!(g <= 1e-12, "V {} deg g {g} tc {tc}", v.to_degrees());
+                    } else if outside(lo, hi) && outside(lo + PI, hi + PI) {
+                        assert!(
+                            g > 0.0,
+                            "V {} deg g {g} tc {tc} lo {} hi {}",
+                            v.to_degrees(),
+                            lo.to_degrees(),
+                            hi.to_degrees()
+                        );
+                    }
+                }
             } else {
                 // Two windows of at least 90 deg always share an axis: no breathing limit.
                 for k in 0..360 {
