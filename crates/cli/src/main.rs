@@ -2,6 +2,7 @@
 //! user-facing error is printed as one line naming the file and field, with a non-zero exit.
 
 mod bench;
+mod ensemble_cmd;
 mod output;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -88,6 +89,9 @@ enum Command {
         #[arg(long, value_enum)]
         isa: Option<IsaArg>,
     },
+    /// Run a sweep of a scene over parameters and seeds into one HDF5 file per point; resumable,
+    /// shardable (`ensemble run`, `ensemble slurm`, `ensemble merge`).
+    Ensemble(ensemble_cmd::EnsembleArgs),
 }
 
 fn main() -> ExitCode {
@@ -211,5 +215,6 @@ fn run(cli: Cli) -> Result<(), String> {
                 IsaArg::Avx512 => linkbots_sim::dispatch::Isa::Avx512,
             }),
         ),
+        Command::Ensemble(a) => ensemble_cmd::run(a),
     }
 }

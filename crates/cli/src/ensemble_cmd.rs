@@ -1,0 +1,336 @@
+//! `linkbots ensemble`: run a sweep, write a Slurm job array for it, merge shards.
+
+use clap::{Args, Subcommand};
+use linkbots_ensemble::slurm::{SlurmJob, script};
+use linkbots_ensemble::{Options, Progress, Sweep};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// `linkbots ensemble [run] SWEEP --out DIR ...`, `slurm`, `merge`.
+#[derive(Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct EnsembleArgs {
+    #[command(subcommand)]
+    cmd: Option<EnsembleCmd>,
+    /// Sweep file (TOML); same as `linkbots ensemble run SWEEP ...`.
+    sweep: Option<PathBuf>,
+    #[command(flatten)]
+    opts: RunOpts,
+}
+
+#[derive(Subcommand)]
+enum EnsembleCmd {
+    /// Run every (point, seed) of a sweep (or one shard of them) into DIR; resumes where a
+    /// previous run stopped.
+    Run {
+        /// Sweep file (TOML).
+        sweep: PathBuf,
+        #[command(flatten)]
+        opts: RunOpts,
+    },
+    /// Write a Slurm job-array script (DIR/ensemble.sbatch) that runs the sweep as N shards.
+    Slurm {
+        /// Sweep file (TOML).
+        sweep: PathBuf,
+        /// Number of shards (array tasks).
+        #[arg(long, default_value_t = 16)]
+        shards: usize,
+        /// Output directory of the ensemble.
+        #[arg(long)]
+        out: PathBuf,
+        /// Threads (CPUs) per array task.
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
+        /// Seeds per point (overrides the sweep file).
+        #[arg(long)]
+        seeds: Option<u64>,
+    },
+    /// Merge the block files of finished shards in DIR into point files.
+    Merge {
+        /// Output directory of the ensemble.
+        dir: PathBuf,
+    },
+}
+
+#[derive(Args, Clone)]
+struct RunOpts {
+    /// Output directory: one point-NNNN.h5 per sweep point.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Seeds per point (overrides the sweep file).
+    #[arg(long)]
+    seeds: Option<u64>,
+    /// Run only shard I of N (I/N, 0-based): a deterministic slice of the (point, block) list.
+    #[arg(long)]
+    shard: Option<String>,
+}
+
+/// Dispatches the ensemble subcommands.
+pub fn run(a: EnsembleArgs) -> Result<(), String> {
+    match a.cmd {
+        Some(EnsembleCmd::Run { sweep, opts }) => run_sweep(&sweep, &opts),
+        Some(EnsembleCmd::Slurm {
+            sweep,
+            shards,
+            out,
+            threads,
+            seeds,
+        }) => slurm(&sweep, shards, &out, threads, seeds),
+        Some(EnsembleCmd::Merge { dir }) => {
+            let written = linkbots_ensemble::merge(&dir).map_err(|e| e.to_string())?;
+            println!(
+                "merged {} point file(s) in {}",
+                written.len(),
+                dir.display()
+            );
+            Ok(())
+        }
+        None => match a.sweep {
+            Some(sweep) => run_sweep(&sweep, &a.opts),
+            None => Err(
+                "ensemble: give a sweep file (linkbots ensemble [run] SWEEP.toml --out DIR), or one of: run, slurm, merge"
+                    .into(),
+            ),
+        },
+    }
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("--shard {s}: expected I/N with N >= 1 and 0 <= I < N, e.g. 0/4");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || i >= n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+fn load(sweep: &Path, seeds: Option<u64>) -> Result<Sweep, String> {
+    linkbots_ensemble::load(sweep, seeds).map_err(|e| e.to_string())
+}
+
+fn fmt_eta(secs: f64) -> String {
+    if !secs.is_finite() {
+        return "?".into();
+    }
+    let s = secs.round() as u64;
+    if s >= 3600 {
+        format!("{}h{:02}m", s / 3600, s % 3600 / 60)
+    } else {
+        format!("{}m{:02}s", s / 60, s % 60)
+    }
+}
+
+/// Progress on stderr: one rewritten line on a terminal, a log line every 10 % otherwise.
+struct Reporter {
+    tty: bool,
+    state: Mutex<(Instant, u64)>,
+}
+
+impl Reporter {
+    fn line(p: &Progress) -> String {
+        let secs = p.elapsed.as_secs_f64().max(1e-9);
+        let rps = p.runs_done as f64 / secs;
+        let eta = (p.runs_total - p.runs_done) as f64 / rps.max(1e-12);
+        format!(
+            "{}/{} runs  {:.1} runs/s  {:.3e} bot-steps/s  ETA {}",
+            p.runs_done,
+            p.runs_total,
+            rps,
+            p.bot_steps as f64 / secs,
+            fmt_eta(eta)
+        )
+    }
+
+    fn report(&self, p: &Progress) {
+        let Ok(mut st) = self.state.lock() else {
+            return;
+        };
+        let mut err = std::io::stderr().lock();
+        if self.tty {
+            if st.0.elapsed() >= Duration::from_millis(200) || p.runs_done == p.runs_total {
+                st.0 = Instant::now();
+                let _ = write!(err, "\r\x1b[K{}", Self::line(p));
+                let _ = err.flush();
+            }
+        } else {
+            let decile = p.runs_done * 10 / p.runs_total.max(1);
+            if decile > st.1 {
+                st.1 = decile;
+                let _ = writeln!(err, "ensemble: {}", Self::line(p));
+            }
+        }
+    }
+}
+
+fn run_sweep(sweep_path: &Path, o: &RunOpts) -> Result<(), String> {
+    let out = o
+        .out
+        .as_ref()
+        .ok_or("ensemble: --out DIR is required (the directory for the point files)")?;
+    let shard = o.shard.as_deref().map(parse_shard).transpose()?;
+    if o.threads == Some(0) {
+        return Err("--threads 0: allowed: 1 or more (leave it out for all cores)".into());
+    }
+    let sweep = load(sweep_path, o.seeds)?;
+    let threads = o.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let rep = Reporter {
+        tty: std::io::stderr().is_terminal(),
+        state: Mutex::new((Instant::now(), 0)),
+    };
+    eprintln!(
+        "ensemble: {} point(s) x {} seed(s) of {} into {}{}, {threads} thread(s)",
+        sweep.points.len(),
+        sweep.seeds,
+        sweep.scene_file.display(),
+        out.display(),
+        shard
+            .map(|(i, n)| format!(" (shard {i}/{n})"))
+            .unwrap_or_default()
+    );
+    let opts = Options {
+        threads: o.threads,
+        shard,
+    };
+    let sum = linkbots_ensemble::run(&sweep, out, &opts, &|p| rep.report(p));
+    if rep.tty {
+        eprintln!();
+    }
+    let sum = sum.map_err(|e| e.to_string())?;
+    if sum.partials_removed > 0 {
+        eprintln!(
+            "ensemble: removed {} half-written .partial file(s) left by an interrupted run",
+            sum.partials_removed
+        );
+    }
+    for f in sum.failed.iter().take(20) {
+        let point = &sweep.points[f.point];
+        let vals: Vec<String> = point
+            .values
+            .iter()
+            .map(|(k, v)| format!("{k} = {v}"))
+            .collect();
+        let what = if f.status == linkbots_ensemble::record::STATUS_INIT_FAILED {
+            "no non-overlapping initial condition".to_string()
+        } else {
+            format!("non-finite at step {}, first bot {}", f.step, f.bot)
+        };
+        eprintln!(
+            "ensemble: warning: run failed (recorded as failed, the ensemble went on): scene {}, point {} ({}), seed index {} (engine seed {}, replica {}): {what}",
+            sweep.scene_file.display(),
+            f.point,
+            vals.join(", "),
+            f.seed_index,
+            sweep.base_seed,
+            f.seed_index
+        );
+    }
+    if sum.failed.len() > 20 {
+        eprintln!(
+            "ensemble: warning: {} more failed runs (see runs/status in the point files)",
+            sum.failed.len() - 20
+        );
+    }
+    let secs = sum.elapsed.as_secs_f64().max(1e-9);
+    eprintln!(
+        "ensemble: {} runs done, {} already on disk; {:.4e} bot-steps in {:.2} s = {:.4e} bot-steps/s on {threads} thread(s); {} failed",
+        sum.runs_done,
+        sum.runs_skipped,
+        sum.bot_steps as f64,
+        secs,
+        sum.bot_steps as f64 / secs,
+        sum.failed.len()
+    );
+    match shard {
+        Some((i, n)) => println!(
+            "shard {i}/{n} done in {}; when every shard is done: linkbots ensemble merge {}",
+            out.display(),
+            out.display()
+        ),
+        None => println!(
+            "wrote {} point file(s) to {} ({} points in all)",
+            sum.points_written.len(),
+            out.display(),
+            sweep.points.len()
+        ),
+    }
+    Ok(())
+}
+
+fn absolute(p: &Path) -> Result<PathBuf, String> {
+    if p.is_absolute() {
+        return Ok(p.to_path_buf());
+    }
+    std::env::current_dir()
+        .map(|d| d.join(p))
+        .map_err(|e| format!("cannot resolve {}: {e}", p.display()))
+}
+
+fn slurm(
+    sweep_path: &Path,
+    shards: usize,
+    out: &Path,
+    threads: usize,
+    seeds: Option<u64>,
+) -> Result<(), String> {
+    if shards == 0 {
+        return Err("--shards 0: allowed: 1 or more".into());
+    }
+    if threads == 0 {
+        return Err("--threads 0: allowed: 1 or more".into());
+    }
+    let sweep = load(sweep_path, seeds)?;
+    // Claim the directory now, so a conflicting sweep is refused before anything is queued.
+    linkbots_ensemble::store::claim(out, &sweep).map_err(|e| e.to_string())?;
+    let exe =
+        std::env::current_exe().map_err(|e| format!("cannot find the linkbots executable: {e}"))?;
+    let sweep_abs =
+        std::fs::canonicalize(sweep_path).map_err(|e| format!("{}: {e}", sweep_path.display()))?;
+    let out_abs = std::fs::canonicalize(out).or_else(|_| absolute(out))?;
+    let stem = sweep_path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "sweep".into());
+    let name: String = format!("linkbots-{stem}")
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let text = script(&SlurmJob {
+        exe: &exe,
+        sweep: &sweep_abs,
+        out: &out_abs,
+        shards,
+        cpus: threads,
+        seeds,
+        name: &name,
+    });
+    let path = out_abs.join("ensemble.sbatch");
+    std::fs::write(&path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    let blocks = sweep.points.len() * sweep.blocks_per_point();
+    println!(
+        "wrote {} ({shards} array tasks over {blocks} blocks of {} seeds); submit with: sbatch {}; then: linkbots ensemble merge {}",
+        path.display(),
+        linkbots_ensemble::BLOCK,
+        path.display(),
+        out_abs.display()
+    );
+    Ok(())
+}

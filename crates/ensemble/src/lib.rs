@@ -1,0 +1,41 @@
+//! linkbots-ensemble: thousand-seed sweeps of a scene, in SIMD lanes and rayon threads, written
+//! as one self-describing HDF5 file per sweep point; safe to kill, resumable, shardable.
+//!
+//! - [`sweep`]: the sweep file (scene, parameter grid or point list, seeds, what to record) and
+//!   its resolution into validated scenes, one per point.
+//! - [`record`]: running one block of seeds of a point and recording centre tracks, object
+//!   tracks, full tracks of the first seeds, run status and events.
+//! - [`store`]: the file layout (block files, point files, the lock).
+//! - [`exec`]: the work list, threads, shards, resume and merge.
+//! - [`slurm`]: the job-array script.
+//!
+//! The crate prints nothing: progress goes to a callback, errors come back as [`Error`] with a
+//! message naming the file, the field and what is allowed.
+
+pub mod exec;
+pub mod record;
+pub mod slurm;
+pub mod store;
+pub mod sweep;
+
+pub use exec::{FailedRun, Options, Progress, Summary, merge, run};
+pub use sweep::{BLOCK, Sweep, load};
+
+/// An ensemble error: one line for the user, naming the file and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Error(String);
+
+impl Error {
+    /// An error with this message.
+    pub fn new(msg: impl Into<String>) -> Self {
+        Error(msg.into())
+    }
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Error {}

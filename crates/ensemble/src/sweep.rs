@@ -1,0 +1,632 @@
+//! Sweep files: which scene, which parameters to vary, how many seeds, what to record.
+//!
+//! A sweep parameter is a dotted path into the scene's TOML document (`linkbot.0.theta_c`,
+//! `wall.0.gap`, `object.0.size`, `integrator.dt`). A point is applied by editing the parsed
+//! document and handing the re-serialised text to [`linkbots_scene::parse`], so every swept value
+//! goes through exactly the validation a hand-written scene gets: the sweep crate holds no ranges
+//! of its own and cannot drift from the scene crate.
+
+use crate::Error;
+use linkbots_scene::SceneError;
+use linkbots_sim::Scene;
+use std::path::{Path, PathBuf};
+use toml::{Table, Value};
+
+/// Replicas of one point that step together in SIMD lanes (one block file each).
+pub const BLOCK: usize = linkbots_sim::LANES;
+
+/// Largest seed count a sweep may ask for (keeps `seeds * points` far from overflow and from
+/// accidental typos like `seeds = 1e12`).
+pub const MAX_SEEDS: u64 = 100_000_000;
+
+const TOP_KEYS: &[&str] = &[
+    "scene",
+    "description",
+    "seeds",
+    "base_seed",
+    "duration",
+    "dt",
+    "record_every",
+    "full_tracks",
+    "grid",
+    "point",
+    "events",
+];
+
+const EVENT_KEYS: &[&str] = &[
+    "touch_distance",
+    "leave_distance",
+    "boundary_radius",
+    "boundary_box",
+];
+
+/// Thresholds of the cheap events detected during a run (see `docs/data-format.md`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventSpec {
+    /// A chain touches a wall when some bot's centre is within `d/2 + touch_distance` (cm).
+    pub touch_distance: f64,
+    /// A chain has left the surface when, after touching, every bot's centre is farther than
+    /// `d/2 + leave_distance` from every wall (cm).
+    pub leave_distance: f64,
+    /// The centre bot reached the boundary when it is farther than this from its start (cm).
+    pub boundary_radius: f64,
+    /// Or when it leaves this box `[[xmin, ymin], [xmax, ymax]]` (cm).
+    pub boundary_box: Option<[[f64; 2]; 2]>,
+}
+
+impl Default for EventSpec {
+    fn default() -> Self {
+        EventSpec {
+            touch_distance: 0.1,
+            leave_distance: 1.0,
+            boundary_radius: 20.0,
+            boundary_box: None,
+        }
+    }
+}
+
+/// One resolved point of the sweep.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// Index in the sweep (file `point-NNNN.h5`).
+    pub index: usize,
+    /// The swept values, `(dotted path, value)` in the order they were applied.
+    pub values: Vec<(String, Value)>,
+    /// The scene document after applying the point (as TOML text); recorded in the output.
+    pub scene_text: String,
+    /// The scene document after applying the point.
+    pub scene_doc: Table,
+    /// The validated scene.
+    pub scene: Scene,
+}
+
+/// A parsed and fully resolved sweep.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The sweep file as given.
+    pub file: PathBuf,
+    /// Its text, verbatim.
+    pub text: String,
+    /// The scene file, resolved relative to the sweep file.
+    pub scene_file: PathBuf,
+    /// The scene file's text, verbatim.
+    pub scene_file_text: String,
+    /// Number of seeds per point (seed indices `0..seeds`).
+    pub seeds: u64,
+    /// The engine seed shared by every run; run `(p, k)` uses stream `(base_seed, k)`.
+    pub base_seed: u64,
+    /// Full-chain tracks are kept for seed indices `0..full_tracks`.
+    pub full_tracks: u64,
+    /// Event thresholds.
+    pub events: EventSpec,
+    /// Every point, in sweep order.
+    pub points: Vec<Point>,
+}
+
+impl Sweep {
+    /// Blocks per point (the last may hold fewer than [`BLOCK`] seeds).
+    pub fn blocks_per_point(&self) -> usize {
+        (self.seeds as usize).div_ceil(BLOCK)
+    }
+
+    /// Seed indices of block `b` of any point.
+    pub fn block_seeds(&self, b: usize) -> Vec<u64> {
+        let lo = (b * BLOCK) as u64;
+        let hi = (lo + BLOCK as u64).min(self.seeds);
+        (lo..hi).collect()
+    }
+
+    /// A 64-bit fingerprint of everything that decides the output: the sweep text, the seed
+    /// count (which `--seeds` can override) and every resolved scene. Stored in `sweep.lock` and
+    /// in every file, so results of two different sweeps are never mixed.
+    pub fn fingerprint(&self) -> String {
+        let mut h = Fnv::new();
+        h.feed(self.text.as_bytes());
+        h.feed(format!("\0seeds={}\0base_seed={}\0", self.seeds, self.base_seed).as_bytes());
+        for p in &self.points {
+            h.feed(p.scene_text.as_bytes());
+            h.feed(b"\0");
+        }
+        format!("{:016x}", h.0)
+    }
+}
+
+/// FNV-1a, 64 bit: stable across Rust versions and platforms (std's hasher is not), and a
+/// fingerprint for "same sweep or not" needs no cryptographic strength.
+struct Fnv(u64);
+
+impl Fnv {
+    fn new() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    fn feed(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+}
+
+/// Reads a sweep file, applies `seeds_override` (`--seeds`), resolves and validates every point.
+pub fn load(path: &Path, seeds_override: Option<u64>) -> Result<Sweep, Error> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::new(format!("{file}: cannot read sweep file: {e}")))?;
+    parse(&text, path, seeds_override)
+}
+
+/// Parses sweep text; `path` locates the scene file and names the sweep in messages.
+pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Sweep, Error> {
+    let file = path.display().to_string();
+    let err = |field: &str, msg: String| Error::new(format!("{file}: {field}: {msg}"));
+    let root: Table = text
+        .parse::<Table>()
+        .map_err(|e| err("(syntax)", e.message().to_string()))?;
+    for k in root.keys() {
+        if !TOP_KEYS.contains(&k.as_str()) {
+            return Err(err(
+                k,
+                format!("unknown key; allowed: {}", TOP_KEYS.join(", ")),
+            ));
+        }
+    }
+    let scene_rel = match root.get("scene") {
+        Some(Value::String(s)) => s.clone(),
+        Some(v) => {
+            return Err(err(
+                "scene",
+                format!(
+                    "expected a path to a scene file (string), found {}",
+                    v.type_str()
+                ),
+            ));
+        }
+        None => {
+            return Err(err(
+                "scene",
+                "missing: give the scene file, relative to this sweep file".into(),
+            ));
+        }
+    };
+    let scene_file = path
+        .parent()
+        .unwrap_or_else(|| Path::new(""))
+        .join(&scene_rel);
+    let scene_file_text = std::fs::read_to_string(&scene_file).map_err(|e| {
+        err(
+            "scene",
+            format!("cannot read scene file {}: {e}", scene_file.display()),
+        )
+    })?;
+    let int = |key: &str, default: Option<i64>, lo: i64, hi: i64| -> Result<i64, Error> {
+        let v = match (root.get(key), default) {
+            (Some(Value::Integer(i)), _) => *i,
+            (Some(v), _) => {
+                return Err(err(
+                    key,
+                    format!("expected an integer, found {}", v.type_str()),
+                ));
+            }
+            (None, Some(d)) => d,
+            (None, None) => {
+                return Err(err(
+                    key,
+                    format!("missing; allowed: integers in [{lo}, {hi}]"),
+                ));
+            }
+        };
+        if v < lo || v > hi {
+            return Err(err(
+                key,
+                format!("{key} = {v} is out of range; allowed: integers in [{lo}, {hi}]"),
+            ));
+        }
+        Ok(v)
+    };
+    let mut seeds = int("seeds", None, 1, MAX_SEEDS as i64)? as u64;
+    if let Some(s) = seeds_override {
+        if s == 0 || s > MAX_SEEDS {
+            return Err(Error::new(format!(
+                "--seeds {s} is out of range; allowed: integers in [1, {MAX_SEEDS}]"
+            )));
+        }
+        seeds = s;
+    }
+    let base_seed = int("base_seed", Some(1), 0, i64::MAX)? as u64;
+    let full_tracks = int("full_tracks", Some(0), 0, MAX_SEEDS as i64)? as u64;
+    let events = events(&root, &file)?;
+
+    // Sweep-wide integrator settings are edits of the scene document like any parameter, so
+    // they get the scene crate's ranges and stability check.
+    let mut base_edits: Vec<(String, String, Value)> = Vec::new();
+    for (key, path) in [
+        ("duration", "integrator.duration"),
+        ("dt", "integrator.dt"),
+        ("record_every", "integrator.record_every"),
+    ] {
+        if let Some(v) = root.get(key) {
+            base_edits.push((key.to_string(), path.to_string(), v.clone()));
+        }
+    }
+    let point_values = point_values(&root, &file)?;
+
+    let scene_doc: Table = scene_file_text.parse::<Table>().map_err(|e| {
+        Error::new(format!(
+            "{}: (syntax): {}",
+            scene_file.display(),
+            e.message()
+        ))
+    })?;
+    let scene_name = scene_file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scene".into());
+    let scene_shown = scene_file.display().to_string();
+    let mut base = scene_doc.clone();
+    for (key, p, v) in &base_edits {
+        set_path(&mut base, p, v.clone()).map_err(|m| err(key, m))?;
+    }
+    let check = |doc: &Table| -> Result<(String, Scene), SceneError> {
+        let text = doc.to_string();
+        let scene = linkbots_scene::parse(&text, &scene_shown, &scene_name)?;
+        Ok((text, scene))
+    };
+    check(&base).map_err(|e| {
+        let which: Vec<&str> = base_edits.iter().map(|(k, _, _)| k.as_str()).collect();
+        if which.is_empty() {
+            Error::new(format!("{}", e))
+        } else {
+            err(&which.join(", "), scene_msg(&e))
+        }
+    })?;
+    let mut points = Vec::with_capacity(point_values.len());
+    for (index, values) in point_values.into_iter().enumerate() {
+        let mut doc = base.clone();
+        for (p, v) in &values {
+            // Apply and check each value alone first, so an error names the parameter that
+            // caused it rather than the whole point.
+            let mut alone = base.clone();
+            set_path(&mut alone, p, v.clone()).map_err(|m| err(&format!("parameter {p}"), m))?;
+            check(&alone).map_err(|e| {
+                err(
+                    &format!("parameter {p} = {v}"),
+                    format!("rejected by the scene: {}", scene_msg(&e)),
+                )
+            })?;
+            set_path(&mut doc, p, v.clone()).map_err(|m| err(&format!("parameter {p}"), m))?;
+        }
+        let (scene_text, scene) = check(&doc).map_err(|e| {
+            let shown: Vec<String> = values.iter().map(|(p, v)| format!("{p} = {v}")).collect();
+            err(
+                &format!("point {index} ({})", shown.join(", ")),
+                format!("rejected by the scene: {}", scene_msg(&e)),
+            )
+        })?;
+        points.push(Point {
+            index,
+            values,
+            scene_text,
+            scene_doc: doc,
+            scene,
+        });
+    }
+    Ok(Sweep {
+        file: path.to_path_buf(),
+        text: text.to_string(),
+        scene_file,
+        scene_file_text,
+        seeds,
+        base_seed,
+        full_tracks,
+        events,
+        points,
+    })
+}
+
+/// A scene error without its line number: the line would refer to the re-serialised document,
+/// not to anything the user wrote.
+fn scene_msg(e: &SceneError) -> String {
+    format!("{}: {}: {}", e.file, e.field, e.message)
+}
+
+fn events(root: &Table, file: &str) -> Result<EventSpec, Error> {
+    let mut ev = EventSpec::default();
+    let Some(v) = root.get("events") else {
+        return Ok(ev);
+    };
+    let Value::Table(t) = v else {
+        return Err(Error::new(format!(
+            "{file}: events: expected a table, found {}",
+            v.type_str()
+        )));
+    };
+    let err = |k: &str, m: String| Error::new(format!("{file}: events.{k}: {m}"));
+    for k in t.keys() {
+        if !EVENT_KEYS.contains(&k.as_str()) {
+            return Err(err(
+                k,
+                format!("unknown key; allowed: {}", EVENT_KEYS.join(", ")),
+            ));
+        }
+    }
+    let num = |k: &str, lo: f64, hi: f64| -> Result<Option<f64>, Error> {
+        let x = match t.get(k) {
+            None => return Ok(None),
+            Some(Value::Float(f)) => *f,
+            Some(Value::Integer(i)) => *i as f64,
+            Some(v) => {
+                return Err(err(k, format!("expected a number, found {}", v.type_str())));
+            }
+        };
+        if !(x.is_finite() && x > lo && x <= hi) {
+            return Err(err(
+                k,
+                format!("{k} = {x} cm is out of range; allowed: ({lo}, {hi}] cm"),
+            ));
+        }
+        Ok(Some(x))
+    };
+    if let Some(x) = num("touch_distance", 0.0, 100.0)? {
+        ev.touch_distance = x;
+    }
+    if let Some(x) = num("leave_distance", 0.0, 100.0)? {
+        ev.leave_distance = x;
+    }
+    if let Some(x) = num("boundary_radius", 0.0, 1e6)? {
+        ev.boundary_radius = x;
+    }
+    if let Some(v) = t.get("boundary_box") {
+        let corner = |c: &Value| -> Option<[f64; 2]> {
+            let Value::Array(a) = c else { return None };
+            let f = |v: &Value| match v {
+                Value::Float(f) => Some(*f),
+                Value::Integer(i) => Some(*i as f64),
+                _ => None,
+            };
+            match a.as_slice() {
+                [x, y] => Some([f(x)?, f(y)?]),
+                _ => None,
+            }
+        };
+        let parsed = match v {
+            Value::Array(a) if a.len() == 2 => corner(&a[0]).zip(corner(&a[1])),
+            _ => None,
+        };
+        match parsed {
+            Some((lo, hi)) if lo[0] < hi[0] && lo[1] < hi[1] => ev.boundary_box = Some([lo, hi]),
+            _ => {
+                return Err(err(
+                    "boundary_box",
+                    "expected [[xmin, ymin], [xmax, ymax]] (cm) with xmin < xmax, ymin < ymax"
+                        .into(),
+                ));
+            }
+        }
+    }
+    if ev.leave_distance < ev.touch_distance {
+        return Err(err(
+            "leave_distance",
+            format!(
+                "leave_distance = {} cm must be at least touch_distance = {} cm",
+                ev.leave_distance, ev.touch_distance
+            ),
+        ));
+    }
+    Ok(ev)
+}
+
+/// Flattens nested tables into dotted paths, so `linkbot.0.theta_c = [..]` (bare dotted key)
+/// and `"linkbot.0.theta_c" = [..]` (quoted) mean the same.
+fn flatten(prefix: &str, t: &Table, out: &mut Vec<(String, Value)>) {
+    for (k, v) in t {
+        let path = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            Value::Table(sub) => flatten(&path, sub, out),
+            other => out.push((path, other.clone())),
+        }
+    }
+}
+
+fn no_duplicates(items: &[(String, Value)], file: &str, what: &str) -> Result<(), Error> {
+    for (i, (p, _)) in items.iter().enumerate() {
+        if items[..i].iter().any(|(q, _)| q == p) {
+            return Err(Error::new(format!(
+                "{file}: {what}: parameter {p} is given twice"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The list of points: the Cartesian product of `[grid]` (parameters in sorted path order,
+/// the last varying fastest) or the `[[point]]` list as written.
+fn point_values(root: &Table, file: &str) -> Result<Vec<Vec<(String, Value)>>, Error> {
+    match (root.get("grid"), root.get("point")) {
+        (Some(_), Some(_)) => Err(Error::new(format!(
+            "{file}: grid, point: give either a [grid] or a list of [[point]] tables, not both"
+        ))),
+        (None, None) => Err(Error::new(format!(
+            "{file}: grid: no sweep points; give a [grid] of parameter lists or [[point]] tables (an empty [[point]] runs the scene as it is)"
+        ))),
+        (Some(Value::Table(g)), None) => {
+            let mut axes = Vec::new();
+            flatten("", g, &mut axes);
+            no_duplicates(&axes, file, "grid")?;
+            if axes.is_empty() {
+                return Err(Error::new(format!(
+                    "{file}: grid: empty grid; give at least one parameter with a list of values, e.g. linkbot.0.theta_c = [30, 40]"
+                )));
+            }
+            let mut lists = Vec::new();
+            for (p, v) in axes {
+                match v {
+                    Value::Array(a) if !a.is_empty() => lists.push((p, a)),
+                    Value::Array(_) => {
+                        return Err(Error::new(format!(
+                            "{file}: grid.{p}: empty list of values; give at least one value"
+                        )));
+                    }
+                    other => {
+                        return Err(Error::new(format!(
+                            "{file}: grid.{p}: expected a list of values, found {} (write [{other}] for a single value)",
+                            other.type_str()
+                        )));
+                    }
+                }
+            }
+            let mut points: Vec<Vec<(String, Value)>> = vec![Vec::new()];
+            for (p, values) in &lists {
+                let mut next = Vec::with_capacity(points.len() * values.len());
+                for pt in &points {
+                    for v in values {
+                        let mut q = pt.clone();
+                        q.push((p.clone(), v.clone()));
+                        next.push(q);
+                    }
+                }
+                points = next;
+            }
+            Ok(points)
+        }
+        (Some(v), None) => Err(Error::new(format!(
+            "{file}: grid: expected a table of parameter lists, found {}",
+            v.type_str()
+        ))),
+        (None, Some(Value::Array(items))) => {
+            if items.is_empty() {
+                return Err(Error::new(format!("{file}: point: empty list of points")));
+            }
+            let mut points = Vec::new();
+            for (i, it) in items.iter().enumerate() {
+                let Value::Table(t) = it else {
+                    return Err(Error::new(format!(
+                        "{file}: point[{i}]: expected a table, found {}",
+                        it.type_str()
+                    )));
+                };
+                let mut vals = Vec::new();
+                flatten("", t, &mut vals);
+                no_duplicates(&vals, file, &format!("point[{i}]"))?;
+                points.push(vals);
+            }
+            Ok(points)
+        }
+        (None, Some(v)) => Err(Error::new(format!(
+            "{file}: point: expected [[point]] tables, found {}",
+            v.type_str()
+        ))),
+    }
+}
+
+/// Sets the value at a dotted path of a TOML document.
+///
+/// Missing tables on the way are created (so `physics.v0` works on a scene without
+/// `[physics]`) and a missing final key is inserted: whether it is a known key is for the scene
+/// parser to say, with its list of allowed keys. A numeric segment indexes an array (an array of
+/// tables such as `[[linkbot]]`, or a value array such as `position`); indexing past the end, or
+/// into something that does not exist, is an error here.
+pub fn set_path(doc: &mut Table, path: &str, value: Value) -> Result<(), String> {
+    let segs: Vec<&str> = path.split('.').collect();
+    if segs.iter().any(|s| s.is_empty()) {
+        return Err(format!(
+            "malformed parameter path {path:?}; expected dotted keys like linkbot.0.theta_c"
+        ));
+    }
+    let mut root = Value::Table(std::mem::take(doc));
+    let r = set_in(&mut root, &segs, value, path, 0);
+    if let Value::Table(t) = root {
+        *doc = t;
+    }
+    r
+}
+
+fn set_in(
+    cur: &mut Value,
+    segs: &[&str],
+    value: Value,
+    path: &str,
+    depth: usize,
+) -> Result<(), String> {
+    let Some((s, rest)) = segs.split_first() else {
+        return Err(format!("malformed parameter path {path:?}"));
+    };
+    let here = |d: usize| segs_prefix(path, d);
+    match cur {
+        Value::Table(t) => {
+            if rest.is_empty() {
+                t.insert((*s).to_string(), value);
+                return Ok(());
+            }
+            let next_is_index = rest[0].parse::<usize>().is_ok();
+            if !t.contains_key(*s) {
+                if next_is_index {
+                    return Err(format!(
+                        "unknown parameter path: the scene has no {} list to index with {}",
+                        here(depth + 1),
+                        rest[0]
+                    ));
+                }
+                t.insert((*s).to_string(), Value::Table(Table::new()));
+            }
+            match t.get_mut(*s) {
+                Some(child) => set_in(child, rest, value, path, depth + 1),
+                None => Err(format!("unknown parameter path {path}")),
+            }
+        }
+        Value::Array(a) => {
+            let len = a.len();
+            let i: usize = s.parse().map_err(|_| {
+                format!(
+                    "unknown parameter path: {} is a list; the next part must be an index 0..{len}, found {s:?}",
+                    here(depth)
+                )
+            })?;
+            let Some(child) = a.get_mut(i) else {
+                return Err(format!(
+                    "unknown parameter path: {} has {len} entries, so index {i} does not exist (allowed: 0..={})",
+                    here(depth),
+                    len.saturating_sub(1)
+                ));
+            };
+            if rest.is_empty() {
+                *child = value;
+                return Ok(());
+            }
+            set_in(child, rest, value, path, depth + 1)
+        }
+        other => Err(format!(
+            "unknown parameter path: {} is a {}, not a table or list",
+            here(depth),
+            other.type_str()
+        )),
+    }
+}
+
+/// The first `d` segments of a dotted path.
+fn segs_prefix(path: &str, d: usize) -> String {
+    path.split('.').take(d).collect::<Vec<_>>().join(".")
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn set_path_edits_arrays_of_tables_and_creates_tables() {
+        let mut t: Table = "[[linkbot]]\nn = 7\n".parse().unwrap();
+        set_path(&mut t, "linkbot.0.theta_c", Value::Integer(30)).unwrap();
+        set_path(&mut t, "physics.v0", Value::Float(4.0)).unwrap();
+        let s = t.to_string();
+        assert!(s.contains("theta_c = 30"), "{s}");
+        assert!(s.contains("v0 = 4.0"), "{s}");
+        let e = set_path(&mut t, "linkbot.3.n", Value::Integer(5)).unwrap_err();
+        assert!(e.contains("1 entries"), "{e}");
+        let e = set_path(&mut t, "wall.0.gap", Value::Integer(5)).unwrap_err();
+        assert!(e.contains("no wall list"), "{e}");
+    }
+}
