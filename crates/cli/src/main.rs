@@ -33,6 +33,7 @@ enum IsaArg {
 enum SchemeArg {
     Consistent,
     Paper,
+    Substep,
 }
 
 #[derive(Subcommand)]
@@ -73,6 +74,22 @@ enum Command {
         /// Print the Markdown table embedded in docs/model.md.
         #[arg(long)]
         markdown: bool,
+    },
+    /// Work-precision: every integrator and dt against a fine reference, with error bars and
+    /// wall time; writes accuracy.csv and accuracy.md.
+    Accuracy {
+        /// Scene file (a link-bot at a wall along x).
+        #[arg(long, default_value = "pipelines/scenes/wall.toml")]
+        scene: PathBuf,
+        /// Replicas per setting.
+        #[arg(long, default_value_t = 64)]
+        replicas: u64,
+        /// Simulated time per run (s).
+        #[arg(long, default_value_t = 12.0)]
+        duration: f64,
+        /// Output directory.
+        #[arg(long, default_value = "reports/accuracy")]
+        out: PathBuf,
     },
     /// Measure bot-steps/s on the standard scenes.
     Bench {
@@ -125,6 +142,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 scheme: scheme.map(|s| match s {
                     SchemeArg::Consistent => Scheme::Consistent,
                     SchemeArg::Paper => Scheme::Paper,
+                    SchemeArg::Substep => Scheme::Substep,
                 }),
             };
             let sc = with_overrides(loaded.scene, &overrides).map_err(|e| e.to_string())?;
@@ -145,7 +163,8 @@ fn run(cli: Cli) -> Result<(), String> {
             linkbots_h5::write_atomic(&out, &file).map_err(|e| e.to_string())?;
             if let Some(f) = track.failure {
                 return Err(format!(
-                    "run went unstable: scene {}, seed {seed}, replica {replica}, step {}, first non-finite bot {} (the {} finite frames before it were written to {} with status = \"failed\")",
+                    "run went unstable ({}): scene {}, seed {seed}, replica {replica}, step {}, first offending bot {} (the {} frames before it were written to {} with status = \"failed\")",
+                    f.kind.name(),
                     scene.display(),
                     f.step,
                     f.bot,
@@ -200,6 +219,12 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
+        Command::Accuracy {
+            scene,
+            replicas,
+            duration,
+            out,
+        } => accuracy(&scene, replicas, duration, &out),
         Command::Bench {
             scene,
             threads,
@@ -217,4 +242,52 @@ fn run(cli: Cli) -> Result<(), String> {
         ),
         Command::Ensemble(a) => ensemble_cmd::run(a),
     }
+}
+
+/// `linkbots accuracy`: runs the standard study and writes its tables.
+fn accuracy(
+    scene: &std::path::Path,
+    replicas: u64,
+    duration: f64,
+    out: &std::path::Path,
+) -> Result<(), String> {
+    let loaded = load(scene).map_err(|e| e.to_string())?;
+    if replicas < 2 {
+        return Err(format!(
+            "--replicas {replicas}: need at least 2 for error bars"
+        ));
+    }
+    if !(duration > 3.0 && duration <= 1e4) {
+        return Err(format!(
+            "--duration {duration}: allowed (3, 1e4] s (2 s are discarded as transient)"
+        ));
+    }
+    let mut study = linkbots_accuracy::Study::standard(loaded.scene);
+    study.replicas = replicas;
+    study.duration = duration;
+    let outcome =
+        linkbots_accuracy::run(&study).map_err(|e| format!("{}: {e}", scene.display()))?;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let md = format!(
+        "Scene {}, {} replicas x {} s (first {} s discarded), seed {}; errors relative to Euler-Maruyama at dt = {} s, +- 1 SE.\n\n{}\n{}\n",
+        scene.display(),
+        replicas,
+        duration,
+        study.transient,
+        study.seed,
+        study.reference_dt,
+        outcome.markdown(),
+        outcome
+            .cheapest(0.01)
+            .iter()
+            .map(|l| format!("- {l}"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    for (name, text) in [("accuracy.csv", outcome.csv()), ("accuracy.md", md.clone())] {
+        let p = out.join(name);
+        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    }
+    print!("{md}");
+    Ok(())
 }

@@ -1,8 +1,8 @@
 //! One run's trajectory as an HDF5 file in H5MD layout (see `docs/data-format.md`).
 
 use linkbots_h5::{Attr, Data, Dataset, FileSpec};
-use linkbots_sim::params::{PARAMS, Section};
-use linkbots_sim::scene::{NotchForm, Scene, Scheme};
+use linkbots_sim::params::Resolved;
+use linkbots_sim::scene::Scene;
 use linkbots_sim::{Plan, Track};
 
 /// The layout version written to every file (bump on any change of `docs/data-format.md`).
@@ -24,76 +24,15 @@ fn s(v: &str) -> Attr {
     Attr::Str(v.to_string())
 }
 
-/// Seconds since the epoch as an ISO 8601 UTC timestamp (civil-from-days, no time crate).
-pub fn iso_utc(secs: u64) -> String {
-    let days = (secs / 86_400) as i64;
-    let rem = secs % 86_400;
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60
-    )
-}
-
-fn now() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    iso_utc(secs)
-}
-
-/// Every resolved parameter of the scene in interface units, as attributes.
-fn parameter_attrs(scene: &Scene) -> Vec<(String, Attr)> {
-    let ph = &scene.physics;
-    let it = &scene.integrator;
-    let mut v = Vec::new();
-    for p in PARAMS {
-        let val = match (p.section, p.key) {
-            (Section::Physics, "d") => ph.d,
-            (Section::Physics, "v0") => ph.v0,
-            (Section::Physics, "d_t") => ph.d_t,
-            (Section::Physics, "d_r") => ph.d_r,
-            (Section::Physics, "link_rate") => ph.link_rate,
-            (Section::Physics, "steric_rate") => ph.steric_rate,
-            (Section::Physics, "notch_rate") => ph.notch_rate,
-            (Section::Physics, "notch_onset") => ph.notch_onset.to_degrees(),
-            (Section::Physics, "align_length") => ph.align_length,
-            (Section::Physics, "contact_rate") => ph.contact_rate,
-            (Section::Integrator, "dt") => it.dt,
-            (Section::Integrator, "duration") => it.duration,
-            (Section::Integrator, "record_every") => it.record_every as f64,
-            (Section::Paper, "k") => scene.paper.k,
-            (Section::Paper, "noise") => scene.paper.noise,
-            _ => continue, // per-chain parameters go on each chain's group
-        };
-        v.push((format!("{}.{}", p.section.table(), p.key), Attr::F64(val)));
-    }
-    v.push((
-        "integrator.scheme".into(),
-        s(match it.scheme {
-            Scheme::Consistent => "consistent",
-            Scheme::Paper => "paper",
-        }),
-    ));
-    v.push((
-        "physics.notch_form".into(),
-        s(match ph.notch_form {
-            NotchForm::Literal => "literal",
-            NotchForm::Continuous => "continuous",
-        }),
-    ));
-    v
+/// Every resolved parameter of the scene (the engine's one list), as attributes.
+pub fn parameter_attrs(scene: &Scene) -> Vec<(String, Attr)> {
+    linkbots_sim::params::resolved(scene)
+        .into_iter()
+        .map(|(k, v)| match v {
+            Resolved::Num(x) => (k, Attr::F64(x)),
+            Resolved::Text(t) => (k, s(t)),
+        })
+        .collect()
 }
 
 /// Builds the file for one replica's track.
@@ -104,15 +43,15 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
     let dt = plan.dt;
     let steps: Vec<i64> = track.steps.iter().map(|&k| k as i64).collect();
     let times: Vec<f64> = track.steps.iter().map(|&k| k as f64 * dt).collect();
-    let (status, fail_step, fail_bot) = match track.failure {
-        None => ("ok", -1, -1),
-        Some(f) => ("failed", f.step as i64, f.bot as i64),
+    let (status, fail_kind, fail_step, fail_bot) = match track.failure {
+        None => ("ok", "", -1, -1),
+        Some(f) => ("failed", f.kind.name(), f.step as i64, f.bot as i64),
     };
     let mut spec = FileSpec {
         root_attrs: vec![
             ("linkbots_version".into(), s(linkbots_sim::VERSION)),
             ("format_version".into(), Attr::I64(FORMAT_VERSION)),
-            ("created".into(), s(&now())),
+            ("created".into(), s(&linkbots_h5::now_iso8601())),
             ("scene_file".into(), s(info.scene_file)),
             ("scene_name".into(), s(&scene.name)),
             ("scene_text".into(), s(info.scene_text)),
@@ -129,6 +68,7 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
                     .join(",")),
             ),
             ("status".into(), s(status)),
+            ("failure_kind".into(), s(fail_kind)),
             ("failure_step".into(), Attr::I64(fail_step)),
             ("failure_bot".into(), Attr::I64(fail_bot)),
         ],
@@ -257,16 +197,4 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
         );
     }
     spec
-}
-
-#[cfg(test)]
-mod tests {
-    use super::iso_utc;
-
-    #[test]
-    fn iso_dates() {
-        assert_eq!(iso_utc(0), "1970-01-01T00:00:00Z");
-        assert_eq!(iso_utc(1_765_631_851), "2025-12-13T13:17:31Z");
-        assert_eq!(iso_utc(951_782_400), "2000-02-29T00:00:00Z");
-    }
 }

@@ -17,6 +17,8 @@ pub const STATUS_OK: i64 = 0;
 pub const STATUS_NONFINITE: i64 = 1;
 /// No non-overlapping initial condition could be drawn for this seed.
 pub const STATUS_INIT_FAILED: i64 = 2;
+/// A link stretched past twice its rest length (an unstable step); frames stop there.
+pub const STATUS_LINK_BROKEN: i64 = 3;
 
 /// "Never happened" in the event datasets (times are >= 0).
 pub const NEVER: f64 = -1.0;
@@ -27,7 +29,8 @@ pub const NEVER: f64 = -1.0;
 pub struct Records {
     /// Seed index of each run.
     pub seed_index: Vec<i64>,
-    /// [`STATUS_OK`], [`STATUS_NONFINITE`] or [`STATUS_INIT_FAILED`] per run.
+    /// [`STATUS_OK`], [`STATUS_NONFINITE`], [`STATUS_INIT_FAILED`] or [`STATUS_LINK_BROKEN`]
+    /// per run.
     pub status: Vec<i64>,
     /// Step of the first non-finite value (-1 when ok).
     pub failure_step: Vec<i64>,
@@ -345,7 +348,10 @@ pub fn run_batch(job: &BlockJob, mut b: Batch, seeds: &[u64]) -> (Records, u64) 
         for (l, dl) in done.iter_mut().enumerate() {
             if !*dl && let Some(f) = b.failures()[l] {
                 *dl = true;
-                rec.status[l] = STATUS_NONFINITE;
+                rec.status[l] = match f.kind {
+                    linkbots_sim::batch::FailureKind::NonFinite => STATUS_NONFINITE,
+                    linkbots_sim::batch::FailureKind::LinkBroken => STATUS_LINK_BROKEN,
+                };
                 rec.failure_step[l] = f.step as i64;
                 rec.failure_bot[l] = f.bot as i64;
             }
@@ -503,7 +509,10 @@ mod tests {
         };
         let (rec, _) = run_block(&job, 1, &[0, 1, 2]);
         for l in 0..3 {
-            assert_eq!(rec.status[l], STATUS_NONFINITE, "{rec:?}");
+            assert!(
+                [STATUS_NONFINITE, STATUS_LINK_BROKEN].contains(&rec.status[l]),
+                "{rec:?}"
+            );
             assert!(rec.failure_step[l] >= 1);
             assert!(rec.failure_bot[l] >= 0 && rec.failure_bot[l] < 3);
             let vf = rec.valid_frames[l] as usize;

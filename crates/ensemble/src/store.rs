@@ -12,8 +12,7 @@ use crate::record::{Dims, Records};
 use crate::sweep::{Point, Sweep};
 use linkbots_h5::{ALLOW_NONFINITE, Attr, Data, Dataset, FileSpec, H5Reader};
 use linkbots_sim::Plan;
-use linkbots_sim::params::{PARAMS, Section};
-use linkbots_sim::scene::{NotchForm, Scheme};
+use linkbots_sim::params::Resolved;
 use std::path::{Path, PathBuf};
 use toml::Value;
 
@@ -42,35 +41,6 @@ fn s(v: &str) -> Attr {
     Attr::Str(v.to_string())
 }
 
-/// Seconds since the epoch as ISO 8601 UTC (civil-from-days; no time crate).
-fn iso_utc(secs: u64) -> String {
-    let days = (secs / 86_400) as i64;
-    let rem = secs % 86_400;
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60
-    )
-}
-
-fn now() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    iso_utc(secs)
-}
-
 /// A swept TOML value as an attribute: numbers as f64 (integers are exact below 2^53),
 /// everything else as its TOML text.
 fn value_attr(v: &Value) -> Attr {
@@ -82,58 +52,16 @@ fn value_attr(v: &Value) -> Attr {
     }
 }
 
-/// Every resolved parameter of a point in interface units: scene-wide ones keyed `table.key`,
-/// per-chain ones `linkbot<i>.key`.
+/// Every resolved parameter of a point in interface units (the engine's one list:
+/// scene-wide ones keyed `table.key`, per-chain ones `linkbot<i>.key`).
 fn parameter_attrs(plan: &Plan) -> Vec<(String, Attr)> {
-    let scene = &plan.scene;
-    let ph = &scene.physics;
-    let it = &scene.integrator;
-    let mut v = Vec::new();
-    for p in PARAMS {
-        let val = match (p.section, p.key) {
-            (Section::Physics, "d") => ph.d,
-            (Section::Physics, "v0") => ph.v0,
-            (Section::Physics, "d_t") => ph.d_t,
-            (Section::Physics, "d_r") => ph.d_r,
-            (Section::Physics, "link_rate") => ph.link_rate,
-            (Section::Physics, "steric_rate") => ph.steric_rate,
-            (Section::Physics, "notch_rate") => ph.notch_rate,
-            (Section::Physics, "notch_onset") => ph.notch_onset.to_degrees(),
-            (Section::Physics, "align_length") => ph.align_length,
-            (Section::Physics, "contact_rate") => ph.contact_rate,
-            (Section::Integrator, "dt") => it.dt,
-            (Section::Integrator, "duration") => it.duration,
-            (Section::Integrator, "record_every") => it.record_every as f64,
-            (Section::Paper, "k") => scene.paper.k,
-            (Section::Paper, "noise") => scene.paper.noise,
-            _ => continue,
-        };
-        v.push((format!("{}.{}", p.section.table(), p.key), Attr::F64(val)));
-    }
-    v.push((
-        "integrator.scheme".into(),
-        s(match it.scheme {
-            Scheme::Consistent => "consistent",
-            Scheme::Paper => "paper",
-        }),
-    ));
-    v.push((
-        "physics.notch_form".into(),
-        s(match ph.notch_form {
-            NotchForm::Literal => "literal",
-            NotchForm::Continuous => "continuous",
-        }),
-    ));
-    for (i, ch) in scene.linkbots.iter().enumerate() {
-        let k = |name: &str| format!("linkbot{i}.{name}");
-        v.push((k("n"), Attr::F64(ch.n as f64)));
-        v.push((k("l"), Attr::F64(ch.l)));
-        v.push((k("theta_c"), Attr::F64(ch.theta_c.to_degrees())));
-        v.push((k("theta_s"), Attr::F64(ch.theta_s.to_degrees())));
-        v.push((k("alpha_s"), Attr::F64(ch.alpha_s.to_degrees())));
-        v.push((k("alpha_c"), Attr::F64(ch.alpha_c(ph.d).to_degrees())));
-    }
-    v
+    linkbots_sim::params::resolved(&plan.scene)
+        .into_iter()
+        .map(|(k, v)| match v {
+            Resolved::Num(x) => (k, Attr::F64(x)),
+            Resolved::Text(t) => (k, s(t)),
+        })
+        .collect()
 }
 
 /// What a file of point `p` says about itself. `block` is `Some(b)` for a block file.
@@ -150,7 +78,7 @@ fn root_attrs(
     vec![
         ("format_version".into(), Attr::I64(FORMAT_VERSION)),
         ("linkbots_version".into(), s(linkbots_sim::VERSION)),
-        ("created".into(), s(&now())),
+        ("created".into(), s(&linkbots_h5::now_iso8601())),
         (
             "kind".into(),
             s(if block.is_some() { "block" } else { "point" }),

@@ -14,10 +14,12 @@
 
 mod error;
 mod read;
+mod time;
 mod write;
 
 pub use error::H5Error;
 pub use read::H5Reader;
+pub use time::{iso_utc, now_iso8601};
 pub use write::write_atomic;
 
 /// An attribute value.

@@ -457,18 +457,17 @@ impl Cx<'_> {
         let mut scene = Scene::empty(self.string(root, "name", &Path_::top(""))?.unwrap_or(name));
         if let Some(t) = self.subtable(root, "integrator")? {
             let at = Path_::table("integrator");
-            self.unknown_keys(t, &["scheme", "dt", "duration", "record_every"], &at)?;
-            let it = &mut scene.integrator;
-            it.scheme = self.choice(
+            self.unknown_keys(
                 t,
-                "scheme",
-                &[("consistent", Scheme::Consistent), ("paper", Scheme::Paper)],
-                Scheme::Consistent,
+                &["scheme", "dt", "duration", "record_every", "substeps"],
                 &at,
             )?;
+            let it = &mut scene.integrator;
+            it.scheme = self.choice(t, "scheme", &Scheme::ALL, Scheme::Consistent, &at)?;
             it.dt = self.param(t, Section::Integrator, "dt", &at)?;
             it.duration = self.param(t, Section::Integrator, "duration", &at)?;
             it.record_every = self.param(t, Section::Integrator, "record_every", &at)? as u64;
+            it.substeps = self.param(t, Section::Integrator, "substeps", &at)? as u64;
         }
         if let Some(t) = self.subtable(root, "physics")? {
             let at = Path_::table("physics");

@@ -21,13 +21,35 @@ use crate::topology::{neutral_positions, shape_positions, straight_positions};
 /// One value per lane.
 pub type Lane = [f64; LANES];
 
-/// Where and when a lane went non-finite.
+/// Why a lane was stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FailureKind {
+    /// A position or heading became NaN or infinite.
+    NonFinite,
+    /// A link stretched or shrank by more than its rest length: the chain has come apart, which
+    /// only an unstable step produces.
+    LinkBroken,
+}
+
+impl FailureKind {
+    /// Name used in outputs and messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            FailureKind::NonFinite => "non-finite",
+            FailureKind::LinkBroken => "link-broken",
+        }
+    }
+}
+
+/// Where and when a lane went unstable.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Failure {
-    /// Steps taken when the first non-finite value appeared.
+    /// Steps taken when the problem was detected.
     pub step: u64,
-    /// First offending bot (global index).
+    /// First offending bot (global index; the inner bot of a broken link).
     pub bot: usize,
+    /// What went wrong.
+    pub kind: FailureKind,
 }
 
 /// Initial conditions could not be drawn.
@@ -78,6 +100,10 @@ pub struct Batch {
     pub(crate) ref_y: Vec<Lane>,
     /// Instruction set chosen once, at creation.
     isa: dispatch::Isa,
+    /// Per lane, the first link found broken this step (set by the links kernel).
+    pub(crate) broken: [Option<usize>; LANES],
+    /// Noise accumulator for coarse runs that reuse fine increments.
+    pub(crate) noise_sum: Vec<Lane>,
 }
 
 /// Attempts at redrawing a jittered initial condition that overlaps before giving up.
@@ -246,6 +272,8 @@ impl Batch {
             ref_x: z(),
             ref_y: z(),
             isa: dispatch::Isa::best(),
+            broken: [None; LANES],
+            noise_sum: Vec::new(),
         };
         for l in 0..replicas.len() {
             let mut tries = 0;
@@ -307,37 +335,49 @@ impl Batch {
     }
 
     /// The step itself; `#[inline(always)]` so each dispatch target compiles its own copy.
+    ///
+    /// With `plan.substeps = m > 1` the stiff stages (forces, update, objects, walls) run m times
+    /// at dt/m, each taking 1/m of the step's noise, and the crest limits run once at the end.
     #[inline(always)]
     pub(crate) fn step_body(&mut self, plan: &Plan) {
-        if plan.has_forces() {
-            for f in self.fx.iter_mut().chain(self.fy.iter_mut()) {
-                *f = [0.0; LANES];
-            }
-        }
-        for &k in &plan.kernels {
-            match k {
-                Kernel::Links => kernels::links(plan, self),
-                Kernel::Sterics | Kernel::InterChainSterics => {}
-                Kernel::Notch => kernels::notch(plan, self),
-                Kernel::Objects => kernels::object_forces(plan, self),
-                // Applied by the update, walls and crest stages below.
-                Kernel::Propulsion
-                | Kernel::TranslationalNoise
-                | Kernel::RotationalNoise
-                | Kernel::Walls
-                | Kernel::Crest => {}
-            }
-        }
-        if plan.runs(Kernel::Sterics) || plan.runs(Kernel::InterChainSterics) {
-            kernels::sterics(plan, self);
-        }
         kernels::draw_noise(plan, self);
-        kernels::update(plan, self);
-        if plan.runs(Kernel::Objects) {
-            kernels::move_objects(plan, self);
-        }
-        if plan.runs(Kernel::Walls) {
-            kernels::walls(plan, self);
+        let m = plan.substeps;
+        let frac = 1.0 / m as f64;
+        for sub in 0..m {
+            if sub > 0 && plan.runs(Kernel::Notch) {
+                kernels::bar_angles(plan, self); // notches need the bar angles of this substep
+            }
+            if plan.has_forces() {
+                for f in self.fx.iter_mut().chain(self.fy.iter_mut()) {
+                    *f = [0.0; LANES];
+                }
+            }
+            for &k in &plan.kernels {
+                match k {
+                    Kernel::Links => kernels::links(plan, self),
+                    Kernel::Notch => kernels::notch(plan, self),
+                    Kernel::Objects => kernels::object_forces(plan, self),
+                    // Sterics run once below for both pair kinds; the rest are stages that
+                    // follow the forces.
+                    Kernel::Sterics
+                    | Kernel::InterChainSterics
+                    | Kernel::Propulsion
+                    | Kernel::TranslationalNoise
+                    | Kernel::RotationalNoise
+                    | Kernel::Walls
+                    | Kernel::Crest => {}
+                }
+            }
+            if plan.runs(Kernel::Sterics) || plan.runs(Kernel::InterChainSterics) {
+                kernels::sterics(plan, self);
+            }
+            kernels::update(plan, self, frac);
+            if plan.runs(Kernel::Objects) {
+                kernels::move_objects(plan, self, frac);
+            }
+            if plan.runs(Kernel::Walls) {
+                kernels::walls(plan, self);
+            }
         }
         if plan.runs(Kernel::Crest) {
             kernels::bar_angles(plan, self);

@@ -7,7 +7,7 @@
 //!
 //! Forces are mobility-weighted: a "force" here is the velocity (cm/s) it produces.
 
-use crate::batch::{Batch, Failure, Lane};
+use crate::batch::{Batch, Failure, FailureKind, Lane};
 use crate::geometry::signed_distance;
 use crate::math::{atan2, exp, round, sin_cos, wrap_half};
 use crate::plan::{HeadingRule, Plan};
@@ -23,10 +23,12 @@ pub fn links(plan: &Plan, b: &mut Batch) {
         let (i, j) = (link.inner, link.outer);
         let (mut fxi, mut fyi) = (b.fx[i], b.fy[i]);
         let (mut fxj, mut fyj) = (b.fx[j], b.fy[j]);
+        let mut broken = [false; LANES];
         for l in 0..LANES {
             let dx = b.x[j][l] - b.x[i][l];
             let dy = b.y[j][l] - b.y[i][l];
             let r = (dx * dx + dy * dy).sqrt();
+            broken[l] = (r - link.rest).abs() > link.rest;
             // r = 0 only for coincident bots: push them apart along x rather than divide by 0.
             let pos = r > 0.0;
             let inv = if pos { 1.0 / r } else { 0.0 };
@@ -42,6 +44,13 @@ pub fn links(plan: &Plan, b: &mut Batch) {
             fyj[l] -= f * uy;
         }
         (b.fx[i], b.fy[i], b.fx[j], b.fy[j]) = (fxi, fyi, fxj, fyj);
+        if broken.iter().any(|&x| x) {
+            for l in 0..LANES {
+                if broken[l] && b.broken[l].is_none() {
+                    b.broken[l] = Some(i);
+                }
+            }
+        }
     }
 }
 
@@ -293,25 +302,31 @@ pub fn draw_noise(plan: &Plan, b: &mut Batch) {
         return;
     }
     let nb = plan.topo.bots;
-    // Slots used per bot: x and y if translational, heading if rotational. Normals come in
-    // Box-Muller pairs; an odd one left over is kept for the next step, so every normal of a
-    // replica's stream is used, in order.
+    // Slots used per bot: x and y if translational, heading if rotational.
     let per = 2 * usize::from(trans) + usize::from(rot);
     let total = per * nb;
-    let mut k = 0;
-    if let Some(z) = b.spare.take() {
-        b.noise[0] = z;
-        k = 1;
-    }
-    while k < total {
-        let (z0, z1) = b.rng.normal_pair();
-        b.noise[k] = z0;
-        if k + 1 < total {
-            b.noise[k + 1] = z1;
-        } else {
-            b.spare = Some(z1);
+    let c = plan.noise_substeps;
+    if c <= 1 {
+        fill_normals(b, total);
+    } else {
+        // Sum c fine draws per slot: the coarse step's increment is exactly the sum of the c fine
+        // increments a run at dt / c with the same seed would use.
+        b.noise_sum.resize(total, [0.0; LANES]);
+        b.noise_sum[..total].fill([0.0; LANES]);
+        for _ in 0..c {
+            fill_normals(b, total);
+            for k in 0..total {
+                for l in 0..LANES {
+                    b.noise_sum[k][l] += b.noise[k][l];
+                }
+            }
         }
-        k += 2;
+        let norm = 1.0 / (c as f64).sqrt();
+        for k in 0..total {
+            for l in 0..LANES {
+                b.noise[k][l] = b.noise_sum[k][l] * norm;
+            }
+        }
     }
     if let Some(f) = plan.noise_frame {
         for bot in 0..nb {
@@ -330,16 +345,41 @@ pub fn draw_noise(plan: &Plan, b: &mut Batch) {
     }
 }
 
-/// Position and heading update: propulsion, forces, noise, and the heading rule.
+/// The next `total` normals of every lane's stream, in order, into `b.noise[..total]`.
+/// Normals come in Box-Muller pairs; an odd one left over is kept for the next call, so every
+/// normal of a replica's stream is used, in order.
 #[inline(always)]
-pub fn update(plan: &Plan, b: &mut Batch) {
-    let dt = plan.dt;
+fn fill_normals(b: &mut Batch, total: usize) {
+    let mut k = 0;
+    if total > 0
+        && let Some(z) = b.spare.take()
+    {
+        b.noise[0] = z;
+        k = 1;
+    }
+    while k < total {
+        let (z0, z1) = b.rng.normal_pair();
+        b.noise[k] = z0;
+        if k + 1 < total {
+            b.noise[k + 1] = z1;
+        } else {
+            b.spare = Some(z1);
+        }
+        k += 2;
+    }
+}
+
+/// Position and heading update over `frac` of a step: propulsion, forces, `frac` of the step's
+/// noise (sub-steps share it evenly), and the heading rule.
+#[inline(always)]
+pub fn update(plan: &Plan, b: &mut Batch, frac: f64) {
+    let dt = plan.dt * frac;
     let v0 = plan.v0;
     let trans = plan.trans_amp > 0.0;
     let rot = plan.rot_amp > 0.0;
     let per = 2 * usize::from(trans) + usize::from(rot);
-    let ta = if trans { plan.trans_amp } else { 0.0 };
-    let ra = if rot { plan.rot_amp } else { 0.0 };
+    let ta = if trans { plan.trans_amp * frac } else { 0.0 };
+    let ra = if rot { plan.rot_amp * frac } else { 0.0 };
     let forces = plan.has_forces();
     let zero = [0.0; LANES];
     let noise = |b: &Batch, i: usize| {
@@ -392,10 +432,11 @@ pub fn update(plan: &Plan, b: &mut Batch) {
     }
 }
 
-/// Moves objects by their accumulated velocities, then keeps them out of walls.
+/// Moves objects by their accumulated velocities over `frac` of a step, then keeps them out of
+/// walls.
 #[inline(always)]
-pub fn move_objects(plan: &Plan, b: &mut Batch) {
-    let dt = plan.dt;
+pub fn move_objects(plan: &Plan, b: &mut Batch, frac: f64) {
+    let dt = plan.dt * frac;
     for o in 0..b.ox.len() {
         for l in 0..LANES {
             b.ox[o][l] += b.ofx[o][l] * dt;
@@ -599,7 +640,7 @@ pub fn crest(plan: &Plan, b: &mut Batch) {
     }
 }
 
-/// Records the first non-finite position or heading of each real lane.
+/// Records the first non-finite position or heading, or broken link, of each real lane.
 #[inline(always)]
 pub fn check_finite(b: &mut Batch) {
     let mut bad = [false; LANES];
@@ -609,19 +650,31 @@ pub fn check_finite(b: &mut Batch) {
             bad[l] |= !ok;
         }
     }
-    if !bad.iter().any(|&x| x) {
+    let broken = b.broken;
+    if !bad.iter().any(|&x| x) && broken.iter().all(|x| x.is_none()) {
         return;
     }
+    b.broken = [None; LANES];
     for l in 0..b.failed.len() {
-        if b.failed[l].is_some() || !bad[l] {
+        if b.failed[l].is_some() {
             continue;
         }
-        let bot = (0..b.x.len()).find(|&i| {
+        let nonfinite = (0..b.x.len()).find(|&i| {
             !(b.x[i][l].is_finite() && b.y[i][l].is_finite() && b.phi[i][l].is_finite())
         });
-        if let Some(bot) = bot {
-            b.failed[l] = Some(Failure { step: b.step, bot });
-        }
+        b.failed[l] = match (nonfinite, broken[l]) {
+            (Some(bot), _) => Some(Failure {
+                step: b.step,
+                bot,
+                kind: FailureKind::NonFinite,
+            }),
+            (None, Some(bot)) => Some(Failure {
+                step: b.step,
+                bot,
+                kind: FailureKind::LinkBroken,
+            }),
+            (None, None) => None,
+        };
     }
 }
 

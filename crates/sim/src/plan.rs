@@ -133,6 +133,12 @@ pub struct Plan {
     pub objects: Vec<PlannedObject>,
     /// Optional noise transform (symmetry tests).
     pub noise_frame: Option<NoiseFrame>,
+    /// Stiff sub-steps per step (1 unless the scheme is `Substep`).
+    pub substeps: usize,
+    /// Each step's noise is the sum of this many unit normals per slot, divided by its square
+    /// root: a run at dt = c dt_f then uses exactly the summed Brownian increments of the run at
+    /// dt_f with the same seed (strong-convergence studies; 1 otherwise).
+    pub noise_substeps: usize,
     /// Whether any force kernel runs (cached: asked every step).
     forces: bool,
 }
@@ -254,6 +260,12 @@ impl Plan {
             walls: scene.walls.clone(),
             objects,
             noise_frame: None,
+            substeps: if it.scheme == Scheme::Substep {
+                it.substeps.max(1) as usize
+            } else {
+                1
+            },
+            noise_substeps: 1,
             scene: scene.clone(),
         }
     }
@@ -317,6 +329,12 @@ impl Plan {
                 .fold(0.0, f64::max);
             effects.push(("objects", 1.0 + m, ph.contact_rate));
         }
+        // Sub-stepping runs every stiff effect at dt / substeps.
+        let sub = if self.scene.integrator.scheme == Scheme::Substep {
+            self.scene.integrator.substeps.max(1) as f64
+        } else {
+            1.0
+        };
         let mut best = StabilityLimit {
             dt_max: f64::INFINITY,
             effect: "none",
@@ -325,7 +343,7 @@ impl Plan {
             let dt_max = if paper {
                 (2.0 / (factor * self.scene.paper.k)).sqrt()
             } else {
-                2.0 / (factor * rate)
+                2.0 * sub / (factor * rate)
             };
             if dt_max < best.dt_max {
                 best = StabilityLimit {

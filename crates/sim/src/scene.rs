@@ -16,6 +16,28 @@ pub enum Scheme {
     /// The paper's literal map: mobility dt, spring rates k*dt, per-step velocity noise, heading =
     /// direction of the full velocity.
     Paper,
+    /// The consistent model with the stiff effects (links, sterics, notches, contacts, walls)
+    /// sub-stepped `substeps` times per step and the noise and crest limits once per step
+    /// (multiple time stepping; `docs/accuracy.md`).
+    Substep,
+}
+
+impl Scheme {
+    /// Every scheme with its scene-file name, the one place the names are spelled.
+    pub const ALL: [(&'static str, Scheme); 3] = [
+        ("consistent", Scheme::Consistent),
+        ("paper", Scheme::Paper),
+        ("substep", Scheme::Substep),
+    ];
+
+    /// The scene-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Consistent => "consistent",
+            Scheme::Paper => "paper",
+            Scheme::Substep => "substep",
+        }
+    }
 }
 
 /// How the notch barrier grows past the limit (excess angle g, radians).
@@ -102,6 +124,8 @@ pub struct Integrator {
     pub duration: f64,
     /// Record every k-th step.
     pub record_every: u64,
+    /// Stiff sub-steps per step (`Scheme::Substep` only).
+    pub substeps: u64,
 }
 
 impl Default for Integrator {
@@ -111,6 +135,7 @@ impl Default for Integrator {
             dt: default_of(Section::Integrator, "dt"),
             duration: default_of(Section::Integrator, "duration"),
             record_every: default_of(Section::Integrator, "record_every") as u64,
+            substeps: default_of(Section::Integrator, "substeps") as u64,
         }
     }
 }
