@@ -181,7 +181,18 @@ fn run_sweep(sweep_path: &Path, o: &RunOpts) -> Result<(), String> {
         return Err("--threads 0: allowed: 1 or more (leave it out for all cores)".into());
     }
     let sweep = load(sweep_path, o.seeds)?;
-    let threads = o.threads.unwrap_or_else(|| {
+    run_loaded(&sweep, out, o.threads, shard)
+}
+
+/// Runs a loaded sweep into `out` (also used by `linkbots reproduce`), with progress and a
+/// summary on stderr.
+pub fn run_loaded(
+    sweep: &linkbots_ensemble::Sweep,
+    out: &Path,
+    threads_opt: Option<usize>,
+    shard: Option<(usize, usize)>,
+) -> Result<(), String> {
+    let threads = threads_opt.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1)
@@ -201,10 +212,10 @@ fn run_sweep(sweep_path: &Path, o: &RunOpts) -> Result<(), String> {
             .unwrap_or_default()
     );
     let opts = Options {
-        threads: o.threads,
+        threads: threads_opt,
         shard,
     };
-    let sum = linkbots_ensemble::run(&sweep, out, &opts, &|p| rep.report(p));
+    let sum = linkbots_ensemble::run(sweep, out, &opts, &|p| rep.report(p));
     if rep.tty {
         eprintln!();
     }

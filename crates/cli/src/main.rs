@@ -1,9 +1,11 @@
 //! `linkbots`: the command line. Wires scene files, the engine and HDF5 output together; every
 //! user-facing error is printed as one line naming the file and field, with a non-zero exit.
 
+mod analyze_cmd;
 mod bench;
 mod ensemble_cmd;
 mod output;
+mod reproduce_cmd;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use linkbots_scene::{Overrides, load, with_overrides};
@@ -75,6 +77,21 @@ enum Command {
         #[arg(long)]
         markdown: bool,
     },
+    /// Run the stale stages of a pipeline manifest (ensembles, analyses, figures).
+    Reproduce {
+        /// Pipeline manifest.
+        #[arg(default_value = "pipelines/paper.toml")]
+        manifest: PathBuf,
+        /// Profile: quick (CI-sized) or paper (1000 seeds per point).
+        #[arg(long, default_value = "quick")]
+        profile: String,
+        /// Stages run at once.
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Print the stage graph and what would run; run nothing.
+        #[arg(long)]
+        dry_run: bool,
+    },
     /// Work-precision: every integrator and dt against a fine reference, with error bars and
     /// wall time; writes accuracy.csv and accuracy.md.
     Accuracy {
@@ -109,6 +126,15 @@ enum Command {
     /// Run a sweep of a scene over parameters and seeds into one HDF5 file per point; resumable,
     /// shardable (`ensemble run`, `ensemble slurm`, `ensemble merge`).
     Ensemble(ensemble_cmd::EnsembleArgs),
+    /// Analyse an ensemble directory: MSD, gaits, escape/passage, transport, shape modes; tidy
+    /// Parquet + CSV tables (one row per run and one per sweep point).
+    Analyze(analyze_cmd::AnalyzeArgs),
+    /// Fit D_t, D_r and v0 to a measured MSD curve (CSV: lag, msd[, se]) and print them as a
+    /// `[physics]` snippet for a scene file.
+    Calibrate {
+        /// CSV file with columns lag (s) and msd (cm^2), optional se.
+        csv: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -219,6 +245,12 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
+        Command::Reproduce {
+            manifest,
+            profile,
+            jobs,
+            dry_run,
+        } => reproduce_cmd::run(&manifest, &profile, jobs, dry_run),
         Command::Accuracy {
             scene,
             replicas,
@@ -241,6 +273,8 @@ fn run(cli: Cli) -> Result<(), String> {
             }),
         ),
         Command::Ensemble(a) => ensemble_cmd::run(a),
+        Command::Analyze(a) => analyze_cmd::run(a),
+        Command::Calibrate { csv } => analyze_cmd::calibrate(&csv),
     }
 }
 

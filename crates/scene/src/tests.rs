@@ -99,7 +99,7 @@ fn dt_above_stability_limit_gives_the_limit() {
     assert_eq!(e.line, Some(3));
     let paper = GOOD.replace("dt = 1e-3", "dt = 2e-3\nscheme = \"paper\"");
     let e = err_of(&paper);
-    assert!(e.to_string().contains("1.58"), "{e}");
+    assert!(e.to_string().contains("1.1314e-3"), "{e}");
 }
 
 #[test]

@@ -104,6 +104,10 @@ pub struct Batch {
     pub(crate) broken: [Option<usize>; LANES],
     /// Noise accumulator for coarse runs that reuse fine increments.
     pub(crate) noise_sum: Vec<Lane>,
+    /// Positions before the last update (a bot that no position satisfies every wall for stays
+    /// there); kept only for scenes with several walls.
+    pub(crate) prev_x: Vec<Lane>,
+    pub(crate) prev_y: Vec<Lane>,
 }
 
 /// Attempts at redrawing a jittered initial condition that overlaps before giving up.
@@ -274,6 +278,8 @@ impl Batch {
             isa: dispatch::Isa::best(),
             broken: [None; LANES],
             noise_sum: Vec::new(),
+            prev_x: Vec::new(),
+            prev_y: Vec::new(),
         };
         for l in 0..replicas.len() {
             let mut tries = 0;
@@ -370,6 +376,10 @@ impl Batch {
             }
             if plan.runs(Kernel::Sterics) || plan.runs(Kernel::InterChainSterics) {
                 kernels::sterics(plan, self);
+            }
+            if plan.walls.len() > 1 {
+                self.prev_x.clone_from(&self.x);
+                self.prev_y.clone_from(&self.y);
             }
             kernels::update(plan, self, frac);
             if plan.runs(Kernel::Objects) {

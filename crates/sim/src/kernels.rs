@@ -500,9 +500,10 @@ fn nearest_lanes(w: &Wall, x: &Lane, y: &Lane) -> (Lane, Lane) {
     (qx, qy)
 }
 
-/// Moves every lane's point out to distance `r` from wall `w` where it is closer.
+/// Moves every lane's point out to distance `r` from wall `w` where it is closer; returns whether
+/// any lane moved.
 #[inline(always)]
-fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane) {
+fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane) -> bool {
     let (qx, qy) = nearest_lanes(w, x, y);
     // Direction used when a point sits exactly on the wall: the segment's left normal, or toward
     // an arc's centre. Precomputed so the lane loop has no branches.
@@ -523,7 +524,7 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane) {
         any |= dx * dx + dy * dy < r * r;
     }
     if !any {
-        return;
+        return false;
     }
     for l in 0..LANES {
         let (dx, dy) = (x[l] - qx[l], y[l] - qy[l]);
@@ -547,17 +548,65 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane) {
         x[l] = if inside { qx[l] + r * ux } else { x[l] };
         y[l] = if inside { qy[l] + r * uy } else { y[l] };
     }
+    true
 }
+
+/// Lanes whose point is inside wall `w` by more than rounding.
+#[inline(always)]
+fn inside_wall(w: &Wall, r: f64, x: &Lane, y: &Lane) -> [bool; LANES] {
+    let (qx, qy) = nearest_lanes(w, x, y);
+    let lim = (r - 1e-9) * (r - 1e-9);
+    let mut out = [false; LANES];
+    for l in 0..LANES {
+        let (dx, dy) = (x[l] - qx[l], y[l] - qy[l]);
+        out[l] = dx * dx + dy * dy < lim;
+    }
+    out
+}
+
+/// Most projection sweeps over several walls before a bot is declared stuck.
+const WALL_SWEEPS: usize = 16;
 
 /// Walls: a bot closer than d/2 to a wall is moved out along the wall normal; its heading is left
 /// alone, so bots keep pushing into walls (which is what makes the stationary gait possible).
+///
+/// With several walls the projections are repeated (Gauss-Seidel, at most [`WALL_SWEEPS`]
+/// sweeps) until none moves the bot. Where no position satisfies every wall (a gap narrower
+/// than d) the sweeps cannot converge; the bot then stays where it was at the start of the step,
+/// which did satisfy them: it cannot enter the gap, and never ends a step inside a wall.
 #[inline(always)]
 pub fn walls(plan: &Plan, b: &mut Batch) {
     let r = plan.radius;
-    for w in &plan.walls {
+    if plan.walls.len() == 1 {
+        let w = &plan.walls[0];
         for i in 0..b.x.len() {
             push_out(w, r, &mut b.x[i], &mut b.y[i]);
         }
+        return;
+    }
+    for i in 0..b.x.len() {
+        let (mut x, mut y) = (b.x[i], b.y[i]);
+        for _ in 0..WALL_SWEEPS {
+            let mut moved = false;
+            for w in &plan.walls {
+                moved |= push_out(w, r, &mut x, &mut y);
+            }
+            if !moved {
+                break;
+            }
+        }
+        let mut stuck = [false; LANES];
+        for w in &plan.walls {
+            let inside = inside_wall(w, r, &x, &y);
+            for l in 0..LANES {
+                stuck[l] |= inside[l];
+            }
+        }
+        for l in 0..LANES {
+            x[l] = if stuck[l] { b.prev_x[i][l] } else { x[l] };
+            y[l] = if stuck[l] { b.prev_y[i][l] } else { y[l] };
+        }
+        (b.x[i], b.y[i]) = (x, y);
     }
 }
 

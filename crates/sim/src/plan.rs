@@ -339,6 +339,23 @@ impl Plan {
             dt_max: f64::INFINITY,
             effect: "none",
         };
+        // The literal notch is a jump, not a stiffness: at the limit it kicks the three bots of
+        // a joint by kappa |grad g| dt ~ kappa dt / L per step. Past about 10 % of L per step the
+        // chatter breaks links (the paper map broke links at 0.9 of its spring limit), so that
+        // kick is bounded too: kappa dt / L < 0.1 L, with kappa = k dt for the paper map.
+        if self.runs(Kernel::Notch) && self.notch_form == NotchForm::Literal {
+            let dt_max = if paper {
+                min_l * (0.1 / self.scene.paper.k).sqrt()
+            } else {
+                0.1 * min_l * min_l / ph.notch_rate * sub
+            };
+            if dt_max < best.dt_max {
+                best = StabilityLimit {
+                    dt_max,
+                    effect: "notch (literal jump)",
+                };
+            }
+        }
         for (name, factor, rate) in effects {
             let dt_max = if paper {
                 (2.0 / (factor * self.scene.paper.k)).sqrt()

@@ -1,6 +1,7 @@
 //! The standard benchmark scenes, built in code so benchmarks need no files.
 //!
-//! Same set in `linkbots bench` and the criterion bench in `benches/step.rs`.
+//! Same set in `linkbots bench` and the criterion bench in `benches/step.rs`: a free bot, N = 7
+//! free, at a wall and with a disc, N = 31 at a wall, two and ten link-bots at a wall.
 
 use crate::scene::{LinkbotSpec, ObjectShape, ObjectSpec, Scene, Wall};
 
@@ -55,5 +56,13 @@ pub fn standard_scenes() -> Vec<(&'static str, Scene)> {
     s.linkbots.push(chain(7, [12.0, -1.5]));
     s.walls.push(wall());
     out.push(("two-linkbots", s));
+    // Ten chains side by side at one wall, 12 cm apart: inter-chain sterics through the
+    // neighbour list, so the cost per bot-step should not grow with the number of chains.
+    let mut s = Scene::empty("ten-linkbots");
+    for k in 0..10 {
+        s.linkbots.push(chain(7, [12.0 * k as f64, -1.5]));
+    }
+    s.walls.push(wall());
+    out.push(("ten-linkbots", s));
     out
 }

@@ -59,13 +59,16 @@ fn wall_and_object_and_second_chain_add_their_kernels() {
 }
 
 #[test]
-fn paper_map_stability_limit_matches_4_k_dt2_below_2() {
+fn paper_map_limits_are_its_springs_and_its_notch_jump() {
     let mut s = common::wall_scene(20.0, 15.0, 1.0);
     s.integrator.scheme = linkbots_sim::Scheme::Paper;
     let lim = Plan::compile(&s).stability_limit();
+    // Springs alone: 4 k dt^2 < 2, i.e. 1.58e-3 s. The literal notch kick k dt^2 / L must stay
+    // below 0.1 L, i.e. dt < L sqrt(0.1 / k) = 1.13e-3 s, which admits the paper's dt = 1e-3 s.
     assert!(
-        (lim.dt_max - (0.5f64 / 2e5).sqrt()).abs() < 1e-12,
+        (lim.dt_max - 1.6 * (0.1f64 / 2e5).sqrt()).abs() < 1e-12,
         "{lim:?}"
     );
-    assert_eq!(lim.effect, "links");
+    assert!(lim.dt_max < (0.5f64 / 2e5).sqrt() && lim.dt_max > 1e-3);
+    assert_eq!(lim.effect, "notch (literal jump)");
 }

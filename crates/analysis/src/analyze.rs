@@ -1,0 +1,718 @@
+//! Per-point analysis: turns one [`PointData`] into run rows, one point row and the long tables
+//! (MSD curve, Kaplan-Meier steps, shape modes). Which analyses apply follows from the scene:
+//!
+//! | scene has | analysis |
+//! |---|---|
+//! | anything | MSD of chain 0's centre bot; ABP fit (D_t, D_r, v0) when there are no walls and no objects |
+//! | a straight first `[[wall]]` | gaits along it |
+//! | a wall with a gap, or several straight walls that are not a channel | passage (all straight walls crossed), Kaplan-Meier |
+//! | two parallel straight walls with the chain starting between them | channel: speed along the axis |
+//! | an arc wall the chain starts outside of | leaving the curved surface (KM) and the arc length travelled first |
+//! | objects | transport classes of object 0 |
+//! | full-chain tracks | shape modes (SVD) |
+//! | always | reaching the event boundary (KM) |
+
+use crate::fit::fit_abp;
+use crate::gait::{Gait, GaitParams, classify as classify_gait};
+use crate::msd::{ensemble_msd, log_lags};
+use crate::point::{PointData, Wall};
+use crate::shape::shape_modes;
+use crate::stats::{Z95, kaplan_meier, km_median, mean_se, wilson};
+use crate::transport::{CLASSES, TransportParams, classify as classify_transport};
+
+/// A table cell.
+#[derive(Debug, Clone, PartialEq)]
+pub enum V {
+    /// A float; non-finite becomes null in the tables ("not applicable / not estimable").
+    F(f64),
+    /// An integer.
+    I(i64),
+    /// Text.
+    S(String),
+}
+
+/// One table row: `(column, value)` in column order; rows of one table may have different
+/// columns (points of different sweeps), missing cells become null.
+pub type Row = Vec<(String, V)>;
+
+/// Which analyses to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Analysis {
+    /// Mean squared displacement (and the ABP fit where it applies).
+    Msd,
+    /// Gait classification at a wall.
+    Gait,
+    /// Escape and passage: gaps, broken walls, curved surfaces, channels, the event boundary.
+    Escape,
+    /// Transport of a mobile object.
+    Transport,
+    /// Shape modes of full-chain tracks.
+    Shape,
+}
+
+impl Analysis {
+    /// Every analysis, in table order.
+    pub const ALL: [Analysis; 5] = [
+        Analysis::Msd,
+        Analysis::Gait,
+        Analysis::Escape,
+        Analysis::Transport,
+        Analysis::Shape,
+    ];
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Analysis::Msd => "msd",
+            Analysis::Gait => "gait",
+            Analysis::Escape => "escape",
+            Analysis::Transport => "transport",
+            Analysis::Shape => "shape",
+        }
+    }
+
+    /// Parses a command-line name.
+    pub fn parse(s: &str) -> Option<Analysis> {
+        Analysis::ALL.into_iter().find(|a| a.name() == s)
+    }
+}
+
+/// Options of `analyze`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Gait thresholds (its `transient` is also skipped by the shape modes and channel speed).
+    pub gait: GaitParams,
+    /// Transport thresholds.
+    pub transport: TransportParams,
+    /// Number of log-spaced MSD lags.
+    pub lags: usize,
+    /// Smallest MSD lag (s); default one frame.
+    pub min_lag: Option<f64>,
+    /// Largest MSD lag (s); default half the run.
+    pub max_lag: Option<f64>,
+    /// Analyses the user asked for explicitly: one that does not apply is an error. Empty means
+    /// every analysis that applies, with a note for the others.
+    pub only: Vec<Analysis>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            gait: GaitParams::default(),
+            transport: TransportParams::default(),
+            lags: 30,
+            min_lag: None,
+            max_lag: None,
+            only: Vec::new(),
+        }
+    }
+}
+
+/// Everything one point contributes to the tables.
+#[derive(Debug, Clone, Default)]
+pub struct PointOut {
+    /// One row per run.
+    pub runs: Vec<Row>,
+    /// The point's row.
+    pub point: Row,
+    /// MSD curve rows.
+    pub msd: Vec<Row>,
+    /// Kaplan-Meier rows.
+    pub survival: Vec<Row>,
+    /// Shape mode rows.
+    pub modes: Vec<Row>,
+    /// Notes for the user (analyses skipped and why).
+    pub notes: Vec<String>,
+}
+
+fn f(name: &str, v: f64) -> (String, V) {
+    (name.to_string(), V::F(v))
+}
+fn i(name: &str, v: i64) -> (String, V) {
+    (name.to_string(), V::I(v))
+}
+fn s(name: &str, v: &str) -> (String, V) {
+    (name.to_string(), V::S(v.to_string()))
+}
+
+/// The scene's geometry, reduced to what decides the analyses.
+struct Geometry {
+    /// Unit tangent and origin of the first wall when it is straight.
+    gait_wall: Option<([f64; 2], [f64; 2])>,
+    /// Straight walls (index, a, b).
+    segments: Vec<(usize, [f64; 2], [f64; 2])>,
+    channel: bool,
+    barrier: bool,
+    /// Arc the chain starts outside of: centre and radius.
+    obstacle: Option<([f64; 2], f64)>,
+}
+
+fn geometry(p: &PointData) -> Geometry {
+    let segments: Vec<(usize, [f64; 2], [f64; 2])> = p
+        .walls
+        .iter()
+        .enumerate()
+        .filter_map(|(k, w)| match w {
+            Wall::Segment { a, b, .. } => Some((k, *a, *b)),
+            Wall::Arc { .. } => None,
+        })
+        .collect();
+    let unit = |a: [f64; 2], b: [f64; 2]| {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let l = dx.hypot(dy).max(1e-300);
+        [dx / l, dy / l]
+    };
+    let gait_wall = match p.walls.first() {
+        Some(Wall::Segment { a, b, .. }) => Some((unit(*a, *b), *a)),
+        _ => None,
+    };
+    // Start of the centre bot: the first run with a finite frame 0.
+    let start = (0..p.runs)
+        .map(|r| p.centre_at(r, 0, 0))
+        .find(|c| c[0].is_finite())
+        .map(|c| [c[0], c[1]]);
+    let side = |a: [f64; 2], b: [f64; 2], q: [f64; 2]| {
+        ((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])).signum()
+    };
+    let channel = segments.len() >= 2 && {
+        let (_, a0, b0) = segments[0];
+        let (_, a1, b1) = segments[1];
+        let (u0, u1) = (unit(a0, b0), unit(a1, b1));
+        let parallel = (u0[0] * u1[1] - u0[1] * u1[0]).abs() < 0.02;
+        // Between the walls: on opposite sides of them when both are oriented the same way.
+        let dir = (u0[0] * u1[0] + u0[1] * u1[1]).signum();
+        parallel && start.is_some_and(|q| side(a0, b0, q) * side(a1, b1, q) * dir < 0.0)
+    };
+    let has_gap = p
+        .walls
+        .iter()
+        .any(|w| matches!(w, Wall::Segment { gap, .. } if *gap > 0.0));
+    let barrier = !channel && (has_gap || segments.len() >= 2);
+    let obstacle = p.walls.iter().find_map(|w| match w {
+        Wall::Arc { c, r } => start
+            .filter(|q| (q[0] - c[0]).hypot(q[1] - c[1]) > *r)
+            .map(|_| (*c, *r)),
+        Wall::Segment { .. } => None,
+    });
+    Geometry {
+        gait_wall,
+        segments,
+        channel,
+        barrier,
+        obstacle,
+    }
+}
+
+/// Time of the last finite frame of run `r` (its end of observation).
+fn observed_until(p: &PointData, r: usize) -> f64 {
+    let last = (0..p.frames)
+        .rev()
+        .find(|&k| p.centre_at(r, k, 0)[0].is_finite())
+        .unwrap_or(0);
+    p.time.get(last).copied().unwrap_or(0.0)
+}
+
+/// KM rows and a summary (probability of the event by the end with a Greenwood 95 % interval,
+/// median time, counts) under `prefix`.
+fn survival(out: &mut PointOut, point: i64, event: &str, obs: &[(f64, bool)]) {
+    let km = kaplan_meier(obs);
+    for st in &km {
+        out.survival.push(vec![
+            i("point", point),
+            s("event", event),
+            f("time_s", st.time),
+            i("at_risk", st.at_risk as i64),
+            i("events", st.events as i64),
+            i("censored", st.censored as i64),
+            f("survival", st.survival),
+            f("survival_se", st.se),
+        ]);
+    }
+    let (sv, se) = km
+        .last()
+        .map_or((f64::NAN, f64::NAN), |s| (s.survival, s.se));
+    let events = obs.iter().filter(|o| o.1).count();
+    let p = 1.0 - sv;
+    // Greenwood's SE is 0 when S reaches 0 or stays 1 (every run escaped, or none did), which
+    // would claim certainty from a handful of runs: there the Wilson interval of events / runs
+    // is used instead (exact when nothing was censored before the end).
+    let (lo, hi) = if se > 0.0 && sv > 0.0 && sv < 1.0 {
+        ((p - Z95 * se).max(0.0), (p + Z95 * se).min(1.0))
+    } else {
+        let (_, lo, hi) = wilson(events, obs.len());
+        (lo, hi)
+    };
+    out.point.extend([
+        i(&format!("{event}_runs"), obs.len() as i64),
+        i(&format!("{event}_events"), events as i64),
+        i(&format!("{event}_censored"), (obs.len() - events) as i64),
+        f(&format!("{event}_prob"), p),
+        f(&format!("{event}_prob_lo"), lo),
+        f(&format!("{event}_prob_hi"), hi),
+        f(&format!("{event}_median_s"), km_median(&km)),
+    ]);
+}
+
+fn wilson_cols(row: &mut Row, name: &str, k: usize, n: usize) {
+    let (p, lo, hi) = wilson(k, n);
+    row.extend([
+        i(&format!("n_{name}"), k as i64),
+        f(&format!("p_{name}"), p),
+        f(&format!("p_{name}_lo"), lo),
+        f(&format!("p_{name}_hi"), hi),
+    ]);
+}
+
+fn mean_cols(row: &mut Row, name: &str, v: &[f64]) {
+    let (m, se) = mean_se(v);
+    row.extend([f(name, m), f(&format!("{name}_se"), se)]);
+}
+
+/// Analyses one point. Errors (one line, naming the file) for an explicitly requested analysis
+/// that does not apply, and for MSD lags the runs are too short for.
+pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
+    let file = p.path.display().to_string();
+    let wants = |a: Analysis| o.only.is_empty() || o.only.contains(&a);
+    let explicit = |a: Analysis| o.only.contains(&a);
+    let g = geometry(p);
+    let mut out = PointOut::default();
+    let dtf = p.frame_dt();
+    if dtf.is_nan() || dtf <= 0.0 || p.frames < 2 {
+        return Err(format!(
+            "{file}: runs have {} frame(s): nothing to analyse",
+            p.frames
+        ));
+    }
+    let ok: Vec<bool> = p.status.iter().map(|&s| s == 0).collect();
+    let n_ok = ok.iter().filter(|&&b| b).count();
+    out.point.push(i("point", p.index));
+    out.point.push(s("file", &file));
+    for (k, v) in &p.swept {
+        out.point.push(f(k, *v));
+    }
+    for (k, v) in &p.params {
+        out.point.push(f(k, *v));
+    }
+    out.point.extend([
+        i("runs", p.runs as i64),
+        i("ok_runs", n_ok as i64),
+        i("failed_runs", (p.runs - n_ok) as i64),
+        f("duration_s", p.duration()),
+        f("frame_dt_s", dtf),
+    ]);
+    let mut runs: Vec<Row> = (0..p.runs)
+        .map(|r| {
+            vec![
+                i("point", p.index),
+                i("seed_index", p.seed_index.get(r).copied().unwrap_or(-1)),
+                i("status", p.status.get(r).copied().unwrap_or(-1)),
+            ]
+        })
+        .collect();
+
+    // MSD of chain 0's centre bot over the ok runs.
+    if wants(Analysis::Msd) {
+        let max_frames = p.frames - 1;
+        let lo = match o.min_lag {
+            Some(l) => (l / dtf).round().max(1.0) as usize,
+            None => 1,
+        };
+        let hi = match o.max_lag {
+            Some(l) => {
+                let k = (l / dtf).round() as usize;
+                if k > max_frames || l.is_nan() || l <= 0.0 {
+                    return Err(format!(
+                        "{file}: runs are {:.3} s long ({} frames every {dtf} s): too short for a maximum MSD lag of {l} s (at most {:.3} s)",
+                        p.duration(),
+                        p.frames,
+                        max_frames as f64 * dtf
+                    ));
+                }
+                k
+            }
+            None => (max_frames / 2).max(1),
+        };
+        if lo > hi {
+            return Err(format!(
+                "{file}: minimum MSD lag {} s is above the maximum {} s",
+                lo as f64 * dtf,
+                hi as f64 * dtf
+            ));
+        }
+        let lags = log_lags(lo, hi, o.lags);
+        let tracks: Vec<Vec<f64>> = (0..p.runs)
+            .filter(|&r| ok[r])
+            .map(|r| {
+                (0..p.frames)
+                    .flat_map(|k| {
+                        let c = p.centre_at(r, k, 0);
+                        [c[0], c[1]]
+                    })
+                    .collect()
+            })
+            .collect();
+        let (m, se) = ensemble_msd(&tracks, &lags);
+        for (k, &l) in lags.iter().enumerate() {
+            out.msd.push(vec![
+                i("point", p.index),
+                i("lag_frames", l as i64),
+                f("lag_s", l as f64 * dtf),
+                f("msd", m[k]),
+                f("msd_se", se[k]),
+                i("runs", tracks.len() as i64),
+            ]);
+        }
+        let free = p.walls.is_empty() && p.objects == 0;
+        let t: Vec<f64> = lags.iter().map(|&l| l as f64 * dtf).collect();
+        let fit = if free {
+            fit_abp(&t, &m, &se).ok()
+        } else {
+            None
+        };
+        let nan = f64::NAN;
+        let (a, b, c, e) = fit.map_or((nan, nan, nan, [nan; 3]), |q| (q.d_t, q.d_r, q.v0, q.se));
+        out.point.extend([
+            f("fit_d_t", a),
+            f("fit_d_t_se", e[0]),
+            f("fit_d_r", b),
+            f("fit_d_r_se", e[1]),
+            f("fit_v0", c),
+            f("fit_v0_se", e[2]),
+        ]);
+    }
+
+    // Gaits along the first wall.
+    if wants(Analysis::Gait) {
+        match g.gait_wall {
+            None => {
+                let why = if p.walls.is_empty() {
+                    "the scene has no [[wall]]"
+                } else {
+                    "the scene's first [[wall]] is an arc, not a straight segment"
+                };
+                let msg = format!(
+                    "{file}: {why}: gaits are defined by motion along a straight wall, no gait analysis"
+                );
+                if explicit(Analysis::Gait) {
+                    return Err(msg);
+                }
+                out.notes.push(msg);
+            }
+            Some((t, a)) => {
+                let need = o.gait.transient + o.gait.min_window;
+                if p.duration() < need {
+                    let msg = format!(
+                        "{file}: runs are {} s long: too short for gaits (transient {} s + window {} s)",
+                        p.duration(),
+                        o.gait.transient,
+                        o.gait.min_window
+                    );
+                    if explicit(Analysis::Gait) {
+                        return Err(msg);
+                    }
+                    out.notes.push(msg);
+                } else {
+                    gaits(p, o, &ok, t, a, &mut runs, &mut out);
+                }
+            }
+        }
+    }
+
+    if wants(Analysis::Escape) {
+        escape(p, o, &g, &mut runs, &mut out);
+    }
+
+    if wants(Analysis::Transport) {
+        if p.objects == 0 {
+            let msg = format!("{file}: the scene has no [[object]]: no transport analysis");
+            if explicit(Analysis::Transport) {
+                return Err(msg);
+            }
+        } else {
+            transport(p, o, &ok, &mut runs, &mut out);
+        }
+    }
+
+    if wants(Analysis::Shape) {
+        let mut done = false;
+        if let Some((full, n, pos)) = &p.full0 {
+            let skip = ((o.gait.transient / dtf).ceil() as usize).min(p.frames.saturating_sub(2));
+            if let Some(m) = shape_modes(pos, *full, p.frames, *n, skip) {
+                for md in &m.modes {
+                    out.modes.push(vec![
+                        i("point", p.index),
+                        i("mode", md.index as i64),
+                        s("kind", md.kind),
+                        f("amplitude_cm", md.amplitude),
+                        f("variance_fraction", md.variance_fraction),
+                        f("symmetry", md.symmetry),
+                        f("per_run_amplitude_cm", md.per_run.0),
+                        f("per_run_amplitude_se", md.per_run.1),
+                    ]);
+                }
+                for kind in ["breathing", "flapping"] {
+                    let md = m.strongest(kind);
+                    out.point.extend([
+                        f(
+                            &format!("{kind}_amplitude_cm"),
+                            md.map_or(f64::NAN, |x| x.per_run.0),
+                        ),
+                        f(
+                            &format!("{kind}_amplitude_se"),
+                            md.map_or(f64::NAN, |x| x.per_run.1),
+                        ),
+                        f(
+                            &format!("{kind}_variance_fraction"),
+                            md.map_or(f64::NAN, |x| x.variance_fraction),
+                        ),
+                    ]);
+                }
+                out.point.push(i("shape_runs", m.runs as i64));
+                done = true;
+            }
+        }
+        if !done {
+            let msg = format!(
+                "{file}: no usable full-chain tracks (sweep full_tracks = 0, or chain 0 has fewer than 3 bots): no shape modes"
+            );
+            if explicit(Analysis::Shape) {
+                return Err(msg);
+            }
+            out.notes.push(msg);
+        }
+    }
+    out.runs = runs;
+    Ok(out)
+}
+
+fn gaits(
+    p: &PointData,
+    o: &Options,
+    ok: &[bool],
+    t: [f64; 2],
+    a: [f64; 2],
+    runs: &mut [Row],
+    out: &mut PointOut,
+) {
+    let dtf = p.frame_dt();
+    let mut counts = [0usize; 4];
+    let (mut trans_speed, mut period, mut amp, mut speed) = (vec![], vec![], vec![], vec![]);
+    for r in 0..p.runs {
+        let touch = p.touched[r * p.chains];
+        let res = if !ok[r] || touch < 0.0 {
+            crate::gait::classify(&[], dtf, 0.0, &o.gait)
+        } else {
+            let x: Vec<f64> = (0..p.frames)
+                .map(|k| {
+                    let c = p.centre_at(r, k, 0);
+                    (c[0] - a[0]) * t[0] + (c[1] - a[1]) * t[1]
+                })
+                .collect();
+            classify_gait(&x, dtf, o.gait.transient.max(touch), &o.gait)
+        };
+        let k = match res.gait {
+            Gait::Translation => 0,
+            Gait::Oscillation => 1,
+            Gait::Stationary => 2,
+            Gait::Unclassified => 3,
+        };
+        counts[k] += 1;
+        match res.gait {
+            Gait::Translation => trans_speed.push(res.drift_speed.abs()),
+            Gait::Oscillation => {
+                period.push(res.period);
+                amp.push(res.amplitude);
+            }
+            _ => {}
+        }
+        if res.gait != Gait::Unclassified {
+            speed.push(res.mean_speed);
+        }
+        runs[r].extend([
+            s("gait", res.gait.name()),
+            f("drift_speed", res.drift_speed),
+            f("mean_speed", res.mean_speed),
+            i("reversals", res.reversals as i64),
+            f("osc_period_s", res.period),
+            f("osc_amplitude_cm", res.amplitude),
+            f("gait_window_s", res.window),
+        ]);
+    }
+    let classified = counts[0] + counts[1] + counts[2];
+    out.point.push(i("gait_classified", classified as i64));
+    out.point.push(i("gait_unclassified", counts[3] as i64));
+    for (k, name) in ["translation", "oscillation", "stationary"]
+        .iter()
+        .enumerate()
+    {
+        wilson_cols(&mut out.point, name, counts[k], classified);
+    }
+    mean_cols(&mut out.point, "translation_speed", &trans_speed);
+    mean_cols(&mut out.point, "mean_speed", &speed);
+    mean_cols(&mut out.point, "osc_period_s", &period);
+    mean_cols(&mut out.point, "osc_amplitude_cm", &amp);
+}
+
+fn escape(p: &PointData, o: &Options, g: &Geometry, runs: &mut [Row], out: &mut PointOut) {
+    let nw = p.crossed.len().checked_div(p.runs * p.chains).unwrap_or(0);
+    let ends: Vec<f64> = (0..p.runs).map(|r| observed_until(p, r)).collect();
+    // Reaching the event boundary: every scene.
+    let obs: Vec<(f64, bool)> = (0..p.runs)
+        .map(|r| {
+            let t = p.reached_boundary[r * p.chains];
+            if t >= 0.0 {
+                (t, true)
+            } else {
+                (ends[r], false)
+            }
+        })
+        .collect();
+    for (r, ob) in obs.iter().enumerate() {
+        runs[r].push(f("boundary_time_s", if ob.1 { ob.0 } else { f64::NAN }));
+    }
+    survival(out, p.index, "boundary", &obs);
+
+    if g.barrier {
+        let obs: Vec<(f64, bool)> = (0..p.runs)
+            .map(|r| {
+                let times: Vec<f64> = g
+                    .segments
+                    .iter()
+                    .filter(|(w, _, _)| *w < nw)
+                    .map(|(w, _, _)| p.crossed[r * p.chains * nw + w])
+                    .collect();
+                if !times.is_empty() && times.iter().all(|&t| t >= 0.0) {
+                    (times.iter().copied().fold(0.0, f64::max), true)
+                } else {
+                    (ends[r], false)
+                }
+            })
+            .collect();
+        for (r, ob) in obs.iter().enumerate() {
+            runs[r].push(f("passage_time_s", if ob.1 { ob.0 } else { f64::NAN }));
+        }
+        survival(out, p.index, "passage", &obs);
+    }
+
+    if let Some((c, rad)) = g.obstacle {
+        let d = p.param("physics.d");
+        let dtf = p.frame_dt();
+        let mut obs = Vec::new();
+        let mut arcs = Vec::new();
+        for r in 0..p.runs {
+            let touch = p.touched[r * p.chains];
+            let left = p.left_surface[r * p.chains];
+            if touch < 0.0 {
+                runs[r].extend([f("leave_time_s", f64::NAN), f("arc_length_cm", f64::NAN)]);
+                continue;
+            }
+            let (dur, ev) = if left >= 0.0 {
+                (left - touch, true)
+            } else {
+                (ends[r] - touch, false)
+            };
+            obs.push((dur, ev));
+            // Arc length: unwrapped polar angle of the centre bot about the arc centre from
+            // touching to leaving (or the end), times the radius of the bot-centre path.
+            let k0 = (touch / dtf).round() as usize;
+            let k1 = ((if ev { left } else { ends[r] }) / dtf).round() as usize;
+            let mut total = 0.0;
+            let mut prev: Option<f64> = None;
+            for k in k0..=k1.min(p.frames - 1) {
+                let q = p.centre_at(r, k, 0);
+                if !q[0].is_finite() {
+                    break;
+                }
+                let ang = (q[1] - c[1]).atan2(q[0] - c[0]);
+                if let Some(pa) = prev {
+                    let mut da = ang - pa;
+                    while da > std::f64::consts::PI {
+                        da -= 2.0 * std::f64::consts::PI;
+                    }
+                    while da < -std::f64::consts::PI {
+                        da += 2.0 * std::f64::consts::PI;
+                    }
+                    total += da;
+                }
+                prev = Some(ang);
+            }
+            let arc = total.abs() * (rad + d / 2.0);
+            if ev {
+                arcs.push(arc);
+            }
+            runs[r].extend([
+                f("leave_time_s", if ev { dur } else { f64::NAN }),
+                f("arc_length_cm", arc),
+            ]);
+        }
+        survival(out, p.index, "leave_surface", &obs);
+        mean_cols(&mut out.point, "arc_length_before_leaving_cm", &arcs);
+    }
+
+    if g.channel
+        && let Some((t, _)) = g.gait_wall
+    {
+        let dtf = p.frame_dt();
+        let k0 = (o.gait.transient / dtf).ceil() as usize;
+        let mut speeds = Vec::new();
+        for r in 0..p.runs {
+            let last = (0..p.frames)
+                .rev()
+                .find(|&k| p.centre_at(r, k, 0)[0].is_finite())
+                .unwrap_or(0);
+            let v = if last > k0 && p.status[r] == 0 {
+                let (a, b) = (p.centre_at(r, k0, 0), p.centre_at(r, last, 0));
+                ((b[0] - a[0]) * t[0] + (b[1] - a[1]) * t[1]) / ((last - k0) as f64 * dtf)
+            } else {
+                f64::NAN
+            };
+            if v.is_finite() {
+                speeds.push(v.abs());
+            }
+            runs[r].push(f("channel_speed", v));
+        }
+        mean_cols(&mut out.point, "channel_speed", &speeds);
+    }
+}
+
+fn transport(p: &PointData, o: &Options, ok: &[bool], runs: &mut [Row], out: &mut PointOut) {
+    let (shape, size) = p
+        .object_shapes
+        .first()
+        .cloned()
+        .unwrap_or(("disc".to_string(), f64::NAN));
+    let circular = shape == "disc";
+    let d = p.param("physics.d");
+    let mut counts = vec![0usize; CLASSES.len()];
+    let mut disp = Vec::new();
+    let mut n = 0;
+    for r in 0..p.runs {
+        if !ok[r] {
+            runs[r].extend([
+                s("transport", "failed"),
+                f("object_displacement_cm", f64::NAN),
+            ]);
+            continue;
+        }
+        let c: Vec<[f64; 3]> = (0..p.frames).map(|k| p.centre_at(r, k, 0)).collect();
+        let ob: Vec<[f64; 2]> = (0..p.frames)
+            .map(|k| {
+                let q = p.object_at(r, k, 0);
+                [q[0], q[1]]
+            })
+            .collect();
+        let (class, sd) = classify_transport(&c, &ob, size, circular, d, &o.transport);
+        if let Some(k) = CLASSES.iter().position(|c| *c == class) {
+            counts[k] += 1;
+        }
+        n += 1;
+        disp.push(sd);
+        runs[r].extend([s("transport", class), f("object_displacement_cm", sd)]);
+    }
+    out.point.push(s("object_shape", &shape));
+    out.point.push(i("transport_runs", n as i64));
+    for (k, name) in CLASSES.iter().enumerate() {
+        wilson_cols(&mut out.point, name, counts[k], n);
+    }
+    mean_cols(&mut out.point, "object_displacement_cm", &disp);
+}

@@ -1,0 +1,386 @@
+//! Loading one ensemble point file (`DIR/point-NNNN.h5`) into plain arrays.
+//!
+//! Read through [`linkbots_h5::H5Reader`] rather than `linkbots_ensemble::store::read_records`
+//! because that reader needs the sweep's fingerprint and dimensions up front (it exists to
+//! validate resume files); analysis only has the directory, so it reads the shapes from the file
+//! and checks them against each other instead. Every error names the file and the dataset.
+
+use linkbots_h5::{Attr, H5Reader};
+use std::path::{Path, PathBuf};
+use toml::{Table, Value};
+
+/// A wall of the scene, as the analysis needs it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Wall {
+    /// A straight segment `a`-`b`, with an optional gap width (cm).
+    Segment {
+        /// One end (cm).
+        a: [f64; 2],
+        /// The other end (cm).
+        b: [f64; 2],
+        /// Gap width (cm), 0 when none.
+        gap: f64,
+    },
+    /// A circular arc (or circle) of centre `c` and radius `r` (cm).
+    Arc {
+        /// Centre (cm).
+        c: [f64; 2],
+        /// Radius (cm).
+        r: f64,
+    },
+}
+
+/// Everything read from one point file.
+#[derive(Debug, Clone)]
+pub struct PointData {
+    /// The file.
+    pub path: PathBuf,
+    /// Point index.
+    pub index: i64,
+    /// Swept values `(dotted path, value)`; non-numeric values are NaN here.
+    pub swept: Vec<(String, f64)>,
+    /// `/parameters` values the analysis uses, by key (NaN when missing).
+    pub params: Vec<(String, f64)>,
+    /// Frame times (s).
+    pub time: Vec<f64>,
+    /// Runs, frames, chains, objects.
+    pub runs: usize,
+    /// Frames per run.
+    pub frames: usize,
+    /// Chains.
+    pub chains: usize,
+    /// Objects.
+    pub objects: usize,
+    /// Seed index per run.
+    pub seed_index: Vec<i64>,
+    /// Status per run (0 ok).
+    pub status: Vec<i64>,
+    /// `[runs, frames, chains, 3]`.
+    pub centre: Vec<f64>,
+    /// `[runs, frames, objects, 3]` (empty without objects).
+    pub object_track: Vec<f64>,
+    /// `[runs, chains]` event times, -1 never.
+    pub touched: Vec<f64>,
+    /// `[runs, chains]`.
+    pub left_surface: Vec<f64>,
+    /// `[runs, chains]`.
+    pub reached_boundary: Vec<f64>,
+    /// `[runs, chains, walls]`.
+    pub crossed: Vec<f64>,
+    /// Full tracks of chain 0: `(full runs, n, [full, frames, n, 2])`, when present.
+    pub full0: Option<(usize, usize, Vec<f64>)>,
+    /// Walls of the scene in file order.
+    pub walls: Vec<Wall>,
+    /// Object shape names and sizes (cm), in file order.
+    pub object_shapes: Vec<(String, f64)>,
+}
+
+impl PointData {
+    /// A parameter by its `/parameters` key.
+    pub fn param(&self, key: &str) -> f64 {
+        self.params
+            .iter()
+            .find(|(k, _)| k == key)
+            .map_or(f64::NAN, |p| p.1)
+    }
+
+    /// Centre bot of `chain` in run `r` at frame `f`: `[x, y, heading]`.
+    pub fn centre_at(&self, r: usize, f: usize, chain: usize) -> [f64; 3] {
+        let b = ((r * self.frames + f) * self.chains + chain) * 3;
+        [self.centre[b], self.centre[b + 1], self.centre[b + 2]]
+    }
+
+    /// Object `o` in run `r` at frame `f`: `[x, y, angle]`.
+    pub fn object_at(&self, r: usize, f: usize, o: usize) -> [f64; 3] {
+        let b = ((r * self.frames + f) * self.objects + o) * 3;
+        [
+            self.object_track[b],
+            self.object_track[b + 1],
+            self.object_track[b + 2],
+        ]
+    }
+
+    /// Interval between frames (s).
+    pub fn frame_dt(&self) -> f64 {
+        if self.time.len() >= 2 {
+            self.time[1] - self.time[0]
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// Duration of a run (s).
+    pub fn duration(&self) -> f64 {
+        self.time.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// Parameters read from `/parameters` (those the analysis uses or reports).
+pub const PARAM_KEYS: &[&str] = &[
+    "linkbot0.n",
+    "linkbot0.theta_c",
+    "linkbot0.theta_s",
+    "linkbot0.alpha_s",
+    "physics.v0",
+    "physics.d",
+    "physics.d_t",
+    "physics.d_r",
+    "integrator.dt",
+];
+
+fn flatten(prefix: &str, v: &Value, out: &mut Vec<String>) {
+    match v {
+        Value::Table(t) => {
+            for (k, v) in t {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                flatten(&p, v, out);
+            }
+        }
+        _ => out.push(prefix.to_string()),
+    }
+}
+
+/// The dotted paths a sweep varies: the keys of `[grid]` or of the `[[point]]` entries.
+fn swept_keys(sweep_text: &str) -> Vec<String> {
+    let Ok(doc) = sweep_text.parse::<Table>() else {
+        return Vec::new();
+    };
+    let mut keys = Vec::new();
+    if let Some(g) = doc.get("grid") {
+        flatten("", g, &mut keys);
+    }
+    if let Some(Value::Array(points)) = doc.get("point") {
+        for p in points {
+            let mut k = Vec::new();
+            flatten("", p, &mut k);
+            for key in k {
+                if !keys.contains(&key) {
+                    keys.push(key);
+                }
+            }
+        }
+    }
+    keys.retain(|k| !k.is_empty());
+    keys
+}
+
+fn num(v: Option<&Value>) -> Option<f64> {
+    match v? {
+        Value::Float(f) => Some(*f),
+        Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
+}
+
+fn pt(v: Option<&Value>) -> Option<[f64; 2]> {
+    let Value::Array(a) = v? else { return None };
+    Some([num(a.first())?, num(a.get(1))?])
+}
+
+/// Walls and objects of a scene document.
+fn scene_geometry(doc: &Table) -> (Vec<Wall>, Vec<(String, f64)>) {
+    let mut walls = Vec::new();
+    if let Some(Value::Array(ws)) = doc.get("wall") {
+        for w in ws {
+            let Value::Table(t) = w else { continue };
+            if let Some(Value::Array(ab)) = t.get("segment") {
+                if let (Some(a), Some(b)) = (pt(ab.first()), pt(ab.get(1))) {
+                    walls.push(Wall::Segment {
+                        a,
+                        b,
+                        gap: num(t.get("gap")).unwrap_or(0.0),
+                    });
+                }
+            } else if let Some(Value::Table(arc)) = t.get("arc") {
+                walls.push(Wall::Arc {
+                    c: pt(arc.get("center")).unwrap_or([0.0, 0.0]),
+                    r: num(arc.get("radius")).unwrap_or(f64::NAN),
+                });
+            }
+        }
+    }
+    let mut objects = Vec::new();
+    if let Some(Value::Array(os)) = doc.get("object") {
+        for o in os {
+            let Value::Table(t) = o else { continue };
+            let shape = match t.get("shape") {
+                Some(Value::String(s)) => s.clone(),
+                _ => "disc".to_string(),
+            };
+            objects.push((shape, num(t.get("size")).unwrap_or(f64::NAN)));
+        }
+    }
+    (walls, objects)
+}
+
+/// Reads one point file. Errors are one line naming the file and the problem.
+pub fn load(path: &Path) -> Result<PointData, String> {
+    let shown = path.display().to_string();
+    let bad = |m: String| format!("{shown}: {m}");
+    let r = H5Reader::open(path).map_err(|e| bad(format!("cannot read as HDF5 ({e})")))?;
+    let text = |name: &str| -> Result<String, String> {
+        match r.attr("", name) {
+            Ok(Attr::Str(s)) => Ok(s),
+            _ => Err(bad(format!(
+                "no `{name}` attribute: not an ensemble point file (written by `linkbots ensemble`)"
+            ))),
+        }
+    };
+    let kind = text("kind")?;
+    if kind != "point" {
+        return Err(bad(format!(
+            "kind = {kind:?}: expected a merged point file (\"point\")"
+        )));
+    }
+    let sweep_text = text("sweep_text")?;
+    let scene_text = text("scene_text")?;
+    let index = match r.attr("", "point") {
+        Ok(Attr::I64(i)) => i,
+        Ok(Attr::F64(f)) => f as i64,
+        _ => -1,
+    };
+    let f64s = |p: &str| r.f64s(p).map_err(|e| bad(format!("dataset /{p}: {e}")));
+    let i64s = |p: &str| r.i64s(p).map_err(|e| bad(format!("dataset /{p}: {e}")));
+    let (ts, time) = f64s("time")?;
+    let (cs, centre) = f64s("centre/value")?;
+    if cs.len() != 4 || cs[3] != 3 || ts != [cs[1]] {
+        return Err(bad(format!(
+            "dataset /centre/value has shape {cs:?} with {} frames in /time; expected [runs, frames, chains, 3]",
+            ts.first().copied().unwrap_or(0)
+        )));
+    }
+    let (runs, frames, chains) = (cs[0], cs[1], cs[2]);
+    if chains == 0 {
+        return Err(bad(
+            "dataset /centre/value has no chains: nothing to analyse".into(),
+        ));
+    }
+    let expect = |p: &str, got: &[usize], want: &[usize]| -> Result<(), String> {
+        if got == want {
+            Ok(())
+        } else {
+            Err(bad(format!(
+                "dataset /{p} has shape {got:?}, expected {want:?} (truncated or inconsistent file)"
+            )))
+        }
+    };
+    let (ss, status) = i64s("runs/status")?;
+    expect("runs/status", &ss, &[runs])?;
+    let (si, seed_index) = i64s("runs/seed_index")?;
+    expect("runs/seed_index", &si, &[runs])?;
+    let ev = |p: &str| -> Result<(Vec<usize>, Vec<f64>), String> { f64s(p) };
+    let (s, touched) = ev("events/touched_surface")?;
+    expect("events/touched_surface", &s, &[runs, chains])?;
+    let (s, left_surface) = ev("events/left_surface")?;
+    expect("events/left_surface", &s, &[runs, chains])?;
+    let (s, reached_boundary) = ev("events/reached_boundary")?;
+    expect("events/reached_boundary", &s, &[runs, chains])?;
+    let (cw, crossed) = ev("events/crossed_wall")?;
+    if cw.len() != 3 || cw[..2] != [runs, chains] {
+        return Err(bad(format!(
+            "dataset /events/crossed_wall has shape {cw:?}, expected [{runs}, {chains}, walls]"
+        )));
+    }
+    let (objects, object_track) = if r.has("objects/value") {
+        let (os, ov) = f64s("objects/value")?;
+        if os.len() != 4 || os[..2] != [runs, frames] || os[3] != 3 {
+            return Err(bad(format!(
+                "dataset /objects/value has shape {os:?}, expected [{runs}, {frames}, objects, 3]"
+            )));
+        }
+        (os[2], ov)
+    } else {
+        (0, Vec::new())
+    };
+    let full0 = if r.has("full/linkbot0/position") {
+        let (fs, fv) = f64s("full/linkbot0/position")?;
+        if fs.len() != 4 || fs[1] != frames || fs[3] != 2 {
+            return Err(bad(format!(
+                "dataset /full/linkbot0/position has shape {fs:?}, expected [full, {frames}, n, 2]"
+            )));
+        }
+        Some((fs[0], fs[2], fv))
+    } else {
+        None
+    };
+    let attr_f64 = |group: &str, key: &str| match r.attr(group, key) {
+        Ok(Attr::F64(v)) => v,
+        Ok(Attr::I64(v)) => v as f64,
+        _ => f64::NAN,
+    };
+    let swept = swept_keys(&sweep_text)
+        .into_iter()
+        .map(|k| {
+            let v = attr_f64("point", &k);
+            (k, v)
+        })
+        .collect();
+    let params = PARAM_KEYS
+        .iter()
+        .map(|k| (k.to_string(), attr_f64("parameters", k)))
+        .collect();
+    let doc: Table = scene_text
+        .parse()
+        .map_err(|e| bad(format!("attribute scene_text is not a TOML scene ({e})")))?;
+    let (walls, object_shapes) = scene_geometry(&doc);
+    Ok(PointData {
+        path: path.to_path_buf(),
+        index,
+        swept,
+        params,
+        time,
+        runs,
+        frames,
+        chains,
+        objects,
+        seed_index,
+        status,
+        centre,
+        object_track,
+        touched,
+        left_surface,
+        reached_boundary,
+        crossed,
+        full0,
+        walls,
+        object_shapes,
+    })
+}
+
+/// The point files of an ensemble directory, in point order; an error naming the directory when
+/// it is not an ensemble (no `sweep.lock`, no point files) or only has unmerged blocks.
+pub fn point_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let shown = dir.display();
+    let rd = std::fs::read_dir(dir).map_err(|e| format!("{shown}: cannot read directory ({e})"))?;
+    let mut files: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("point-") && n.ends_with(".h5"))
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        let has_lock = dir.join(linkbots_ensemble::store::LOCK).exists();
+        let has_parts = dir.join("parts").is_dir();
+        return Err(if has_parts {
+            format!(
+                "{shown}: no point-NNNN.h5 files yet, only blocks under parts/: finish the ensemble (or run `linkbots ensemble merge {shown}`)"
+            )
+        } else if has_lock {
+            format!(
+                "{shown}: has a sweep.lock but no point-NNNN.h5 files: the ensemble has not finished a point"
+            )
+        } else {
+            format!(
+                "{shown}: not an ensemble directory (no sweep.lock and no point-NNNN.h5 files; make one with `linkbots ensemble run SWEEP.toml --out {shown}`)"
+            )
+        });
+    }
+    Ok(files)
+}

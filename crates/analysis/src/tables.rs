@@ -1,0 +1,217 @@
+//! Tidy tables with polars: building them from rows, the phase diagram (a lazy group-by over
+//! points), and writing each as Parquet and CSV.
+
+use crate::analyze::{Options, PointOut, Row, V, analyze_point};
+use crate::point::{load, point_files};
+use crate::stats::wilson;
+use polars::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// What `analyze_dir` did.
+#[derive(Debug, Clone)]
+pub struct Report {
+    /// Files written.
+    pub written: Vec<PathBuf>,
+    /// Notes (analyses skipped and why), one line each.
+    pub notes: Vec<String>,
+    /// Point files read.
+    pub points: usize,
+    /// Runs read.
+    pub runs: usize,
+    /// The phase-diagram table, for printing (None without gaits).
+    pub phase: Option<DataFrame>,
+}
+
+/// A DataFrame from rows whose columns may differ: columns in first-seen order, a missing cell
+/// or a non-finite float is null. A column's type is that of its first non-missing cell; a cell
+/// of another type (never produced by this crate) is null too.
+pub fn frame(rows: &[Row]) -> PolarsResult<DataFrame> {
+    let mut names: Vec<String> = Vec::new();
+    for r in rows {
+        for (k, _) in r {
+            if !names.contains(k) {
+                names.push(k.clone());
+            }
+        }
+    }
+    let cell = |r: &Row, k: &str| r.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone());
+    let mut cols = Vec::new();
+    for k in &names {
+        let first = rows.iter().find_map(|r| cell(r, k));
+        let name: PlSmallStr = k.as_str().into();
+        let col = match first {
+            Some(V::I(_)) => {
+                let v: Vec<Option<i64>> = rows
+                    .iter()
+                    .map(|r| match cell(r, k) {
+                        Some(V::I(x)) => Some(x),
+                        _ => None,
+                    })
+                    .collect();
+                Column::new(name, v)
+            }
+            Some(V::S(_)) => {
+                let v: Vec<Option<String>> = rows
+                    .iter()
+                    .map(|r| match cell(r, k) {
+                        Some(V::S(x)) => Some(x),
+                        _ => None,
+                    })
+                    .collect();
+                Column::new(name, v)
+            }
+            _ => {
+                let v: Vec<Option<f64>> = rows
+                    .iter()
+                    .map(|r| match cell(r, k) {
+                        Some(V::F(x)) if x.is_finite() => Some(x),
+                        _ => None,
+                    })
+                    .collect();
+                Column::new(name, v)
+            }
+        };
+        cols.push(col);
+    }
+    DataFrame::new(rows.len(), cols)
+}
+
+/// The gait phase diagram over (theta_c, alpha_s): gait counts of every point with those two
+/// values summed (lazy group-by), then probabilities with Wilson intervals and the most likely
+/// gait. `None` when the points table has no gait columns.
+pub fn phase_diagram(points: &DataFrame) -> PolarsResult<Option<DataFrame>> {
+    let need = [
+        "linkbot0.theta_c",
+        "linkbot0.alpha_s",
+        "n_translation",
+        "n_oscillation",
+        "n_stationary",
+    ];
+    if need.iter().any(|c| points.column(c).is_err()) {
+        return Ok(None);
+    }
+    let g = points
+        .clone()
+        .lazy()
+        .filter(col("gait_classified").is_not_null())
+        .group_by([col("linkbot0.theta_c"), col("linkbot0.alpha_s")])
+        .agg([
+            col("point").count().alias("points"),
+            col("gait_classified").sum().alias("runs"),
+            col("n_translation").sum(),
+            col("n_oscillation").sum(),
+            col("n_stationary").sum(),
+        ])
+        .sort(
+            ["linkbot0.theta_c", "linkbot0.alpha_s"],
+            SortMultipleOptions::default(),
+        )
+        .collect()?;
+    let ints = |name: &str| -> PolarsResult<Vec<i64>> {
+        let c = g.column(name)?.cast(&DataType::Int64)?;
+        let ca = c.i64()?;
+        Ok((0..ca.len()).map(|i| ca.get(i).unwrap_or(0)).collect())
+    };
+    let n = ints("runs")?;
+    let mut cols: Vec<Column> = g.columns().to_vec();
+    let names = ["translation", "oscillation", "stationary"];
+    let mut counts = Vec::new();
+    for name in names {
+        let k = ints(&format!("n_{name}"))?;
+        let w: Vec<(f64, f64, f64)> = k
+            .iter()
+            .zip(&n)
+            .map(|(&k, &n)| wilson(k.max(0) as usize, n.max(0) as usize))
+            .collect();
+        for (suffix, pick) in [("", 0), ("_lo", 1), ("_hi", 2)] {
+            let v: Vec<Option<f64>> = w
+                .iter()
+                .map(|t| {
+                    let x = [t.0, t.1, t.2][pick];
+                    x.is_finite().then_some(x)
+                })
+                .collect();
+            cols.push(Column::new(format!("p_{name}{suffix}").into(), v));
+        }
+        counts.push(k);
+    }
+    let dominant: Vec<Option<String>> = (0..g.height())
+        .map(|r| {
+            let best = (0..3).max_by_key(|&j| counts[j][r])?;
+            (n[r] > 0).then(|| names[best].to_string())
+        })
+        .collect();
+    cols.push(Column::new("dominant_gait".into(), dominant));
+    Ok(Some(DataFrame::new(g.height(), cols)?))
+}
+
+fn write(
+    df: &mut DataFrame,
+    dir: &Path,
+    name: &str,
+    written: &mut Vec<PathBuf>,
+) -> Result<(), String> {
+    for ext in ["parquet", "csv"] {
+        let p = dir.join(format!("{name}.{ext}"));
+        let tmp = dir.join(format!("{name}.{ext}.partial"));
+        let mut file = std::fs::File::create(&tmp)
+            .map_err(|e| format!("{}: cannot create ({e})", tmp.display()))?;
+        let res = if ext == "csv" {
+            CsvWriter::new(&mut file).finish(df).map(|_| ())
+        } else {
+            ParquetWriter::new(&mut file).finish(df).map(|_| ())
+        };
+        res.map_err(|e| format!("{}: cannot write ({e})", p.display()))?;
+        std::fs::rename(&tmp, &p)
+            .map_err(|e| format!("{}: cannot rename into place ({e})", p.display()))?;
+        written.push(p);
+    }
+    Ok(())
+}
+
+/// Analyses every point file of the ensemble in `dir` and writes the tables into `out`:
+/// `runs`, `points`, `msd`, `survival`, `shape_modes` and (with gaits) `phase`, each `.parquet`
+/// and `.csv`. Every error is one line naming the file and the problem.
+pub fn analyze_dir(dir: &Path, out: &Path, o: &Options) -> Result<Report, String> {
+    let files = point_files(dir)?;
+    let mut all: Vec<PointOut> = Vec::new();
+    let mut runs = 0;
+    for f in &files {
+        let p = load(f)?;
+        runs += p.runs;
+        all.push(analyze_point(&p, o)?);
+    }
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("{}: cannot create directory ({e})", out.display()))?;
+    let mut written = Vec::new();
+    let pl = |e: PolarsError| format!("building tables: {e}");
+    let mut points = frame(&all.iter().map(|a| a.point.clone()).collect::<Vec<_>>()).map_err(pl)?;
+    let cat = |pick: &dyn Fn(&PointOut) -> &Vec<Row>| -> Vec<Row> {
+        all.iter().flat_map(|a| pick(a).iter().cloned()).collect()
+    };
+    let mut tables = [
+        ("runs", frame(&cat(&|a| &a.runs)).map_err(pl)?),
+        ("msd", frame(&cat(&|a| &a.msd)).map_err(pl)?),
+        ("survival", frame(&cat(&|a| &a.survival)).map_err(pl)?),
+        ("shape_modes", frame(&cat(&|a| &a.modes)).map_err(pl)?),
+    ];
+    let phase = phase_diagram(&points).map_err(pl)?;
+    write(&mut points, out, "points", &mut written)?;
+    for (name, df) in tables.iter_mut() {
+        if df.width() > 0 {
+            write(df, out, name, &mut written)?;
+        }
+    }
+    if let Some(mut ph) = phase.clone() {
+        write(&mut ph, out, "phase", &mut written)?;
+    }
+    let mut notes: Vec<String> = all.iter().flat_map(|a| a.notes.iter().cloned()).collect();
+    notes.dedup();
+    Ok(Report {
+        written,
+        notes,
+        points: files.len(),
+        runs,
+        phase,
+    })
+}

@@ -1,0 +1,53 @@
+//! Code versions for `linkbots reproduce`: a hash of the sources of every crate, so a stage
+//! reruns when the code it depends on changed (and only then).
+
+use std::path::Path;
+
+fn fnv(h: &mut u64, bytes: &[u8]) {
+    for &b in bytes {
+        *h ^= u64::from(b);
+        *h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+}
+
+fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in rd.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            walk(&p, files);
+        } else if p.extension().is_some_and(|x| x == "rs" || x == "toml") {
+            files.push(p);
+        }
+    }
+}
+
+fn main() {
+    for krate in [
+        "sim", "scene", "h5", "ensemble", "accuracy", "analysis", "report", "pipeline",
+    ] {
+        let dir = Path::new("..").join(krate);
+        println!("cargo::rerun-if-changed={}", dir.join("src").display());
+        println!(
+            "cargo::rerun-if-changed={}",
+            dir.join("Cargo.toml").display()
+        );
+        let mut files = Vec::new();
+        walk(&dir.join("src"), &mut files);
+        files.push(dir.join("Cargo.toml"));
+        files.sort();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for f in files {
+            fnv(&mut h, f.to_string_lossy().as_bytes());
+            if let Ok(b) = std::fs::read(&f) {
+                fnv(&mut h, &b);
+            }
+        }
+        println!(
+            "cargo::rustc-env=LINKBOTS_CODE_{}={h:016x}",
+            krate.to_uppercase()
+        );
+    }
+}

@@ -1,0 +1,68 @@
+//! Content hashes of files and directory trees (FNV-1a, 64 bit): cheap, dependency-free, and
+//! stable across platforms. Not cryptographic: it detects changes, not tampering.
+
+use std::path::Path;
+
+/// FNV-1a of a byte string.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+fn fold(h: u64, bytes: &[u8]) -> u64 {
+    let mut h = h;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// Hash of a file's bytes, or of a directory's files (sorted relative paths and contents);
+/// `None` if the path does not exist. Files ending in `.partial` (unfinished writes) and the
+/// lock file are ignored.
+pub fn hash_path(path: &Path) -> Result<Option<String>, String> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut files = Vec::new();
+    collect(path, path, &mut files)?;
+    files.sort();
+    for rel in files {
+        let full = if rel.is_empty() {
+            path.to_path_buf()
+        } else {
+            path.join(&rel)
+        };
+        let bytes =
+            std::fs::read(&full).map_err(|e| format!("cannot read {}: {e}", full.display()))?;
+        h = fold(h, rel.as_bytes());
+        h = fold(h, &[0]);
+        h = fold(h, &bytes);
+    }
+    Ok(Some(format!("{h:016x}")))
+}
+
+fn collect(root: &Path, p: &Path, out: &mut Vec<String>) -> Result<(), String> {
+    if p.is_file() {
+        let rel = p
+            .strip_prefix(root)
+            .map(|r| r.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        if !rel.ends_with(".partial") {
+            out.push(rel);
+        }
+        return Ok(());
+    }
+    let rd = std::fs::read_dir(p).map_err(|e| format!("cannot list {}: {e}", p.display()))?;
+    for e in rd {
+        let e = e.map_err(|e| format!("cannot list {}: {e}", p.display()))?;
+        collect(root, &e.path(), out)?;
+    }
+    Ok(())
+}

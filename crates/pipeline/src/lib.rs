@@ -1,0 +1,267 @@
+//! linkbots-pipeline: run what is stale, and only that.
+//!
+//! A manifest (`pipelines/paper.toml`) lists stages, each with a kind (what runs it), its own
+//! parameters, and the files or directories it reads and writes. Stages are chained by those
+//! declarations, not by their order in the file. A stage is stale when the content hash of its
+//! inputs, its parameters, the profile, or the code version of its kind changed since the hashes
+//! recorded in the lock file, or when an output is missing or was changed; the lock is rewritten
+//! after every finished stage, so an interrupted run resumes where it stopped (as DVC does with
+//! `dvc.lock`). What a kind does is not known here: the caller passes an executor, which keeps
+//! this crate free of the engine, the analysis and the plots.
+
+mod hash;
+mod manifest;
+
+pub use hash::{fnv1a, hash_path};
+pub use manifest::{Manifest, Stage, load, parse};
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Runs one stage: the stage, the profile's values, and the absolute output paths to write.
+pub type Executor<'a> = dyn Fn(&Stage, &toml::Table, &[PathBuf]) -> Result<(), String> + Sync + 'a;
+
+/// What `reproduce` did or would do with a stage.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Action {
+    /// Up to date: skipped.
+    Fresh,
+    /// Ran (or, in a dry run, would run), with the reason.
+    Run(String),
+}
+
+/// One line of the report.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Report {
+    /// Stage name.
+    pub stage: String,
+    /// What happened.
+    pub action: Action,
+}
+
+/// The lock file: per stage, the hash of everything it depended on and of its outputs.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Lock {
+    entries: BTreeMap<String, (String, String)>,
+}
+
+impl Lock {
+    fn read(path: &Path) -> Result<Lock, String> {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Lock::default()),
+            Err(e) => return Err(format!("{}: cannot read lock file: {e}", path.display())),
+        };
+        let table: toml::Table = text.parse().map_err(|e| {
+            format!(
+                "{}: corrupt lock file ({e}); delete it to rerun everything",
+                path.display()
+            )
+        })?;
+        let mut entries = BTreeMap::new();
+        for (name, v) in table {
+            let deps = v.get("deps").and_then(|x| x.as_str());
+            let outs = v.get("outs").and_then(|x| x.as_str());
+            if let (Some(d), Some(o)) = (deps, outs) {
+                entries.insert(name, (d.to_string(), o.to_string()));
+            }
+        }
+        Ok(Lock { entries })
+    }
+
+    fn write(&self, path: &Path) -> Result<(), String> {
+        let mut text = String::from(
+            "# Written by `linkbots reproduce`: hashes of what each stage last ran with.\n",
+        );
+        for (name, (d, o)) in &self.entries {
+            text.push_str(&format!("\n[\"{name}\"]\ndeps = \"{d}\"\nouts = \"{o}\"\n"));
+        }
+        let tmp = path.with_extension("lock.partial");
+        std::fs::write(&tmp, text)
+            .and_then(|()| std::fs::rename(&tmp, path))
+            .map_err(|e| format!("{}: cannot write lock file: {e}", path.display()))
+    }
+}
+
+/// Options of a reproduce run.
+pub struct Options<'a> {
+    /// Profile name (a `[profile.NAME]` table of the manifest).
+    pub profile: &'a str,
+    /// Stages run at once where the graph allows.
+    pub jobs: usize,
+    /// Only report what would run.
+    pub dry_run: bool,
+    /// Code version of each stage kind (e.g. a hash of the sources that implement it).
+    pub code_version: &'a (dyn Fn(&str) -> String + Sync),
+}
+
+fn outputs_hash(outs: &[PathBuf]) -> Option<String> {
+    let mut h = String::new();
+    for o in outs {
+        h.push_str(&hash_path(o).ok()??);
+        h.push(';');
+    }
+    Some(format!("{:016x}", fnv1a(h.as_bytes())))
+}
+
+/// Runs every stale stage of `manifest` in dependency order and returns what happened, in
+/// topological order. Upstream outputs are hashed after they are (re)made, so a downstream stage
+/// reruns exactly when something it reads changed.
+pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Report>, String> {
+    let profile = m.profiles.get(opts.profile).ok_or_else(|| {
+        let names: Vec<&String> = m.profiles.keys().collect();
+        format!(
+            "{}: unknown profile \"{}\"; the manifest defines: {names:?}",
+            m.path.display(),
+            opts.profile
+        )
+    })?;
+    let order = m.order()?;
+    let lock_path = m.lock_path();
+    let lock = Mutex::new(Lock::read(&lock_path)?);
+    let reports: Mutex<HashMap<usize, Report>> = Mutex::new(HashMap::new());
+    let done: Mutex<Vec<bool>> = Mutex::new(vec![false; m.stages.len()]);
+    let failed: Mutex<Option<String>> = Mutex::new(None);
+    let deps_of: Vec<Vec<usize>> = (0..m.stages.len()).map(|i| m.upstream(i)).collect();
+    let claimed: Mutex<Vec<bool>> = Mutex::new(vec![false; m.stages.len()]);
+    let profile_text = toml::Value::Table(profile.clone()).to_string();
+
+    // One stage: hash what it depends on, compare with the lock, run if stale.
+    let process = |i: usize| -> Result<(), String> {
+        let st = &m.stages[i];
+        let outs: Vec<PathBuf> = st.outputs.iter().map(|o| m.resolve(o)).collect();
+        let mut deps = format!(
+            "kind={}\nparams={}\nprofile={}\ncode={}\n",
+            st.kind,
+            st.params_text,
+            profile_text,
+            (opts.code_version)(&st.kind)
+        );
+        for inp in &st.inputs {
+            let p = m.resolve(inp);
+            let h = match hash_path(&p) {
+                Ok(Some(h)) => h,
+                Ok(None) if opts.dry_run => "(not yet made)".into(),
+                Ok(None) => {
+                    return Err(format!(
+                        "stage \"{}\": input {} does not exist",
+                        st.name,
+                        p.display()
+                    ));
+                }
+                Err(e) => return Err(format!("stage \"{}\": {e}", st.name)),
+            };
+            deps.push_str(&format!("in {inp}={h}\n"));
+        }
+        let deps_hash = format!("{:016x}", fnv1a(deps.as_bytes()));
+        let recorded = lock
+            .lock()
+            .map_err(|_| "lock poisoned")?
+            .entries
+            .get(&st.name)
+            .cloned();
+        let reason = match (&recorded, outputs_hash(&outs)) {
+            (_, None) => Some("an output is missing".to_string()),
+            (None, _) => Some("never run".to_string()),
+            (Some((d, _)), _) if *d != deps_hash => {
+                Some("inputs, parameters, profile or code changed".to_string())
+            }
+            (Some((_, o)), Some(now)) if *o != now => Some("an output was changed".to_string()),
+            _ => None,
+        };
+        let action = match reason {
+            None => Action::Fresh,
+            Some(why) => {
+                if !opts.dry_run {
+                    for o in &outs {
+                        if let Some(parent) = o.parent() {
+                            std::fs::create_dir_all(parent).map_err(|e| {
+                                format!(
+                                    "stage \"{}\": cannot create {}: {e}",
+                                    st.name,
+                                    parent.display()
+                                )
+                            })?;
+                        }
+                    }
+                    exec(st, profile, &outs)
+                        .map_err(|e| format!("stage \"{}\" failed: {e}", st.name))?;
+                    let Some(oh) = outputs_hash(&outs) else {
+                        return Err(format!(
+                            "stage \"{}\" finished but did not write all of its outputs {:?}",
+                            st.name, st.outputs
+                        ));
+                    };
+                    let mut l = lock.lock().map_err(|_| "lock poisoned")?;
+                    l.entries.insert(st.name.clone(), (deps_hash, oh));
+                    l.write(&lock_path)?;
+                }
+                Action::Run(why)
+            }
+        };
+        reports.lock().map_err(|_| "poisoned")?.insert(
+            i,
+            Report {
+                stage: st.name.clone(),
+                action,
+            },
+        );
+        Ok(())
+    };
+
+    // A small scheduler: workers take any stage whose upstream stages are done. In a dry run
+    // everything is "done" in topological order so downstream stages can be reported.
+    let next = || -> Option<usize> {
+        let done = done.lock().ok()?;
+        let mut claimed = claimed.lock().ok()?;
+        let i = order
+            .iter()
+            .copied()
+            .find(|&i| !claimed[i] && deps_of[i].iter().all(|&u| done[u]))?;
+        claimed[i] = true;
+        Some(i)
+    };
+    let jobs = if opts.dry_run { 1 } else { opts.jobs.max(1) };
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| {
+                loop {
+                    if failed.lock().map(|f| f.is_some()).unwrap_or(true) {
+                        return;
+                    }
+                    let Some(i) = next() else {
+                        // Nothing ready: finished, or waiting on running stages.
+                        let all = claimed.lock().map(|c| c.iter().all(|&x| x)).unwrap_or(true);
+                        if all {
+                            return;
+                        }
+                        std::thread::sleep(std::time::Duration::from_millis(5));
+                        continue;
+                    };
+                    match process(i) {
+                        Ok(()) => {
+                            if let Ok(mut d) = done.lock() {
+                                d[i] = true;
+                            }
+                        }
+                        Err(e) => {
+                            if let Ok(mut f) = failed.lock() {
+                                f.get_or_insert(e);
+                            }
+                            return;
+                        }
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = failed.into_inner().map_err(|_| "poisoned")? {
+        return Err(e);
+    }
+    let mut reports = reports.into_inner().map_err(|_| "poisoned")?;
+    Ok(order.iter().filter_map(|i| reports.remove(i)).collect())
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,202 @@
+//! y vs x with error bars or interval bands, several series (channel speed against alpha_s for
+//! N = 7, 9, 11; passage probability against gap width), and the shared routine that draws an
+//! [`ErrorSeries`] on linear or log axes.
+
+use plotters::chart::ChartContext;
+use plotters::coord::Shift;
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::ranged1d::Ranged;
+use plotters::prelude::*;
+
+use crate::data::{Axis, Corner, ErrorSeries, IntervalStyle};
+use crate::error::Fail;
+use crate::render::{
+    self, Extent, Plot, chart_builder, finite, line_glyph, pick_corner, runs, same_len, style_mesh,
+    titled,
+};
+use crate::style::Metrics;
+
+/// Input of [`crate::series_with_errors`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SeriesWithErrors {
+    /// Figure title.
+    pub title: String,
+    /// x axis.
+    pub x: Axis,
+    /// y axis.
+    pub y: Axis,
+    /// Series, one colour each.
+    pub series: Vec<ErrorSeries>,
+    /// Fixed y range (e.g. `Some((0.0, 1.0))` for probabilities); `None` fits the data.
+    pub y_range: Option<(f64, f64)>,
+    /// Legend placement.
+    pub legend: Corner,
+}
+
+/// Checks column lengths and counts drawable points of error series.
+pub(crate) fn check_series(
+    series: &[ErrorSeries],
+    ok: fn(f64, f64) -> bool,
+) -> Result<usize, Fail> {
+    let mut n = 0;
+    for s in series {
+        let what = format!("series {:?}", s.label);
+        same_len(&what, s.x.len(), s.y.len())?;
+        same_len(&format!("{what} (lower bounds)"), s.y.len(), s.lower.len())?;
+        same_len(&format!("{what} (upper bounds)"), s.y.len(), s.upper.len())?;
+        n += s.x.iter().zip(&s.y).filter(|(a, b)| ok(**a, **b)).count();
+    }
+    Ok(n)
+}
+
+/// Adds the drawable points and bounds of `series` to the extents.
+pub(crate) fn extend(series: &[ErrorSeries], ex: &mut Extent, ey: &mut Extent, log: bool) {
+    for s in series {
+        for i in 0..s.x.len().min(s.y.len()) {
+            let (x, y) = (s.x[i], s.y[i]);
+            let ok = if log {
+                render::positive(x, y)
+            } else {
+                finite(x, y)
+            };
+            if !ok {
+                continue;
+            }
+            ex.add(x);
+            ey.add(y);
+            for b in [s.lower.get(i), s.upper.get(i)].into_iter().flatten() {
+                if log {
+                    ey.add_positive(*b);
+                } else {
+                    ey.add(*b);
+                }
+            }
+        }
+    }
+}
+
+/// Draws one series (band or whiskers, then line and markers). `floor` is the lowest drawable y
+/// (the bottom of a log axis), where a lower bound <= 0 is clamped. Returns whether a legend
+/// entry was added.
+pub(crate) fn draw_error_series<DB, X, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    s: &ErrorSeries,
+    color: RGBColor,
+    m: &Metrics,
+    ok: fn(f64, f64) -> bool,
+    floor: f64,
+    ceil: f64,
+) -> Result<bool, Fail>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let n =
+        s.x.len()
+            .min(s.y.len())
+            .min(s.lower.len())
+            .min(s.upper.len());
+    let clamp = |v: f64| v.max(floor).min(ceil);
+    match s.interval {
+        IntervalStyle::Band => {
+            // One polygon per run of points whose bounds are all defined.
+            let mut run: Vec<(f64, f64, f64)> = Vec::new();
+            let mut flush = |run: &mut Vec<(f64, f64, f64)>| -> Result<(), Fail> {
+                if run.len() >= 2 {
+                    let mut poly: Vec<(f64, f64)> = run.iter().map(|p| (p.0, clamp(p.1))).collect();
+                    poly.extend(run.iter().rev().map(|p| (p.0, clamp(p.2))));
+                    chart.draw_series(std::iter::once(Polygon::new(
+                        poly,
+                        color.mix(0.22).filled(),
+                    )))?;
+                }
+                run.clear();
+                Ok(())
+            };
+            for i in 0..n {
+                let (x, lo, hi) = (s.x[i], s.lower[i], s.upper[i]);
+                if ok(x, s.y[i]) && lo.is_finite() && hi.is_finite() {
+                    run.push((x, lo, hi));
+                } else {
+                    flush(&mut run)?;
+                }
+            }
+            flush(&mut run)?;
+        }
+        IntervalStyle::Bars => {
+            for i in 0..n {
+                if ok(s.x[i], s.y[i]) && s.lower[i].is_finite() && s.upper[i].is_finite() {
+                    let st = color.stroke_width(m.thin());
+                    render::draw_whisker(
+                        chart,
+                        s.x[i],
+                        clamp(s.lower[i]),
+                        clamp(s.upper[i]),
+                        st,
+                        m.ipx(7.0) as i32,
+                    )?;
+                }
+            }
+        }
+    }
+    let style = color.stroke_width(m.line());
+    let mut labelled = false;
+    for run in runs(&s.x[..n], &s.y[..n], ok) {
+        let single = run.len() == 1;
+        let anno = chart.draw_series(LineSeries::new(run.clone(), style))?;
+        if !labelled && !s.label.is_empty() {
+            anno.label(s.label.clone()).legend(line_glyph(style, m));
+            labelled = true;
+        }
+        let r = if single { m.marker() + 1 } else { m.marker() };
+        chart.draw_series(run.into_iter().map(|p| Circle::new(p, r, color.filled())))?;
+    }
+    Ok(labelled)
+}
+
+impl Plot for SeriesWithErrors {
+    fn check(&self) -> Result<(), Fail> {
+        if check_series(&self.series, finite)? == 0 {
+            return Err(Fail::Empty("no finite (x, y) point in any series".into()));
+        }
+        if let Some((a, b)) = self.y_range
+            && !(a.is_finite() && b.is_finite() && a < b)
+        {
+            return Err(Fail::Invalid(format!(
+                "y_range ({a}, {b}) is not an increasing finite range"
+            )));
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        m: &Metrics,
+    ) -> Result<(), Fail> {
+        let area = titled(root, &self.title, m)?;
+        let (mut ex, mut ey) = (Extent::default(), Extent::default());
+        extend(&self.series, &mut ex, &mut ey, false);
+        let xr = ex.padded(0.05);
+        let yr = self.y_range.unwrap_or_else(|| ey.padded(0.08));
+        let mut chart = chart_builder(&area, m).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+        let mut mesh = chart.configure_mesh();
+        style_mesh(&mut mesh, m, &self.x, &self.y, false);
+        mesh.x_label_formatter(&|v| render::plain(*v))
+            .y_label_formatter(&|v| render::plain(*v))
+            .draw()?;
+        let mut labelled = false;
+        for (i, s) in self.series.iter().enumerate() {
+            labelled |= draw_error_series(&mut chart, s, m.style.color(i), m, finite, yr.0, yr.1)?;
+        }
+        let pts = self
+            .series
+            .iter()
+            .flat_map(|s| s.x.iter().zip(&s.y))
+            .filter(|(a, b)| finite(**a, **b))
+            .map(|(a, b)| (render::norm(*a, xr, false), render::norm(*b, yr, false)));
+        render::draw_legend(&mut chart, m, pick_corner(self.legend, pts), labelled)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,126 @@
+//! Figures for the link-bot reports, on plotters, independent of the rest of linkbots.
+//!
+//! Callers pass plain data (columns as `Vec<f64>`, labels, axis titles with units); each figure
+//! function writes `NAME.png` and `NAME.svg` into a directory and returns their paths. The crate
+//! knows nothing of scenes, ensembles or analysis tables, so it can be wired to any of them and
+//! tested with synthetic data.
+//!
+//! - One [`Style`] for every figure (Okabe-Ito colours, font sizes, line widths, canvas sizes).
+//! - Text is drawn with DejaVu Sans compiled into the binary (the `dejavu` crate) and registered
+//!   with plotters' ab_glyph backend at first use: no fontconfig, no system fonts needed.
+//! - Files are written atomically (`.partial` then rename): an interrupted pipeline never leaves
+//!   a truncated figure that looks finished.
+//! - Bad data never panics: NaN / infinite points are skipped (lines break there), entirely empty
+//!   input is an [`ErrorKind::EmptyData`] error naming the output file.
+//!
+//! ```no_run
+//! use linkbots_report::{Axis, ErrorSeries, SeriesWithErrors, Style, series_with_errors};
+//! let fig = SeriesWithErrors {
+//!     title: "Channel speed".into(),
+//!     x: Axis::new("spring angle α_s", "deg"),
+//!     y: Axis::new("speed along the channel", "cm/s"),
+//!     series: vec![ErrorSeries::symmetric("N = 7", vec![10.0, 20.0], vec![1.2, 1.9], &[0.1, 0.2])],
+//!     ..Default::default()
+//! };
+//! let files = series_with_errors(&fig, &Style::default(), "reports/fig3b".as_ref(), "speed")?;
+//! # Ok::<(), linkbots_report::ReportError>(())
+//! ```
+
+mod data;
+mod error;
+mod errors;
+mod msd;
+mod phase;
+mod render;
+mod stacked;
+mod style;
+mod time_series;
+mod trajectories;
+mod work_precision;
+
+#[cfg(test)]
+mod tests;
+
+use std::path::{Path, PathBuf};
+
+pub use data::{Axis, Corner, ErrorSeries, IntervalStyle, Series};
+pub use error::{ErrorKind, ReportError};
+pub use errors::SeriesWithErrors;
+pub use msd::LogLogMsd;
+pub use phase::{PhaseCell, PhaseDiagram};
+pub use stacked::{Condition, StackedProbabilities};
+pub use style::{FONT_FAMILY, OKABE_ITO, Style};
+pub use time_series::{Panel, TimeSeries};
+pub use trajectories::{ChainSnapshot, Trajectories, arc_polyline};
+pub use work_precision::{ErrorFloor, WorkCurve, WorkPrecision};
+
+/// 2-D tracks at equal aspect with walls, objects and chain snapshots (paper Fig 2A, 2B, 3).
+pub fn trajectories(
+    fig: &Trajectories,
+    style: &Style,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
+    render::write_figure(fig, style, dir, name)
+}
+
+/// y(t) lines in one or several stacked panels sharing the time axis (Fig 2A speed, Fig 2C ii).
+pub fn time_series(
+    fig: &TimeSeries,
+    style: &Style,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
+    render::write_figure(fig, style, dir, name)
+}
+
+/// MSD against lag on log-log axes with error bars, slope-1 and slope-2 guides and an optional
+/// analytic curve (Fig 2A).
+pub fn loglog_msd(
+    fig: &LogLogMsd,
+    style: &Style,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
+    render::write_figure(fig, style, dir, name)
+}
+
+/// y against x with error bars or interval bands, several series (Fig 3A, 3B).
+pub fn series_with_errors(
+    fig: &SeriesWithErrors,
+    style: &Style,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
+    render::write_figure(fig, style, dir, name)
+}
+
+/// Class probabilities over a 2-parameter grid, one stacked bar per cell (Fig 2C iii).
+pub fn phase_diagram(
+    fig: &PhaseDiagram,
+    style: &Style,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
+    render::write_figure(fig, style, dir, name)
+}
+
+/// Error against wall time (log-log) per method, points labelled by dt, Monte Carlo floor band.
+pub fn work_precision(
+    fig: &WorkPrecision,
+    style: &Style,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
+    render::write_figure(fig, style, dir, name)
+}
+
+/// Outcome probabilities per condition as stacked bars with interval whiskers (Fig 3C, 4A).
+pub fn stacked_probabilities(
+    fig: &StackedProbabilities,
+    style: &Style,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
+    render::write_figure(fig, style, dir, name)
+}
