@@ -45,7 +45,7 @@ rec phase-diagram-100-seeds n7-wall 2 best 1 "$wall" s
 rm -rf /tmp/lb-phase /tmp/lb-bench
 # 5. The NumPy reference, single thread, in the same session.
 if python3 -c "import numpy" 2>/dev/null; then
-  python3 benches/reference/bench_ref.py --replicas 8 | while read -r name rate _unit rest; do
+  python3 benches/reference/bench_ref.py --replicas 8 | grep -v "^#" | while read -r name rate _unit rest; do
     rec numpy-reference "$name" 1 numpy 1 "$rate" bot-steps/s
   done
 fi

@@ -1,7 +1,7 @@
 //! The standard benchmark scenes, built in code so benchmarks need no files.
 //!
 //! Same set in `linkbots bench` and the criterion bench in `benches/step.rs`: a free bot, N = 7
-//! free, at a wall and with a disc, N = 31 at a wall, two and ten link-bots at a wall.
+//! free, at a wall and with a disc, N = 3 and N = 31 at a wall, two and ten link-bots at a wall.
 
 use crate::scene::{LinkbotSpec, ObjectShape, ObjectSpec, Scene, Wall};
 
@@ -47,6 +47,10 @@ pub fn standard_scenes() -> Vec<(&'static str, Scene)> {
         jitter: Default::default(),
     });
     out.push(("n7-disc", s));
+    let mut s = Scene::empty("n3-wall");
+    s.linkbots.push(chain(3, [0.0, -1.5]));
+    s.walls.push(wall());
+    out.push(("n3-wall", s));
     let mut s = Scene::empty("n31-wall");
     s.linkbots.push(chain(31, [0.0, -1.5]));
     s.walls.push(wall());
