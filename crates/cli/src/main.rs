@@ -4,6 +4,7 @@
 mod analyze_cmd;
 mod bench;
 mod ensemble_cmd;
+mod figures;
 mod output;
 mod reproduce_cmd;
 

@@ -19,10 +19,50 @@ fn code_version(kind: &str) -> String {
             env!("LINKBOTS_CODE_ACCURACY"),
         ],
         "analyze" => &[env!("LINKBOTS_CODE_ANALYSIS"), env!("LINKBOTS_CODE_H5")],
-        "figure" => &[env!("LINKBOTS_CODE_REPORT"), env!("LINKBOTS_CODE_ANALYSIS")],
+        // The figure code itself lives in this binary (figures.rs), so its own hash is part of
+        // the version: editing a caption or a figure reruns the figures, not the ensembles.
+        "figure" => &[
+            env!("LINKBOTS_CODE_REPORT"),
+            env!("LINKBOTS_CODE_ANALYSIS"),
+            FIGURES_CODE,
+        ],
+        "index" => &[FIGURES_CODE],
         _ => &["unknown"],
     };
     parts.join("-")
+}
+
+/// Hash of the binary's figure wiring (`figures.rs`), embedded at compile time.
+const FIGURES_CODE: &str = {
+    const SRC: &[u8] = include_bytes!("figures.rs");
+    const H: u64 = fnv1a_const(SRC);
+    const HEX: [u8; 16] = hex16(H);
+    match std::str::from_utf8(&HEX) {
+        Ok(s) => s,
+        Err(_) => "figures",
+    }
+};
+
+const fn fnv1a_const(b: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < b.len() {
+        h ^= b[i] as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        i += 1;
+    }
+    h
+}
+
+const fn hex16(h: u64) -> [u8; 16] {
+    let digits = b"0123456789abcdef";
+    let mut out = [0u8; 16];
+    let mut i = 0;
+    while i < 16 {
+        out[i] = digits[((h >> (60 - 4 * i)) & 0xf) as usize];
+        i += 1;
+    }
+    out
 }
 
 /// A stage parameter for the active profile: `key = {quick = 16, paper = 1000}` picks by
@@ -78,6 +118,29 @@ fn run_stage(
             let edited = doc.to_string();
             let sweep = linkbots_ensemble::sweep::parse(&edited, &path, seeds)
                 .map_err(|e| e.to_string())?;
+            // The pipeline owns this directory. Its finished blocks are reused (an interrupted
+            // reproduce resumes) only when both the sweep and the engine code that made them are
+            // unchanged; otherwise the old results go (the ensemble refuses to mix sweeps, and
+            // results of old code must not be passed off as new). The code version is kept in a
+            // file next to the point files.
+            let code = code_version("ensemble");
+            let marker = outs[0].join("code-version");
+            let same_code = std::fs::read_to_string(&marker).is_ok_and(|c| c.trim() == code);
+            let same_sweep = linkbots_ensemble::store::lock_fingerprint(&outs[0])
+                .ok()
+                .flatten()
+                .is_some_and(|fp| fp == sweep.fingerprint());
+            if outs[0].exists() && !(same_code && same_sweep) {
+                std::fs::remove_dir_all(&outs[0]).map_err(|e| {
+                    format!(
+                        "{}: cannot clear the results of the previous sweep or code: {e}",
+                        outs[0].display()
+                    )
+                })?;
+            }
+            std::fs::create_dir_all(&outs[0])
+                .and_then(|()| std::fs::write(&marker, &code))
+                .map_err(|e| format!("{}: cannot write: {e}", marker.display()))?;
             crate::ensemble_cmd::run_loaded(&sweep, &outs[0], None, None)
         }
         "accuracy" => {
@@ -88,8 +151,54 @@ fn run_stage(
                 .unwrap_or(12.0);
             crate::accuracy(&scene, replicas as u64, duration, &outs[0])
         }
+        "analyze" => {
+            // inputs[0] is an ensemble directory, outputs[0] its tables directory; the defaults
+            // of `linkbots analyze` (docs/analysis.md), so the tables match the command's.
+            let dir = input(0)?;
+            let out = outs
+                .first()
+                .ok_or_else(|| format!("stage \"{}\" (analyze) needs an output", st.name))?;
+            let rep =
+                linkbots_analysis::analyze_dir(&dir, out, &linkbots_analysis::Options::default())?;
+            // One line per distinct note: the same "does not apply" note comes once per point
+            // file, which would bury the pipeline's progress lines.
+            let mut seen: Vec<&str> = Vec::new();
+            for n in &rep.notes {
+                let msg = n.split_once(".h5: ").map_or(n.as_str(), |(_, m)| m);
+                if !seen.contains(&msg) {
+                    seen.push(msg);
+                    eprintln!("note: {}: {msg}", st.name);
+                }
+            }
+            Ok(())
+        }
+        "figure" => {
+            // `figure = "NAME"` picks the generator (crate::figures); inputs are the tables and
+            // ensemble directories it reads, outputs its PNG, SVG and caption.
+            let name = match st.params.get("figure") {
+                Some(Value::String(s)) => s.clone(),
+                _ => {
+                    return Err(format!(
+                        "stage \"{}\": figure stages need `figure = \"NAME\"` (one of {})",
+                        st.name,
+                        crate::figures::names().join(", ")
+                    ));
+                }
+            };
+            let inputs: Vec<PathBuf> = st.inputs.iter().map(|p| m.resolve(p)).collect();
+            crate::figures::make(&name, &inputs, outs, profile_name)
+                .map_err(|e| format!("figure {name}: {e}"))
+        }
+        "index" => {
+            // inputs: the figures' caption files (`.md`), in page order; output: the index page.
+            let inputs: Vec<PathBuf> = st.inputs.iter().map(|p| m.resolve(p)).collect();
+            let out = outs
+                .first()
+                .ok_or_else(|| format!("stage \"{}\" (index) needs an output", st.name))?;
+            crate::figures::index(&inputs, out, profile_name)
+        }
         other => Err(format!(
-            "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy",
+            "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index",
             st.name
         )),
     }

@@ -24,8 +24,13 @@ pub enum Isa {
 }
 
 impl Isa {
-    /// The widest level this CPU supports.
+    /// The widest level this CPU supports (detected once).
     pub fn best() -> Isa {
+        static BEST: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *BEST.get_or_init(Isa::detect)
+    }
+
+    fn detect() -> Isa {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f")

@@ -141,6 +141,8 @@ pub struct Plan {
     pub noise_substeps: usize,
     /// Whether any force kernel runs (cached: asked every step).
     forces: bool,
+    /// Which kernels run, as bits indexed by `Kernel as u16` (cached: asked every step).
+    mask: u16,
 }
 
 /// Why a time step cannot be used.
@@ -236,6 +238,7 @@ impl Plan {
         Plan {
             topo,
             forces: Self::any_force_kernel(&kernels),
+            mask: kernels.iter().fold(0, |m, &k| m | 1 << k as u16),
             kernels,
             dt,
             steps: it.steps(),
@@ -272,7 +275,7 @@ impl Plan {
 
     /// Whether the plan runs a kernel.
     pub fn runs(&self, k: Kernel) -> bool {
-        self.kernels.contains(&k)
+        self.mask & (1 << k as u16) != 0
     }
 
     /// Whether any force acts on bots (so headings can be turned by forces).
