@@ -3,6 +3,7 @@
 
 mod analyze_cmd;
 mod bench;
+mod check_cmd;
 mod ensemble_cmd;
 mod figures;
 mod output;
@@ -130,6 +131,11 @@ enum Command {
     /// Analyse an ensemble directory: MSD, gaits, escape/passage, transport, shape modes; tidy
     /// Parquet + CSV tables (one row per run and one per sweep point).
     Analyze(analyze_cmd::AnalyzeArgs),
+    /// Re-run the CI-sized check ensemble with seeds disjoint from the baseline's and compare
+    /// every statistic with data/baseline (Holm-corrected tests); fails on a difference.
+    Check(check_cmd::CheckArgs),
+    /// Regenerate the stored baseline of `linkbots check` (`baseline update --reason "..."`).
+    Baseline(check_cmd::BaselineArgs),
     /// Fit D_t, D_r and v0 to a measured MSD curve (CSV: lag, msd[, se]) and print them as a
     /// `[physics]` snippet for a scene file.
     Calibrate {
@@ -276,6 +282,8 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Ensemble(a) => ensemble_cmd::run(a),
         Command::Analyze(a) => analyze_cmd::run(a),
         Command::Calibrate { csv } => analyze_cmd::calibrate(&csv),
+        Command::Check(a) => check_cmd::check(a),
+        Command::Baseline(a) => check_cmd::baseline(a),
     }
 }
 

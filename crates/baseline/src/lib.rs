@@ -1,0 +1,47 @@
+//! `linkbots-baseline`: the statistical regression check run in CI.
+//!
+//! CI must fail when a change moves the physics and stay quiet when only the noise moves. A
+//! bit-for-bit comparison cannot do that (any change of random-number use breaks it), and a
+//! tolerance picked by eye either misses real changes or fails on noise. So the check compares
+//! *statistics with their standard errors*:
+//!
+//! 1. [`spec`]: `pipelines/check/check.toml` names a CI-sized ensemble (sweep files under
+//!    `pipelines/check/`) and the statistics measured on it (gait probabilities, MSD, wall and
+//!    channel speeds, passage probabilities, a transport outcome).
+//! 2. [`measure`]: runs those sweeps with a given seed set (`linkbots_ensemble::run`) and
+//!    computes every statistic with the analysis crate's Rust API.
+//! 3. [`store`]: the baseline file (`data/baseline/baseline.toml`): values, SEs, counts, seeds,
+//!    fingerprints of the sweeps and scenes, code version and why it was last updated.
+//! 4. [`hypothesis`]: two-sample tests (Fisher's exact test for probabilities, a z test for
+//!    means) and Holm's step-down correction for the family-wise false-alarm rate.
+//! 5. [`check`]: check versus baseline, the table and the verdict.
+//!
+//! [`perturb`] applies a physical change to every scene of the ensemble (`--perturb`, a hidden
+//! option): it is how the check's power is measured without editing engine code.
+//!
+//! The library prints nothing: progress goes to a callback, errors come back as one line that
+//! names the file and says what to run.
+
+pub mod check;
+pub mod hypothesis;
+pub mod measure;
+pub mod perturb;
+pub mod spec;
+pub mod store;
+
+pub use check::{CheckOptions, CheckReport, UpdateOptions, run_check, run_update};
+
+/// FNV-1a, 64 bit, as hex: the same stable hash the ensemble crate uses for sweep fingerprints
+/// (std's hasher is not stable across Rust versions).
+pub fn fnv_hex(parts: &[&[u8]]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in parts {
+        for &b in *p {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        h ^= 0xff;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}

@@ -1,0 +1,251 @@
+//! `linkbots check` and `linkbots baseline update` (issue 6, `docs/baseline.md`): the check
+//! passes on the committed baseline with unchanged code, a physical perturbation fails it, and
+//! every bad input (missing or malformed baseline, changed scene, sweep or spec) gives a clear
+//! message saying what to run.
+//!
+//! The full check (1024 seeds per point, ~40 s on 2 cores) is run by CI (`.ci/run`); here it runs
+//! with 256 seeds per point (`--seeds`, hidden), which is a smaller but equally valid check
+//! sample (the tests use both samples' sizes), so the same verdict logic is exercised in ~10 s.
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+}
+
+fn bin() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_linkbots"));
+    c.current_dir(repo(""));
+    c
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("linkbots-baseline-{}", std::process::id()));
+    let p = dir.join(name);
+    let _ = std::fs::remove_dir_all(&p);
+    std::fs::create_dir_all(&p).unwrap();
+    p
+}
+
+fn text(o: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn fails_with(o: &Output, needles: &[&str]) {
+    let (out, err) = text(o);
+    assert!(!o.status.success(), "succeeded: {out}{err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for n in needles {
+        assert!(err.contains(n), "stderr lacks {n:?}: {err}");
+    }
+}
+
+/// Copies `pipelines/check` and `pipelines/scenes` under `root/pipelines` (so the relative scene
+/// paths of the check sweeps still resolve) and returns the copied spec.
+fn copy_pipelines(root: &Path) -> PathBuf {
+    for sub in ["check", "scenes"] {
+        let to = root.join("pipelines").join(sub);
+        std::fs::create_dir_all(&to).unwrap();
+        for e in std::fs::read_dir(repo(&format!("pipelines/{sub}"))).unwrap() {
+            let e = e.unwrap();
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    }
+    root.join("pipelines/check/check.toml")
+}
+
+fn reduced_check(extra: &[&str]) -> Output {
+    bin()
+        .args(["check", "--seeds", "256"])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn check_passes_on_the_committed_baseline() {
+    let o = reduced_check(&[]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    assert!(out.contains("check: PASS"), "{out}");
+    assert!(
+        out.contains("statistic") && out.contains("p (Holm)"),
+        "{out}"
+    );
+    assert!(!out.contains("FAIL"), "{out}");
+    // Deterministic: the check seeds are fixed, so the same code gives the same table.
+    let again = reduced_check(&[]);
+    assert_eq!(text(&again).0.lines().next(), out.lines().next());
+}
+
+#[test]
+fn a_physical_change_fails_the_check() {
+    // D_r doubled: the single-bot MSD at 1 s and 5 s moves by tens of standard errors.
+    let o = reduced_check(&["--perturb", "physics.d_r*2"]);
+    fails_with(&o, &["check FAILED", "single-bot MSD", "baseline update"]);
+    let (out, _) = text(&o);
+    assert!(out.contains("FAIL"), "{out}");
+}
+
+#[test]
+fn missing_or_malformed_baseline_says_what_to_run() {
+    let d = tmp("bad-baseline");
+    let o = bin()
+        .args(["check", "--baseline"])
+        .arg(d.join("nowhere"))
+        .output()
+        .unwrap();
+    fails_with(&o, &["no baseline", "linkbots baseline update --reason"]);
+    let f = d.join("baseline.toml");
+    std::fs::write(&f, "format = 1\nstat = [[[\n").unwrap();
+    let o = bin()
+        .args(["check", "--baseline"])
+        .arg(&d)
+        .output()
+        .unwrap();
+    fails_with(
+        &o,
+        &["malformed baseline", "linkbots baseline update --reason"],
+    );
+    std::fs::write(&f, "format = 1\ncreated = \"x\"\n").unwrap();
+    let o = bin()
+        .args(["check", "--baseline"])
+        .arg(&f)
+        .output()
+        .unwrap();
+    fails_with(&o, &["malformed baseline", "missing field"]);
+}
+
+#[test]
+fn a_changed_scene_sweep_or_spec_is_refused() {
+    let base = repo("data/baseline");
+    // A scene edited since the baseline was made (the wall link-bot's side notch angle).
+    let root = tmp("changed-scene");
+    let spec = copy_pipelines(&root);
+    let wall = root.join("pipelines/scenes/wall.toml");
+    let s = std::fs::read_to_string(&wall).unwrap();
+    std::fs::write(&wall, s.replace("theta_s = 60", "theta_s = 55")).unwrap();
+    let o = bin()
+        .args(["check", "--spec"])
+        .arg(&spec)
+        .arg("--baseline")
+        .arg(&base)
+        .output()
+        .unwrap();
+    fails_with(
+        &o,
+        &[
+            "different version of the scene",
+            "wall.toml",
+            "linkbots baseline update",
+        ],
+    );
+    // A sweep edited (more seeds).
+    let root = tmp("changed-sweep");
+    let spec = copy_pipelines(&root);
+    let sw = root.join("pipelines/check/gap.toml");
+    let s = std::fs::read_to_string(&sw).unwrap();
+    std::fs::write(&sw, s.replace("wall.0.gap = 3.0", "wall.0.gap = 3.5")).unwrap();
+    let o = bin()
+        .args(["check", "--spec"])
+        .arg(&spec)
+        .arg("--baseline")
+        .arg(&base)
+        .output()
+        .unwrap();
+    fails_with(
+        &o,
+        &["different version of the sweep gap.toml", "baseline update"],
+    );
+    // The spec's family-wise rate changed.
+    let root = tmp("changed-spec");
+    let spec = copy_pipelines(&root);
+    let s = std::fs::read_to_string(&spec).unwrap();
+    std::fs::write(&spec, s.replace("alpha = 0.01", "alpha = 0.05")).unwrap();
+    let o = bin()
+        .args(["check", "--spec"])
+        .arg(&spec)
+        .arg("--baseline")
+        .arg(&base)
+        .output()
+        .unwrap();
+    fails_with(
+        &o,
+        &["another version of the check spec", "baseline update"],
+    );
+}
+
+#[test]
+fn a_bad_perturbation_is_an_error() {
+    let o = bin()
+        .args(["check", "--perturb", "physics.d_r/2"])
+        .output()
+        .unwrap();
+    fails_with(&o, &["--perturb", "PATH+X"]);
+}
+
+/// `baseline update` on a one-statistic spec (a free bot, fast): writes values with SEs, seeds
+/// and the reason, keeps the previous reason in the history, and a check against it passes with
+/// seeds disjoint from the baseline's.
+#[test]
+fn update_records_the_reason_and_history() {
+    let root = tmp("update");
+    let spec = copy_pipelines(&root);
+    std::fs::write(
+        &spec,
+        "alpha = 0.01\nbaseline_base_seed = 7\ncheck_base_seed = 5\nbaseline_seeds_factor = 1\n\n\
+         [[stat]]\nname = \"msd 1 s\"\nsweep = \"free-bot.toml\"\npoint = 0\nmeasure = \"msd\"\nlag_s = 1.0\n",
+    )
+    .unwrap();
+    let out = root.join("baseline");
+    let update = |reason: &str| {
+        let o = bin()
+            .args(["baseline", "update", "--reason", reason, "--spec"])
+            .arg(&spec)
+            .arg("--baseline")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let (so, se) = text(&o);
+        assert!(o.status.success(), "{so}{se}");
+    };
+    update("first");
+    update("second");
+    let b = std::fs::read_to_string(out.join("baseline.toml")).unwrap();
+    let doc: toml::Table = b.parse().unwrap();
+    assert_eq!(doc["reason"].as_str(), Some("second"));
+    let hist = doc["history"].as_array().unwrap();
+    assert_eq!(hist[0]["reason"].as_str(), Some("first"));
+    let sweep = &doc["sweep"].as_array().unwrap()[0];
+    assert_eq!(sweep["base_seed"].as_integer(), Some(7));
+    assert_eq!(sweep["seed_last"].as_integer(), Some(1023));
+    let stat = &doc["stat"].as_array().unwrap()[0];
+    assert!(stat["se"].as_float().unwrap() > 0.0);
+    assert_eq!(stat["n"].as_integer(), Some(1024));
+    // The check runs engine seed 5 + offset, never the baseline's 7.
+    let o = bin()
+        .args(["check", "--spec"])
+        .arg(&spec)
+        .arg("--baseline")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let (so, se) = text(&o);
+    assert!(o.status.success(), "{so}{se}");
+    assert!(so.contains("engine seed 5 (baseline 7)"), "{so}");
+    let o = bin()
+        .args(["check", "--seeds-offset", "2", "--spec"])
+        .arg(&spec)
+        .arg("--baseline")
+        .arg(&out)
+        .output()
+        .unwrap();
+    fails_with(&o, &["engine seed 7 is the baseline's", "disjoint"]);
+}
