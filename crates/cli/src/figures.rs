@@ -66,7 +66,13 @@ const FIGURES: &[(&str, &str, Make)] = &[
     ("gait-n-l", "Fig 2C iii (N, L)", gait_n_l),
     ("gap-trajectories", "Fig 3A", gap_trajectories),
     ("gap-passage", "Fig 3A", gap_passage),
+    ("channel-trajectories", "Fig 3B", channel_trajectories),
     ("channel-speed", "Fig 3B", channel_speed),
+    (
+        "broken-walls-trajectories",
+        "Fig 3C",
+        broken_walls_trajectories,
+    ),
     ("broken-walls", "Fig 3C", broken_walls),
     ("curved-trajectories", "Fig 3D", curved_trajectories),
     ("curved-leaving", "Fig 3D", curved_leaving),
@@ -83,6 +89,7 @@ const FIGURES: &[(&str, &str, Make)] = &[
     ("two-linkbots-outcomes", "Fig 4B", two_outcomes),
     ("accuracy-wall-speed", "accuracy", accuracy_wall_speed),
     ("accuracy-msd", "accuracy", accuracy_msd),
+    ("performance", "performance", performance),
 ];
 
 /// The names `figure = "..."` accepts.
@@ -2249,4 +2256,203 @@ mod tests {
         );
         assert!(none.is_empty());
     }
+}
+
+/// Last frame of run `r` with a finite centre position.
+fn last_frame(p: &Point, r: usize) -> Option<usize> {
+    (0..p.data.frames)
+        .rev()
+        .find(|&f| p.data.centre_at(r, f, 0)[0].is_finite())
+}
+
+fn channel_trajectories(c: &Ctx) -> Result<String, String> {
+    let pts = load_all(c.input(0)?)?;
+    if pts.is_empty() {
+        return Err("channel: no point files".into());
+    }
+    // Position along the channel against time (its slope is the speed), seed 0 of every alpha_s
+    // (common random numbers: the curves differ by alpha_s only). A picture of the channel
+    // itself would be a 400 x 3 cm strip; the distance travelled is what differs.
+    let mut lines = Vec::new();
+    let mut speeds = Vec::new();
+    for p in &pts {
+        let a = p.data.param("linkbot0.alpha_s");
+        let Some(last) = last_frame(p, 0) else {
+            continue;
+        };
+        let dt = p.data.frame_dt();
+        let x0 = p.data.centre_at(0, 0, 0)[0];
+        let (t, x): (Vec<f64>, Vec<f64>) = (0..=last)
+            .map(|f| (f as f64 * dt, p.data.centre_at(0, f, 0)[0] - x0))
+            .unzip();
+        let v = x.last().copied().unwrap_or(f64::NAN) / (last as f64 * dt).max(1e-9);
+        speeds.push(format!("{}: {} cm/s", deg(a), fmt_num(v)));
+        lines.push(Series::new(format!("αs = {}, seed 0", deg(a)), t, x));
+    }
+    let first = &pts[0];
+    let fig = TimeSeries {
+        title: format!(
+            "Channel x = 2d, N = {}: distance travelled along the channel",
+            fmt_num(first.data.param("linkbot0.n"))
+        ),
+        x: Axis::new("time t", "s"),
+        panels: vec![Panel {
+            y: Axis::new("centre-bot x - x(0)", "cm"),
+            lines,
+            legend: Corner::UpperLeft,
+            ..Default::default()
+        }],
+    };
+    render(linkbots_report::time_series(
+        &fig,
+        &Style::default(),
+        c.dir,
+        c.stem,
+    ))?;
+    Ok(format!(
+        "Distance travelled by the centre bot of an N = {} link-bot moving vertex first along a \
+         channel of width x = 2d = 3 cm (its centre bot's neighbours touch both walls), seed 0 for \
+         every side spread angle of the sweep; mean speeds: {}. Larger alpha_s turns more bots \
+         into the walls and slows the chain (paper Fig 3B). One run per alpha_s of the {} of each \
+         point; the speeds with error bars for N = 7, 9, 11 are in the next figure.",
+        fmt_num(first.data.param("linkbot0.n")),
+        speeds.join("; "),
+        first.data.runs
+    ))
+}
+
+fn broken_walls_trajectories(c: &Ctx) -> Result<String, String> {
+    let pts = load_all(c.input(0)?)?;
+    // A run that escapes past the upper wall (centre ends above y = 9 cm) and one that stays
+    // trapped below the lower wall's line, from whichever designs show them first.
+    let end_y = |p: &Point, r: usize| last_frame(p, r).map(|f| p.data.centre_at(r, f, 0)[1]);
+    let find = |want_pass: bool| {
+        pts.iter().enumerate().find_map(|(k, p)| {
+            (0..p.data.runs).find_map(|r| {
+                let y = end_y(p, r)?;
+                let ok = if want_pass { y > 9.0 } else { y < 0.0 };
+                ok.then_some((k, r))
+            })
+        })
+    };
+    let mut tracks = Vec::new();
+    let mut notes = Vec::new();
+    let mut snapshots = Vec::new();
+    for (want, what) in [(true, "passes"), (false, "trapped")] {
+        let Some((k, r)) = find(want) else {
+            notes.push(format!("no run {what} in this ensemble"));
+            continue;
+        };
+        let p = &pts[k];
+        let label = format!(
+            "θc = {}, αs = {}, seed {}: {what}",
+            deg(p.data.param("linkbot0.theta_c")),
+            deg(p.data.param("linkbot0.alpha_s")),
+            p.data.seed_index[r]
+        );
+        notes.push(label.clone());
+        // The first 10 s: the escape round the walls, not the run away from them.
+        tracks.push(p.centre_track(r, 0, 10.0, label));
+        if snapshots.is_empty()
+            && let Some(s) = p.snapshot(0, 0.0, "chain at t = 0 (seed 0)".into())
+        {
+            snapshots.push(s);
+        }
+    }
+    let first = pts.first().ok_or("broken walls: no point files")?;
+    let bx = extent(&tracks, &snapshots, 3.0);
+    let fig = Trajectories {
+        title: "Broken walls z = 4d: passing and trapped".into(),
+        x: cm("x"),
+        y: cm("y"),
+        tracks,
+        walls: clip_walls(first.walls(), bx),
+        snapshots,
+        legend: Corner::Auto,
+        ..Default::default()
+    };
+    render(linkbots_report::trajectories(
+        &fig,
+        &Style::default(),
+        c.dir,
+        c.stem,
+    ))?;
+    Ok(format!(
+        "Centre-bot tracks (first 10 s) of two link-bots meeting staggered walls z = 4d = 6 cm apart (paper \
+         Fig 3C): one that travels to the end of the lower wall, rounds it and escapes past the \
+         upper wall, and one that stays trapped at the lower wall ({}). Picked from the {} runs \
+         per design of the broken-walls ensemble; the probabilities are in the next figure.",
+        notes.join("; "),
+        first.data.runs
+    ))
+}
+
+fn performance(c: &Ctx) -> Result<String, String> {
+    // The newest results file of benches/run-all.sh.
+    let dir = c.input(0)?;
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .collect();
+    files.sort();
+    let file = files
+        .last()
+        .ok_or_else(|| format!("{}: no results CSV", dir.display()))?;
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    // measurement,scene,threads,isa,repeat,value,unit
+    let mut by: std::collections::BTreeMap<String, Vec<(f64, f64)>> = Default::default();
+    for line in text.lines().skip(1) {
+        let f = split_csv(line);
+        if f.len() < 7 || f[0] != "bench" {
+            continue;
+        }
+        let (Ok(t), Ok(v)) = (f[2].parse::<f64>(), f[5].parse::<f64>()) else {
+            continue;
+        };
+        by.entry(f[1].clone()).or_default().push((t, v));
+    }
+    if by.is_empty() {
+        return Err(format!("{}: no bench rows", file.display()));
+    }
+    let mut series = Vec::new();
+    for (scene, vals) in &by {
+        let mut xs = Vec::new();
+        let (mut y, mut lo, mut hi) = (Vec::new(), Vec::new(), Vec::new());
+        for t in [1.0, 2.0] {
+            let mut v: Vec<f64> = vals.iter().filter(|p| p.0 == t).map(|p| p.1).collect();
+            if v.is_empty() {
+                continue;
+            }
+            v.sort_by(f64::total_cmp);
+            xs.push(t);
+            y.push(v[v.len() / 2] / 1e6);
+            lo.push(v[0] / 1e6);
+            hi.push(v[v.len() - 1] / 1e6);
+        }
+        series.push(ErrorSeries::new(scene.clone(), xs, y, lo, hi));
+    }
+    let fig = linkbots_report::SeriesWithErrors {
+        title: "Throughput of the standard scenes (linkbots bench)".into(),
+        x: Axis::dimensionless("threads"),
+        y: Axis::new("throughput", "10⁶ bot-steps/s"),
+        series,
+        legend: Corner::Auto,
+        ..Default::default()
+    };
+    render(linkbots_report::series_with_errors(
+        &fig,
+        &Style::default(),
+        c.dir,
+        c.stem,
+    ))?;
+    Ok(format!(
+        "Bot-steps per second of the standard scenes on 1 and 2 threads (median and range of the \
+         repeats in {}, measured by benches/run-all.sh on this project's 2-core AMD EPYC, AVX-512): \
+         the N = 7 link-bot at a wall runs at about 6e7 per core and scales 2x on two cores; \
+         cost per bot-step is flat from N = 3 to N = 31. Details in docs/performance.md.",
+        file.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    ))
 }
