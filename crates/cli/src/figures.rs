@@ -2223,41 +2223,6 @@ fn accuracy_msd(c: &Ctx) -> Result<String, String> {
     work_precision(c, "msd_1s", "MSD at 1 s", "cm²")
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn csv_cells_with_quotes_and_nulls() {
-        assert_eq!(
-            split_csv("a,\"b,c\",,\"d\"\"e\""),
-            vec!["a", "b,c", "", "d\"e"]
-        );
-    }
-
-    #[test]
-    fn wilson_stays_in_unit_interval() {
-        let (p, lo, hi) = wilson(0, 16);
-        assert_eq!(p, 0.0);
-        assert_eq!(lo, 0.0);
-        assert!(hi > 0.15 && hi < 0.25);
-    }
-
-    #[test]
-    fn walls_are_clipped_to_the_box() {
-        let w = clip_walls(
-            vec![vec![(-100.0, 0.0), (100.0, 0.0)]],
-            (-5.0, 5.0, -1.0, 1.0),
-        );
-        assert_eq!(w, vec![vec![(-5.0, 0.0), (5.0, 0.0)]]);
-        let none = clip_walls(
-            vec![vec![(-100.0, 3.0), (100.0, 3.0)]],
-            (-5.0, 5.0, -1.0, 1.0),
-        );
-        assert!(none.is_empty());
-    }
-}
-
 /// Last frame of run `r` with a finite centre position.
 fn last_frame(p: &Point, r: usize) -> Option<usize> {
     (0..p.data.frames)
@@ -2455,4 +2420,39 @@ fn performance(c: &Ctx) -> Result<String, String> {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default()
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_cells_with_quotes_and_nulls() {
+        assert_eq!(
+            split_csv("a,\"b,c\",,\"d\"\"e\""),
+            vec!["a", "b,c", "", "d\"e"]
+        );
+    }
+
+    #[test]
+    fn wilson_stays_in_unit_interval() {
+        let (p, lo, hi) = wilson(0, 16);
+        assert_eq!(p, 0.0);
+        assert_eq!(lo, 0.0);
+        assert!(hi > 0.15 && hi < 0.25);
+    }
+
+    #[test]
+    fn walls_are_clipped_to_the_box() {
+        let w = clip_walls(
+            vec![vec![(-100.0, 0.0), (100.0, 0.0)]],
+            (-5.0, 5.0, -1.0, 1.0),
+        );
+        assert_eq!(w, vec![vec![(-5.0, 0.0), (5.0, 0.0)]]);
+        let none = clip_walls(
+            vec![vec![(-100.0, 3.0), (100.0, 3.0)]],
+            (-5.0, 5.0, -1.0, 1.0),
+        );
+        assert!(none.is_empty());
+    }
 }
