@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -p linkbots >/dev/null 2>&1
-bin=target/release/linkbots
+bin=${CARGO_TARGET_DIR:-target}/release/linkbots
 machine=$(lscpu | sed -n 's/^Model name: *//p' | tr ' ' '-' | head -1)-$(nproc)cpu
 out=benches/results/$(date -u +%Y-%m-%d)-$machine.csv
 echo "measurement,scene,threads,isa,repeat,value,unit" > "$out"

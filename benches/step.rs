@@ -1,6 +1,8 @@
 //! Per-step cost of the standard scenes (criterion). Shows that a scene pays only for the effects
 //! it has: a free bot runs two kernels, a chain at a wall adds links, sterics, notches, walls and
-//! crest limits, a disc adds contacts.
+//! crest limits, a disc adds contacts. `step` is one call per step (what a caller that looks at
+//! every step pays); `advance-100` is 100 steps per call, the way the ensemble runner steps
+//! between recorded frames.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use linkbots_sim::standard::standard_scenes;
@@ -9,23 +11,36 @@ use std::hint::black_box;
 
 const LANES: u64 = 8;
 
+/// The standard scenes the bench covers, each with a batch of 8 replicas settled for 2000 steps
+/// (the chain reaches its steady state at the wall, against the disc).
+fn settled() -> Vec<(&'static str, Plan, Batch)> {
+    standard_scenes()
+        .into_iter()
+        .filter(|(name, _)| matches!(*name, "free-bot" | "n7-free" | "n7-wall" | "n7-disc"))
+        .map(|(name, scene)| {
+            let plan = Plan::compile(&scene);
+            let reps: Vec<u64> = (0..LANES).collect();
+            let Ok(mut batch) = Batch::new(&plan, 1, &reps) else {
+                panic!("standard scene {name} has overlapping initial bots");
+            };
+            batch.advance(&plan, 2000);
+            (name, plan, batch)
+        })
+        .collect()
+}
+
 fn step_cost(c: &mut Criterion) {
+    let mut scenes = settled();
     let mut g = c.benchmark_group("step");
-    for (name, scene) in standard_scenes() {
-        if !matches!(name, "free-bot" | "n7-free" | "n7-wall" | "n7-disc") {
-            continue;
-        }
-        let plan = Plan::compile(&scene);
-        let reps: Vec<u64> = (0..LANES).collect();
-        let Ok(mut batch) = Batch::new(&plan, 1, &reps) else {
-            panic!("standard scene {name} has overlapping initial bots");
-        };
-        // Let the chain reach its steady state (at the wall, against the disc) first.
-        for _ in 0..2000 {
-            batch.step(&plan);
-        }
+    for (name, plan, batch) in &mut scenes {
         g.throughput(Throughput::Elements(plan.topo.bots as u64 * LANES));
-        g.bench_function(name, |b| b.iter(|| batch.step(black_box(&plan))));
+        g.bench_function(*name, |b| b.iter(|| batch.step(black_box(plan))));
+    }
+    g.finish();
+    let mut g = c.benchmark_group("advance-100");
+    for (name, plan, batch) in &mut scenes {
+        g.throughput(Throughput::Elements(plan.topo.bots as u64 * LANES * 100));
+        g.bench_function(*name, |b| b.iter(|| batch.advance(black_box(plan), 100)));
     }
     g.finish();
 }

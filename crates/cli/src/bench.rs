@@ -55,9 +55,7 @@ pub fn run(
                     let Ok(mut b) = Batch::new(&plan, 1, &reps) else {
                         return LANES;
                     };
-                    for _ in 0..steps {
-                        b.step_with(&plan, isa);
-                    }
+                    b.advance_with(&plan, steps, isa);
                     b.failures().iter().filter(|f| f.is_some()).count()
                 })
                 .sum()

@@ -83,10 +83,14 @@ pub struct Batch {
     pub(crate) rng: LaneRng,
     pub(crate) fx: Vec<Lane>,
     pub(crate) fy: Vec<Lane>,
-    /// Per bot: x noise, y noise, heading noise (3 entries per bot).
-    pub(crate) noise: Vec<Lane>,
-    /// A normal drawn but not yet used (Box-Muller gives two at a time).
-    pub(crate) spare: Option<Lane>,
+    /// Normals drawn ahead in stream order, so the transform runs over many independent pairs
+    /// at once (the CPU overlaps their latency) instead of one or two per step:
+    /// `normals[next..filled]` are drawn and not yet used.
+    pub(crate) normals: Vec<Lane>,
+    pub(crate) next: usize,
+    pub(crate) filled: usize,
+    /// Where this step's noise starts in `normals` (per bot: x, y, heading, as the plan uses).
+    pub(crate) noise_at: usize,
     /// Bar angle of every link at the current positions (kept by the crest kernel for the next
     /// step's notch kernel).
     pub(crate) psi: Vec<Lane>,
@@ -102,6 +106,8 @@ pub struct Batch {
     isa: dispatch::Isa,
     /// Per lane, the first link found broken this step (set by the links kernel).
     pub(crate) broken: [Option<usize>; LANES],
+    /// Whether any entry of `broken` is set.
+    pub(crate) any_broken: bool,
     /// Noise accumulator for coarse runs that reuse fine increments.
     pub(crate) noise_sum: Vec<Lane>,
     /// Positions before the last update (a bot that no position satisfies every wall for stays
@@ -266,8 +272,10 @@ impl Batch {
             rng: LaneRng::new(seed, &keys),
             fx: z(),
             fy: z(),
-            noise: vec![[0.0; LANES]; 3 * nb],
-            spare: None,
+            normals: Vec::new(),
+            next: 0,
+            filled: 0,
+            noise_at: 0,
             psi: vec![[0.0; LANES]; plan.topo.links.len()],
             ofx: zo(),
             ofy: zo(),
@@ -277,6 +285,7 @@ impl Batch {
             ref_y: z(),
             isa: dispatch::Isa::best(),
             broken: [None; LANES],
+            any_broken: false,
             noise_sum: Vec::new(),
             prev_x: Vec::new(),
             prev_y: Vec::new(),
@@ -331,13 +340,20 @@ impl Batch {
 
     /// Advances every lane by one step, with the widest SIMD instruction set this CPU has.
     pub fn step(&mut self, plan: &Plan) {
-        dispatch::step(plan, self, self.isa);
+        dispatch::steps(plan, self, self.isa, 1);
     }
 
-    /// Advances every lane by one step with a chosen instruction set (for tests that prove the
-    /// result does not depend on it). Falls back to the baseline if the CPU lacks it.
-    pub fn step_with(&mut self, plan: &Plan, isa: dispatch::Isa) {
-        dispatch::step(plan, self, isa);
+    /// Advances every lane by `n` steps in one call (cheaper per step than `n` calls of
+    /// [`Batch::step`]; the result is the same).
+    pub fn advance(&mut self, plan: &Plan, n: u64) {
+        dispatch::steps(plan, self, self.isa, n);
+    }
+
+    /// Advances every lane by `n` steps with a chosen instruction set (for tests that prove the
+    /// result does not depend on it, and for benchmarks). Falls back to the baseline if the CPU
+    /// lacks it.
+    pub fn advance_with(&mut self, plan: &Plan, n: u64, isa: dispatch::Isa) {
+        dispatch::steps(plan, self, isa, n);
     }
 
     /// The step itself; `#[inline(always)]` so each dispatch target compiles its own copy.

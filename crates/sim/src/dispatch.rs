@@ -67,36 +67,43 @@ impl Isa {
     }
 }
 
-fn step_baseline(plan: &Plan, b: &mut Batch) {
-    b.step_body(plan);
+fn steps_baseline(plan: &Plan, b: &mut Batch, n: u64) {
+    for _ in 0..n {
+        b.step_body(plan);
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn step_avx2(plan: &Plan, b: &mut Batch) {
-    b.step_body(plan);
+fn steps_avx2(plan: &Plan, b: &mut Batch, n: u64) {
+    for _ in 0..n {
+        b.step_body(plan);
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-fn step_avx512(plan: &Plan, b: &mut Batch) {
-    b.step_body(plan);
+fn steps_avx512(plan: &Plan, b: &mut Batch, n: u64) {
+    for _ in 0..n {
+        b.step_body(plan);
+    }
 }
 
-/// One step at `isa`, or at the baseline if this CPU lacks it.
-pub fn step(plan: &Plan, b: &mut Batch, isa: Isa) {
+/// `n` steps at `isa`, or at the baseline if this CPU lacks it. The loop sits inside the
+/// compiled copy, so the plan's constants are loaded once per call, not once per step.
+pub fn steps(plan: &Plan, b: &mut Batch, isa: Isa, n: u64) {
     #[cfg(target_arch = "x86_64")]
     {
         if isa.available() {
             match isa {
                 // SAFETY: `available()` checked at run time that the CPU has these features.
-                Isa::Avx512 => return unsafe { step_avx512(plan, b) },
+                Isa::Avx512 => return unsafe { steps_avx512(plan, b, n) },
                 // SAFETY: as above.
-                Isa::Avx2 => return unsafe { step_avx2(plan, b) },
+                Isa::Avx2 => return unsafe { steps_avx2(plan, b, n) },
                 Isa::Baseline => {}
             }
         }
     }
     let _ = isa;
-    step_baseline(plan, b);
+    steps_baseline(plan, b, n);
 }

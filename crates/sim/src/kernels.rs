@@ -45,6 +45,7 @@ pub fn links(plan: &Plan, b: &mut Batch) {
         }
         (b.fx[i], b.fy[i], b.fx[j], b.fy[j]) = (fxi, fyi, fxj, fyj);
         if broken.iter().any(|&x| x) {
+            b.any_broken = true;
             for l in 0..LANES {
                 if broken[l] && b.broken[l].is_none() {
                     b.broken[l] = Some(i);
@@ -293,7 +294,7 @@ pub fn object_forces(plan: &Plan, b: &mut Batch) {
 }
 
 /// Draws this step's noise for every bot of every lane, in the fixed per-replica order
-/// (x, y, heading per bot), two normals per Box-Muller pair.
+/// (x, y, heading per bot), and leaves it at `b.normals[b.noise_at..]`.
 #[inline(always)]
 pub fn draw_noise(plan: &Plan, b: &mut Batch) {
     let trans = plan.trans_amp > 0.0;
@@ -307,66 +308,72 @@ pub fn draw_noise(plan: &Plan, b: &mut Batch) {
     let total = per * nb;
     let c = plan.noise_substeps;
     if c <= 1 {
-        fill_normals(b, total);
+        b.noise_at = take_normals(b, total);
     } else {
         // Sum c fine draws per slot: the coarse step's increment is exactly the sum of the c fine
         // increments a run at dt / c with the same seed would use.
         b.noise_sum.resize(total, [0.0; LANES]);
         b.noise_sum[..total].fill([0.0; LANES]);
+        let mut at = 0;
         for _ in 0..c {
-            fill_normals(b, total);
+            at = take_normals(b, total);
             for k in 0..total {
                 for l in 0..LANES {
-                    b.noise_sum[k][l] += b.noise[k][l];
+                    b.noise_sum[k][l] += b.normals[at + k][l];
                 }
             }
         }
+        // The last slice taken is this step's to overwrite: its normals are used up.
         let norm = 1.0 / (c as f64).sqrt();
         for k in 0..total {
             for l in 0..LANES {
-                b.noise[k][l] = b.noise_sum[k][l] * norm;
+                b.normals[at + k][l] = b.noise_sum[k][l] * norm;
             }
         }
+        b.noise_at = at;
     }
     if let Some(f) = plan.noise_frame {
         for bot in 0..nb {
-            let base = bot * per;
+            let base = b.noise_at + bot * per;
             for l in 0..LANES {
                 if trans {
-                    let (x, y) = (b.noise[base][l], b.noise[base + 1][l]);
-                    b.noise[base][l] = f.m[0] * x + f.m[1] * y;
-                    b.noise[base + 1][l] = f.m[2] * x + f.m[3] * y;
+                    let (x, y) = (b.normals[base][l], b.normals[base + 1][l]);
+                    b.normals[base][l] = f.m[0] * x + f.m[1] * y;
+                    b.normals[base + 1][l] = f.m[2] * x + f.m[3] * y;
                 }
                 if rot {
-                    b.noise[base + per - 1][l] *= f.rot_sign;
+                    b.normals[base + per - 1][l] *= f.rot_sign;
                 }
             }
         }
     }
 }
 
-/// The next `total` normals of every lane's stream, in order, into `b.noise[..total]`.
-/// Normals come in Box-Muller pairs; an odd one left over is kept for the next call, so every
-/// normal of a replica's stream is used, in order.
+/// Takes the next `total` normals of every lane's stream and returns where they start in
+/// `b.normals`. Normals come in Box-Muller pairs; a pool refilled with just enough whole pairs
+/// keeps the odd one left over for the next call, so every normal of a replica's stream is used
+/// once and in order, however the stream is cut into steps. (Drawing further ahead was measured
+/// slower: a step's own draws overlap with its update on an out-of-order CPU, a burst does not.)
 #[inline(always)]
-fn fill_normals(b: &mut Batch, total: usize) {
-    let mut k = 0;
-    if total > 0
-        && let Some(z) = b.spare.take()
-    {
-        b.noise[0] = z;
-        k = 1;
-    }
-    while k < total {
-        let (z0, z1) = b.rng.normal_pair();
-        b.noise[k] = z0;
-        if k + 1 < total {
-            b.noise[k + 1] = z1;
-        } else {
-            b.spare = Some(z1);
+fn take_normals(b: &mut Batch, total: usize) -> usize {
+    if b.filled - b.next < total {
+        b.normals.copy_within(b.next..b.filled, 0);
+        b.filled -= b.next;
+        b.next = 0;
+        let end = b.filled + 2 * (total - b.filled).div_ceil(2);
+        if b.normals.len() < end {
+            b.normals.resize(end, [0.0; LANES]);
         }
-        k += 2;
+        for k in (b.filled..end).step_by(2) {
+            let (z0, z1) = b.rng.normal_pair();
+            b.normals[k] = z0;
+            b.normals[k + 1] = z1;
+        }
+        b.filled = end;
     }
+    let at = b.next;
+    b.next += total;
+    at
 }
 
 /// Position and heading update over `frac` of a step: propulsion, forces, `frac` of the step's
@@ -383,30 +390,38 @@ pub fn update(plan: &Plan, b: &mut Batch, frac: f64) {
     let forces = plan.has_forces();
     let zero = [0.0; LANES];
     let noise = |b: &Batch, i: usize| {
+        let at = b.noise_at + i * per;
         let (nx, ny) = if trans {
-            (b.noise[i * per], b.noise[i * per + 1])
+            (b.normals[at], b.normals[at + 1])
         } else {
             (zero, zero)
         };
-        let nr = if rot {
-            b.noise[i * per + per - 1]
-        } else {
-            zero
-        };
+        let nr = if rot { b.normals[at + per - 1] } else { zero };
         (nx, ny, nr)
     };
     match plan.heading {
         HeadingRule::Align { inv_length } => {
-            let turn = if forces { inv_length * dt } else { 0.0 };
+            let turn = inv_length * dt;
             for i in 0..b.x.len() {
                 let (nx, ny, nr) = noise(b, i);
                 let (fx, fy) = (b.fx[i], b.fy[i]);
                 let (mut x, mut y, mut phi) = (b.x[i], b.y[i], b.phi[i]);
-                for l in 0..LANES {
-                    let (s, c) = sin_cos(phi[l]);
-                    x[l] += (v0 * c + fx[l]) * dt + ta * nx[l];
-                    y[l] += (v0 * s + fy[l]) * dt + ta * ny[l];
-                    phi[l] += turn * (c * fy[l] - s * fx[l]) + ra * nr[l];
+                if forces {
+                    for l in 0..LANES {
+                        let (s, c) = sin_cos(phi[l]);
+                        x[l] += (v0 * c + fx[l]) * dt + ta * nx[l];
+                        y[l] += (v0 * s + fy[l]) * dt + ta * ny[l];
+                        phi[l] += turn * (c * fy[l] - s * fx[l]) + ra * nr[l];
+                    }
+                } else {
+                    // The same update with the forces, all zero, left out (x + 0 = x: the same
+                    // numbers, fewer loads).
+                    for l in 0..LANES {
+                        let (s, c) = sin_cos(phi[l]);
+                        x[l] += (v0 * c) * dt + ta * nx[l];
+                        y[l] += (v0 * s) * dt + ta * ny[l];
+                        phi[l] += ra * nr[l];
+                    }
                 }
                 (b.x[i], b.y[i], b.phi[i]) = (x, y, phi);
             }
@@ -692,18 +707,24 @@ pub fn crest(plan: &Plan, b: &mut Batch) {
 /// Records the first non-finite position or heading, or broken link, of each real lane.
 #[inline(always)]
 pub fn check_finite(b: &mut Batch) {
-    let mut bad = [false; LANES];
+    // v - v is 0 for a finite v and NaN for an infinite or NaN one, so the sums stay 0 exactly
+    // while every value is finite: three subtractions and adds per bot instead of classifying
+    // every value (which cost a fifth of a free bot's step).
+    let mut acc = [0.0; LANES];
     for i in 0..b.x.len() {
+        let (x, y, phi) = (&b.x[i], &b.y[i], &b.phi[i]);
         for l in 0..LANES {
-            let ok = b.x[i][l].is_finite() & b.y[i][l].is_finite() & b.phi[i][l].is_finite();
-            bad[l] |= !ok;
+            #[allow(clippy::eq_op)] // v - v is the test itself
+            let nan_if_not_finite = ((x[l] - x[l]) + (y[l] - y[l])) + (phi[l] - phi[l]);
+            acc[l] += nan_if_not_finite;
         }
     }
-    let broken = b.broken;
-    if !bad.iter().any(|&x| x) && broken.iter().all(|x| x.is_none()) {
+    if acc.iter().all(|&a| a == 0.0) && !b.any_broken {
         return;
     }
+    let broken = b.broken;
     b.broken = [None; LANES];
+    b.any_broken = false;
     for l in 0..b.failed.len() {
         if b.failed[l].is_some() {
             continue;
@@ -730,6 +751,44 @@ pub fn check_finite(b: &mut Batch) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn check_finite_flags_exactly_the_lanes_with_a_nan_or_infinity() {
+        let scenes = crate::standard::standard_scenes();
+        let scene = &scenes
+            .iter()
+            .find(|(n, _)| *n == "n7-free")
+            .expect("standard scene")
+            .1;
+        let plan = Plan::compile(scene);
+        let mut b = Batch::new(&plan, 1, &[0, 1, 2, 3, 4, 5]).expect("initial condition");
+        // Huge but finite values are not failures.
+        b.x[0][0] = 1e300;
+        b.phi[6][5] = -1e300;
+        check_finite(&mut b);
+        assert!(b.failures().iter().all(|f| f.is_none()));
+        b.y[3][1] = f64::NAN;
+        b.phi[5][4] = f64::NEG_INFINITY;
+        b.x[6][4] = f64::INFINITY;
+        check_finite(&mut b);
+        let got: Vec<Option<(usize, FailureKind)>> = b
+            .failures()
+            .iter()
+            .map(|f| f.map(|f| (f.bot, f.kind)))
+            .collect();
+        let nf = FailureKind::NonFinite;
+        assert_eq!(got, [None, Some((3, nf)), None, None, Some((5, nf)), None]);
+        // A broken link is reported for its lane only, once.
+        b.broken[2] = Some(4);
+        b.any_broken = true;
+        check_finite(&mut b);
+        assert_eq!(
+            b.failures()[2].map(|f| f.kind),
+            Some(FailureKind::LinkBroken)
+        );
+        assert!(!b.any_broken && b.broken.iter().all(|x| x.is_none()));
+        assert!(b.failures()[0].is_none() && b.failures()[3].is_none());
+    }
 
     #[test]
     fn clamp_single_window() {

@@ -58,25 +58,38 @@ const C6: f64 = -1.135_853_652_138_768_2e-11;
 /// (sin x, cos x) for |x| < 1e6.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    // x = k pi/2 + r, |r| <= pi/4, with pi/2 split in three parts (Cody-Waite).
-    let k = round(x * (2.0 / PI));
+    // x = k pi/2 + r, |r| <= pi/4, with pi/2 split in three parts (Cody-Waite). Adding
+    // ROUND_MAGIC leaves k in the low mantissa bits of `t`, so the quadrant k mod 4 is an
+    // integer AND (two's complement, also for negative k).
+    let t = x * (2.0 / PI) + ROUND_MAGIC;
+    let k = t - ROUND_MAGIC;
     let r = ((x - k * 1.570_796_251_296_997) - k * 7.549_789_415_861_596e-8)
         - k * 5.390_302_858_158_119e-15;
+    let (s, c) = sin_cos_reduced(r);
+    quadrant(s, c, t.to_bits())
+}
+
+/// (sin r, cos r) for |r| <= pi/4 (Cephes minimax polynomials, Estrin's scheme: depth 3
+/// instead of Horner's 6).
+#[inline(always)]
+fn sin_cos_reduced(r: f64) -> (f64, f64) {
     let z = r * r;
-    // Estrin's scheme: depth 3 instead of Horner's 6.
     let z2 = z * z;
     let z4 = z2 * z2;
     let ps = ((S1 + z * S2) + z2 * (S3 + z * S4)) + z4 * (S5 + z * S6);
     let pc = ((C1 + z * C2) + z2 * (C3 + z * C4)) + z4 * (C5 + z * C6);
-    let s = r + r * z * ps;
-    let c = 1.0 - 0.5 * z + z2 * pc;
-    // Quadrant q = k mod 4, in floating point, and selects rather than branches, so it
-    // vectorises.
-    let q = k - 4.0 * round((k - 1.5) * 0.25);
-    let odd = (q == 1.0) | (q == 3.0);
+    (r + r * z * ps, 1.0 - 0.5 * z + z2 * pc)
+}
+
+/// (sin, cos) of q pi/2 + r from (sin r, cos r), where q is the low two bits of `q`: a swap and
+/// two sign flips, by selects and XORs so the lane loop stays SIMD code.
+#[inline(always)]
+fn quadrant(s: f64, c: f64, q: u64) -> (f64, f64) {
+    let odd = q & 1 != 0;
     let (sn, cs) = if odd { (c, s) } else { (s, c) };
-    let sn = if (q == 2.0) | (q == 3.0) { -sn } else { sn };
-    let cs = if (q == 1.0) | (q == 2.0) { -cs } else { cs };
+    // sin is negated in quadrants 2 and 3, cos in quadrants 1 and 2.
+    let sn = f64::from_bits(sn.to_bits() ^ ((q & 2) << 62));
+    let cs = f64::from_bits(cs.to_bits() ^ ((q.wrapping_add(1) & 2) << 62));
     (sn, cs)
 }
 

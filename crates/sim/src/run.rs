@@ -81,8 +81,10 @@ fn run_block(
         record(&b, l, t);
     }
     let every = every.max(1);
-    for _ in 0..plan.steps {
-        b.step(plan);
+    while b.steps_taken() < plan.steps {
+        // Step to the next recorded frame in one call; a failure keeps the step it happened at.
+        let to_frame = every - b.steps_taken() % every;
+        b.advance(plan, to_frame.min(plan.steps - b.steps_taken()));
         let due = b.steps_taken() % every == 0;
         for (l, t) in tracks.iter_mut().enumerate() {
             if t.failure.is_some() {

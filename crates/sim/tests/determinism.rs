@@ -3,7 +3,8 @@
 
 mod common;
 
-use linkbots_sim::{Plan, run_batch, run_one};
+use linkbots_sim::standard::standard_scenes;
+use linkbots_sim::{Batch, Plan, run_batch, run_one};
 
 #[test]
 fn replica_alone_and_in_a_batch_are_bit_identical() {
@@ -30,4 +31,28 @@ fn seed_changes_the_trajectory() {
     let a = run_one(&plan, 1, 0, 10).unwrap();
     let b = run_one(&plan, 2, 0, 10).unwrap();
     assert_ne!(a.x, b.x);
+}
+
+/// Stepping one step per call and many steps per call give the same bits (the ensemble runner
+/// and the benchmarks step in chunks between recorded frames).
+#[test]
+fn chunked_stepping_is_bit_identical_to_single_steps() {
+    for (name, scene) in standard_scenes() {
+        let plan = Plan::compile(&scene);
+        let mut one = Batch::new(&plan, 5, &[0, 1, 2]).unwrap();
+        let mut chunked = one.clone();
+        for _ in 0..300 {
+            one.step(&plan);
+        }
+        for n in [1, 7, 64, 228] {
+            chunked.advance(&plan, n);
+        }
+        for l in 0..one.lanes() {
+            for i in 0..one.bots() {
+                assert_eq!(one.pos(i, l), chunked.pos(i, l), "{name}");
+                assert_eq!(one.heading(i, l), chunked.heading(i, l), "{name}");
+            }
+        }
+        assert_eq!(one.steps_taken(), chunked.steps_taken());
+    }
 }

@@ -8,9 +8,7 @@ use linkbots_sim::{Batch, Plan};
 
 fn run(plan: &Plan, replicas: &[u64], isa: Isa, steps: usize) -> Vec<Vec<f64>> {
     let mut b = Batch::new(plan, 77, replicas).unwrap();
-    for _ in 0..steps {
-        b.step_with(plan, isa);
-    }
+    b.advance_with(plan, steps as u64, isa);
     (0..b.lanes())
         .map(|l| {
             (0..b.bots())
