@@ -1313,6 +1313,7 @@ fn gap_passage(c: &Ctx) -> Result<String, String> {
         series,
         y_range: Some((0.0, 1.05)),
         legend: Corner::LowerRight,
+        x_whole: false,
     };
     render(linkbots_report::series_with_errors(
         &fig,
@@ -1359,6 +1360,7 @@ fn channel_speed(c: &Ctx) -> Result<String, String> {
         series,
         y_range: None,
         legend: Corner::Auto,
+        x_whole: false,
     };
     render(linkbots_report::series_with_errors(
         &fig,
@@ -1569,6 +1571,7 @@ fn curved_leaving(c: &Ctx) -> Result<String, String> {
         series,
         y_range: Some((0.0, 1.05)),
         legend: Corner::Auto,
+        x_whole: false,
     };
     render(linkbots_report::series_with_errors(
         &fig,
@@ -2403,6 +2406,7 @@ fn performance(c: &Ctx) -> Result<String, String> {
         y: Axis::new("throughput", "10⁶ bot-steps/s"),
         series,
         legend: Corner::Auto,
+        x_whole: true,
         ..Default::default()
     };
     render(linkbots_report::series_with_errors(

@@ -31,6 +31,8 @@ pub struct SeriesWithErrors {
     pub y_range: Option<(f64, f64)>,
     /// Legend placement.
     pub legend: Corner,
+    /// The x values are counts (threads, bots): ticks only at whole numbers.
+    pub x_whole: bool,
 }
 
 /// Checks column lengths and counts drawable points of error series.
@@ -183,9 +185,22 @@ impl Plot for SeriesWithErrors {
         let mut chart = chart_builder(&area, m).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
         let mut mesh = chart.configure_mesh();
         style_mesh(&mut mesh, m, &self.x, &self.y, false);
-        mesh.x_label_formatter(&|v| render::plain(*v))
-            .y_label_formatter(&|v| render::plain(*v))
-            .draw()?;
+        let whole = |v: &f64| {
+            if *v == v.round() {
+                render::plain(*v)
+            } else {
+                String::new()
+            }
+        };
+        let plain = |v: &f64| render::plain(*v);
+        if self.x_whole {
+            // One tick per whole number in range (at most 10), none between them.
+            let span = (xr.1.floor() - xr.0.ceil()).max(0.0) as usize + 1;
+            mesh.x_labels(span.min(10)).x_label_formatter(&whole);
+        } else {
+            mesh.x_label_formatter(&plain);
+        }
+        mesh.y_label_formatter(&|v| render::plain(*v)).draw()?;
         let mut labelled = false;
         for (i, s) in self.series.iter().enumerate() {
             labelled |= draw_error_series(&mut chart, s, m.style.color(i), m, finite, yr.0, yr.1)?;

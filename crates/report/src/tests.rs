@@ -274,6 +274,7 @@ fn sample_series_with_errors() -> SeriesWithErrors {
         series,
         y_range: None,
         legend: Corner::Auto,
+        x_whole: false,
     }
 }
 
@@ -310,6 +311,7 @@ fn sample_passage() -> SeriesWithErrors {
         series,
         y_range: Some((0.0, 1.0)),
         legend: Corner::Auto,
+        x_whole: false,
     }
 }
 
@@ -447,6 +449,34 @@ fn series_with_errors_renders() {
         &sample_passage(),
         "gap_passage",
         &["gap width b (cm)", "passage probability"],
+    );
+}
+
+#[test]
+fn whole_number_x_axis_has_ticks_only_at_whole_numbers() {
+    let fig = |x_whole| SeriesWithErrors {
+        x: Axis::dimensionless("threads"),
+        y: Axis::new("throughput", "bot-steps/s"),
+        series: vec![ErrorSeries::plain("a", vec![1.0, 2.0], vec![3.0, 6.0])],
+        x_whole,
+        ..Default::default()
+    };
+    let tick = |t: &str| format!(">\n{t}\n</text>");
+    let files = check_written(&fig(true), "whole_x", &["threads"]);
+    let svg = std::fs::read_to_string(&files[1]).expect("svg readable");
+    assert!(
+        svg.contains(&tick("1")) && svg.contains(&tick("2")),
+        "whole ticks missing"
+    );
+    for t in ["1.2", "1.4", "1.5", "1.6", "1.8"] {
+        assert!(!svg.contains(&tick(t)), "tick {t} on a whole-number axis");
+    }
+    // Without the flag plotters puts ticks between them (so the test above can fail).
+    let files = check_written(&fig(false), "fractional_x", &["threads"]);
+    let svg = std::fs::read_to_string(&files[1]).expect("svg readable");
+    assert!(
+        ["1.2", "1.4", "1.5"].iter().any(|t| svg.contains(&tick(t))),
+        "no fractional tick without x_whole"
     );
 }
 
