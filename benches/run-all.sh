@@ -50,3 +50,18 @@ if python3 -c "import numpy" 2>/dev/null; then
   done
 fi
 echo "wrote $out"
+# 6. Only with LINKBOTS_BENCH_FULL=1 (about 10 min): the full phase diagram, all 1000 seeds, in
+#    its own file (benches/results/full/).
+if [ "${LINKBOTS_BENCH_FULL:-0}" = 1 ]; then
+  mkdir -p benches/results/full
+  full=benches/results/full/$(date -u +%Y-%m-%d)-$machine.csv
+  echo "measurement,scene,threads,isa,repeat,value,unit" > "$full"
+  rm -rf /tmp/lb-phase-full
+  /usr/bin/time -f "%e %M" -o /tmp/lb-time $bin ensemble run pipelines/sweeps/phase-diagram-full.toml \
+    --out /tmp/lb-phase-full --threads 2 >/dev/null 2>&1
+  read -r wall kb < /tmp/lb-time
+  echo "phase-diagram-1000-seeds,n7-wall,2,best,1,$wall,s" >> "$full"
+  echo "phase-diagram-1000-seeds-peak-rss,n7-wall,2,best,1,$kb,KiB" >> "$full"
+  rm -rf /tmp/lb-phase-full
+  echo "wrote $full"
+fi
