@@ -147,6 +147,18 @@ fn calibrate_recovers_engine_parameters() {
     let dr = nums(&col(&pts, "fit_d_r"))[0];
     assert!((v0 - 8.0).abs() < 0.8, "v0 {v0}");
     assert!((dr - 2.0).abs() < 0.6, "D_r {dr}");
+    // The bootstrap error bars cover the true values (within 4 SE) and are not degenerate.
+    let v0_se = nums(&col(&pts, "fit_v0_se"))[0];
+    let dr_se = nums(&col(&pts, "fit_d_r_se"))[0];
+    eprintln!("v0 = {v0} +- {v0_se}, D_r = {dr} +- {dr_se}");
+    assert!(
+        v0_se > 0.0 && (v0 - 8.0).abs() < 4.0 * v0_se,
+        "v0 {v0} +- {v0_se}"
+    );
+    assert!(
+        dr_se > 0.0 && (dr - 2.0).abs() < 4.0 * dr_se,
+        "D_r {dr} +- {dr_se}"
+    );
     // The same through `calibrate` on the MSD table (columns lag_s, msd, msd_se renamed).
     let msd = csv(&out.join("msd.csv"));
     let mut text = String::from("lag,msd,se\n");

@@ -12,13 +12,17 @@
 //! | full-chain tracks | shape modes (SVD) |
 //! | always | reaching the event boundary (KM) |
 
-use crate::fit::fit_abp;
+use crate::fit::{bootstrap_se, fit_abp};
 use crate::gait::{Gait, GaitParams, classify as classify_gait};
-use crate::msd::{ensemble_msd, log_lags};
+use crate::msd::{log_lags, mean_se_across, per_track_msd};
 use crate::point::{PointData, Wall};
 use crate::shape::shape_modes;
 use crate::stats::{Z95, kaplan_meier, km_median, mean_se, wilson};
 use crate::transport::{CLASSES, TransportParams, classify as classify_transport};
+
+/// Bootstrap resamples behind the ABP fit's standard errors: 200 put the error of an error at
+/// about 5 % (1 / sqrt(2 x 200)), enough for an error bar.
+const FIT_RESAMPLES: usize = 200;
 
 /// A table cell.
 #[derive(Debug, Clone, PartialEq)]
@@ -351,7 +355,8 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
                     .collect()
             })
             .collect();
-        let (m, se) = ensemble_msd(&tracks, &lags);
+        let per_run = per_track_msd(&tracks, &lags);
+        let (m, se) = mean_se_across(&per_run, lags.len());
         for (k, &l) in lags.iter().enumerate() {
             out.msd.push(vec![
                 i("point", p.index),
@@ -370,7 +375,12 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
             None
         };
         let nan = f64::NAN;
-        let (a, b, c, e) = fit.map_or((nan, nan, nan, [nan; 3]), |q| (q.d_t, q.d_r, q.v0, q.se));
+        // Errors by resampling runs (the fit's own Jacobian errors ignore that all lags come
+        // from the same runs); seeded by the point index, so a table is reproducible.
+        let (a, b, c, e) = fit.map_or((nan, nan, nan, [nan; 3]), |q| {
+            let e = bootstrap_se(&t, &per_run, &se, FIT_RESAMPLES, p.index as u64);
+            (q.d_t, q.d_r, q.v0, e)
+        });
         out.point.extend([
             f("fit_d_t", a),
             f("fit_d_t_se", e[0]),

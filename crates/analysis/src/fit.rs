@@ -11,7 +11,9 @@
 use crate::msd::abp_msd;
 
 /// The fitted parameters and their standard errors (from the weighted Jacobian at the optimum,
-/// scaled by the reduced chi-square; NaN when the curve does not determine them).
+/// scaled by the reduced chi-square; NaN when the curve does not determine them). For an
+/// ensemble curve these errors are too small (see [`bootstrap_se`]); they are what a single
+/// measured curve without its runs allows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AbpFit {
     /// Translational diffusion coefficient (cm^2/s).
@@ -145,6 +147,61 @@ pub fn fit_abp(lag: &[f64], msd: &[f64], se: &[f64]) -> Result<AbpFit, String> {
     })
 }
 
+/// Standard errors of `d_t`, `d_r`, `v0` by a bootstrap over runs: `resamples` times, draw as
+/// many runs as there are, with replacement, average their MSD curves and fit that mean with the
+/// same standard errors `se` as weights; the result is each parameter's standard deviation across
+/// the resamples.
+///
+/// Why not the Jacobian errors of [`fit_abp`]: they treat the lags as independent points, but
+/// every lag of an ensemble curve comes from the same runs, so neighbouring lags are strongly
+/// correlated and those errors come out several times too small. Resampling whole runs keeps
+/// that correlation. Deterministic for a given `seed` (each resample draws from its own
+/// SplitMix64 stream, so the thread count does not matter). NaN with fewer than 2 runs or when
+/// fewer than half the resamples can be fitted.
+pub fn bootstrap_se(
+    lag: &[f64],
+    per_run: &[Vec<f64>],
+    se: &[f64],
+    resamples: usize,
+    seed: u64,
+) -> [f64; 3] {
+    use rayon::prelude::*;
+    let n = per_run.len();
+    if n < 2 || resamples < 2 {
+        return [f64::NAN; 3];
+    }
+    let fits: Vec<[f64; 3]> = (0..resamples as u64)
+        .into_par_iter()
+        .filter_map(|b| {
+            let mut state = splitmix(seed ^ splitmix(b.wrapping_add(0x5EED)));
+            let picks: Vec<Vec<f64>> = (0..n)
+                .map(|_| {
+                    state = splitmix(state);
+                    per_run[(state % n as u64) as usize].clone()
+                })
+                .collect();
+            let (mean, _) = crate::msd::mean_se_across(&picks, lag.len());
+            fit_abp(lag, &mean, se).ok().map(|f| [f.d_t, f.d_r, f.v0])
+        })
+        .collect();
+    if 2 * fits.len() < resamples {
+        return [f64::NAN; 3];
+    }
+    [0, 1, 2].map(|k| {
+        let v: Vec<f64> = fits.iter().map(|f| f[k]).collect();
+        // mean_se gives sd / sqrt(m); the bootstrap error is the sd itself.
+        crate::stats::mean_se(&v).1 * (v.len() as f64).sqrt()
+    })
+}
+
+/// SplitMix64 finaliser: a cheap, well-mixed hash of a counter (bootstrap draws).
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
 /// Standard errors from `s2 (J^T W J)^{-1}`, J by central differences.
 fn param_errors(t: &[f64], w: &[f64], p: [f64; 3], s2: f64) -> [f64; 3] {
     let model = |q: [f64; 3], t: f64| abp_msd(t, q[0], q[1], q[2]);
@@ -264,6 +321,72 @@ pub fn read_msd_csv(path: &std::path::Path) -> Result<MsdCurve, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `runs` active Brownian tracks (v0 = 8 cm/s, D_r = 2 rad^2/s, D_t = 0.02 cm^2/s), Euler-
+    /// Maruyama at the frame interval 0.01 s, `frames` frames, interleaved x, y.
+    fn abp_tracks(runs: usize, frames: usize, seed: u64) -> Vec<Vec<f64>> {
+        let dt: f64 = 0.01;
+        let mut state = splitmix(seed);
+        let mut normal = move || {
+            state = splitmix(state);
+            let u1 = ((state >> 11) as f64 + 1.0) / (1u64 << 53) as f64;
+            state = splitmix(state);
+            let u2 = (state >> 11) as f64 / (1u64 << 53) as f64;
+            (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        };
+        (0..runs)
+            .map(|_| {
+                let (mut x, mut y, mut phi) = (0.0, 0.0, 0.0_f64);
+                let mut t = Vec::with_capacity(2 * frames);
+                for _ in 0..frames {
+                    t.extend([x, y]);
+                    x += 8.0 * phi.cos() * dt + (2.0 * 0.02 * dt).sqrt() * normal();
+                    y += 8.0 * phi.sin() * dt + (2.0 * 0.02 * dt).sqrt() * normal();
+                    phi += (2.0 * 2.0 * dt).sqrt() * normal();
+                }
+                t
+            })
+            .collect()
+    }
+
+    /// The bootstrap errors match the scatter of the fitted values across independent
+    /// ensembles (what an error bar promises); the Jacobian errors, which treat correlated lags
+    /// as independent, fall far short of it, so this test tells the two apart.
+    #[test]
+    fn bootstrap_errors_match_the_scatter_across_ensembles() {
+        let lags = crate::msd::log_lags(1, 1000, 30);
+        let t: Vec<f64> = lags.iter().map(|&l| l as f64 * 0.01).collect();
+        let (mut fits, mut boot, mut jac) = (Vec::new(), Vec::new(), Vec::new());
+        for e in 0..24 {
+            let per = crate::msd::per_track_msd(&abp_tracks(32, 2000, e), &lags);
+            let (m, se) = crate::msd::mean_se_across(&per, lags.len());
+            let f = fit_abp(&t, &m, &se).expect("fit");
+            boot.push(bootstrap_se(&t, &per, &se, 100, e));
+            jac.push(f.se);
+            fits.push([f.d_t, f.d_r, f.v0]);
+        }
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        for (k, name) in [(1, "D_r"), (2, "v0")] {
+            let vals: Vec<f64> = fits.iter().map(|f| f[k]).collect();
+            let sd = crate::stats::mean_se(&vals).1 * (vals.len() as f64).sqrt();
+            let b = median(boot.iter().map(|e| e[k]).collect());
+            let j = median(jac.iter().map(|e| e[k]).collect());
+            eprintln!("{name}: scatter {sd:.4}, bootstrap {b:.4}, jacobian {j:.4}");
+            assert!(
+                (0.6..1.6).contains(&(b / sd)),
+                "{name}: bootstrap SE {b} against scatter {sd}"
+            );
+            assert!(j < 0.5 * sd, "{name}: Jacobian SE {j} against scatter {sd}");
+        }
+        // Reproducible: the same seed gives the same errors.
+        let per = crate::msd::per_track_msd(&abp_tracks(8, 500, 99), &lags[..20]);
+        let (_, se) = crate::msd::mean_se_across(&per, 20);
+        let a = bootstrap_se(&t[..20], &per, &se, 50, 7);
+        assert_eq!(a, bootstrap_se(&t[..20], &per, &se, 50, 7));
+    }
 
     #[test]
     fn fit_recovers_exact_abp_curve() {

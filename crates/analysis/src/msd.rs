@@ -115,8 +115,13 @@ pub fn log_lags(min: usize, max: usize, count: usize) -> Vec<usize> {
 /// are strongly correlated, so their scatter understates the error; independent runs do not.
 /// Returns `(mean, se)` per lag (se is NaN with fewer than two tracks).
 pub fn ensemble_msd(tracks: &[Vec<f64>], lags: &[usize]) -> (Vec<f64>, Vec<f64>) {
+    mean_se_across(&per_track_msd(tracks, lags), lags.len())
+}
+
+/// Each track's windowed MSD (FFT) at `lags`, one curve per track (NaN past a track's end).
+pub fn per_track_msd(tracks: &[Vec<f64>], lags: &[usize]) -> Vec<Vec<f64>> {
     let plan = plan_for(tracks.first().map_or(0, |t| t.len() / 2));
-    let per: Vec<Vec<f64>> = tracks
+    tracks
         .par_iter()
         .map(|t| {
             let full = match &plan {
@@ -127,18 +132,21 @@ pub fn ensemble_msd(tracks: &[Vec<f64>], lags: &[usize]) -> (Vec<f64>, Vec<f64>)
                 .map(|&l| full.get(l).copied().unwrap_or(f64::NAN))
                 .collect()
         })
-        .collect();
-    let k = per.len() as f64;
-    let mut mean = vec![0.0; lags.len()];
-    let mut se = vec![f64::NAN; lags.len()];
-    for (i, m) in mean.iter_mut().enumerate() {
-        let vals: Vec<f64> = per.iter().map(|p| p[i]).collect();
-        let (mu, s) = crate::stats::mean_se(&vals);
-        *m = mu;
-        se[i] = s;
-    }
-    if k == 0.0 {
-        mean.iter_mut().for_each(|m| *m = f64::NAN);
+        .collect()
+}
+
+/// Mean and standard error at each of `lags` lags across per-track curves (all NaN without
+/// curves).
+pub fn mean_se_across(per: &[Vec<f64>], lags: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = lags;
+    let mut mean = vec![f64::NAN; n];
+    let mut se = vec![f64::NAN; n];
+    for i in 0..n {
+        let vals: Vec<f64> = per
+            .iter()
+            .map(|p| p.get(i).copied().unwrap_or(f64::NAN))
+            .collect();
+        (mean[i], se[i]) = crate::stats::mean_se(&vals);
     }
     (mean, se)
 }

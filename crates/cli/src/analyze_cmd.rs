@@ -165,7 +165,9 @@ pub fn calibrate(csv: &std::path::Path) -> Result<(), String> {
         fit.points
     );
     println!(
-        "# rms weighted residual {:.3e}; +- are standard errors",
+        "# rms weighted residual {:.3e}; +- are the fit's Jacobian standard errors, which treat the \
+         lags as independent and so understate the error of an ensemble curve several times \
+         (`linkbots analyze` reports bootstrap errors over runs: docs/analysis.md)",
         fit.rms
     );
     let range = |v: f64, lo: f64, hi: f64| {
