@@ -83,9 +83,8 @@ pub struct Batch {
     pub(crate) rng: LaneRng,
     pub(crate) fx: Vec<Lane>,
     pub(crate) fy: Vec<Lane>,
-    /// Normals drawn ahead in stream order, so the transform runs over many independent pairs
-    /// at once (the CPU overlaps their latency) instead of one or two per step:
-    /// `normals[next..filled]` are drawn and not yet used.
+    /// This step's normals in stream order, plus at most one left over from the last Box-Muller
+    /// pair (`kernels::take_normals`): `normals[next..filled]` are drawn and not yet used.
     pub(crate) normals: Vec<Lane>,
     pub(crate) next: usize,
     pub(crate) filled: usize,
