@@ -3,28 +3,18 @@
 //! Kaplan-Meier, transport, shape modes, and every bad input named in issue 4.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
+use common::{bin, fails_with, repo};
 use linkbots_analysis::analyze::{Analysis, analyze_point};
 use linkbots_analysis::msd::{abp_msd, msd_direct, msd_fft};
 use linkbots_analysis::point::load;
 use linkbots_analysis::{Options, analyze_dir};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::sync::OnceLock;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_linkbots"))
-}
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("linkbots-analysis-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch("analysis", name)
 }
 
 /// Runs a fixture sweep (once per test process) and returns its directory.
@@ -45,15 +35,6 @@ fn ensemble(sweep: &str) -> PathBuf {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
     out
-}
-
-fn fails_with(o: &Output, needles: &[&str]) {
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "succeeded: {e}");
-    assert!(!e.contains("panicked"), "panic: {e}");
-    for n in needles {
-        assert!(e.contains(n), "stderr lacks {n:?}: {e}");
-    }
 }
 
 /// Reads a CSV table into (header, rows of cells).

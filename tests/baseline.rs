@@ -8,27 +8,21 @@
 //! sample (the tests use both samples' sizes), so the same verdict logic is exercised in ~10 s.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
+use common::{fails_with, repo};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
+/// The binary, run from the repository root (the check finds data/baseline there).
 fn bin() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_linkbots"));
+    let mut c = common::bin();
     c.current_dir(repo(""));
     c
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("linkbots-baseline-{}", std::process::id()));
-    let p = dir.join(name);
-    let _ = std::fs::remove_dir_all(&p);
-    std::fs::create_dir_all(&p).unwrap();
-    p
+    common::fresh_dir("baseline", name)
 }
 
 fn text(o: &Output) -> (String, String) {
@@ -36,15 +30,6 @@ fn text(o: &Output) -> (String, String) {
         String::from_utf8_lossy(&o.stdout).into_owned(),
         String::from_utf8_lossy(&o.stderr).into_owned(),
     )
-}
-
-fn fails_with(o: &Output, needles: &[&str]) {
-    let (out, err) = text(o);
-    assert!(!o.status.success(), "succeeded: {out}{err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    for n in needles {
-        assert!(err.contains(n), "stderr lacks {n:?}: {err}");
-    }
 }
 
 /// Copies `pipelines/check` and `pipelines/scenes` under `root/pipelines` (so the relative scene

@@ -2,45 +2,19 @@
 //! non-zero with one line naming the file, line and field, never a panic.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
+use common::{bin, fails_with, repo, stderr};
 use linkbots_h5::{Attr, H5Reader};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_linkbots"))
-}
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("linkbots-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch("cli", name)
 }
 
 fn run(cmd: &mut Command) -> Output {
     cmd.output().unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A failing command: non-zero exit, one clear line, no panic or backtrace.
-fn fails_with(o: &Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert!(!o.status.success(), "succeeded: {e}");
-    assert!(
-        !e.contains("panicked") && !e.contains("RUST_BACKTRACE"),
-        "panic: {e}"
-    );
-    for n in needles {
-        assert!(e.contains(n), "missing {n:?} in: {e}");
-    }
 }
 
 #[test]

@@ -3,50 +3,20 @@
 //! the generated Slurm script), corrupt files are reported by name, bad input fails clearly.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
+use common::{bin, fails_with, ok, repo, stderr};
 use linkbots_h5::{Attr, H5Reader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_linkbots"))
-}
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
+/// The small test sweep: 2 points x 12 seeds (blocks of 8 + 4) x 1 s of the wall scene.
 /// A fresh directory per test.
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("linkbots-ens-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::fresh_dir("ens", name)
 }
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn ok(cmd: &mut Command) -> Output {
-    let o = cmd.output().unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    o
-}
-
-/// A failing command: non-zero exit, a clear message, no panic.
-fn fails_with(o: &Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert!(!o.status.success(), "succeeded: {e}");
-    assert!(!e.contains("panicked"), "panic: {e}");
-    for n in needles {
-        assert!(e.contains(n), "missing {n:?} in: {e}");
-    }
-}
-
-/// The small test sweep: 2 points x 12 seeds (blocks of 8 + 4) x 1 s of the wall scene.
 fn small_sweep(extra: &str) -> String {
     format!(
         "scene = {:?}\nseeds = 12\nbase_seed = 3\nduration = 1.0\nrecord_every = 50\nfull_tracks = 2\n{extra}\n[grid]\nlinkbot.0.theta_c = [40, 50]\n",

@@ -4,14 +4,11 @@
 //! `--dry-run` runs nothing.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
+use common::repo;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn repo(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
 
 /// A fresh directory holding the manifest, the sweeps and a copy of the free-bot scene.
 fn workdir(name: &str) -> PathBuf {
