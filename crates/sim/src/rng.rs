@@ -70,25 +70,16 @@ impl LaneRng {
     /// Next 64-bit output of every lane.
     #[inline(always)]
     pub fn next_all(&mut self) -> [u64; LANES] {
-        let [s0, s1, s2, s3] = &mut self.s;
         let mut out = [0u64; LANES];
-        for l in 0..LANES {
-            out[l] = s0[l]
-                .wrapping_add(s3[l])
-                .rotate_left(23)
-                .wrapping_add(s0[l]);
-            let t = s1[l] << 17;
-            s2[l] ^= s0[l];
-            s3[l] ^= s1[l];
-            s1[l] ^= s2[l];
-            s0[l] ^= s3[l];
-            s2[l] ^= t;
-            s3[l] = s3[l].rotate_left(45);
+        for (l, o) in out.iter_mut().enumerate() {
+            *o = self.next_lane(l);
         }
         out
     }
 
-    /// Next output of one lane only (initial conditions, drawn lane by lane).
+    /// Next output of one lane (xoshiro256++). The lane loop of [`LaneRng::next_all`] over this
+    /// compiles to SIMD integer code.
+    #[inline(always)]
     pub fn next_lane(&mut self, l: usize) -> u64 {
         let [s0, s1, s2, s3] = &mut self.s;
         let out = s0[l]
