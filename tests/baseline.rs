@@ -108,22 +108,33 @@ fn missing_or_malformed_baseline_says_what_to_run() {
     fails_with(&o, &["malformed baseline", "missing field"]);
 }
 
-#[test]
-fn a_changed_scene_sweep_or_spec_is_refused() {
-    let base = repo("data/baseline");
-    // A scene edited since the baseline was made (the wall link-bot's side notch angle).
-    let root = tmp("changed-scene");
+/// Copies the pipelines into a fresh tree `name`, replaces `from` by `to` in `file` (relative to
+/// the tree; `None` for the check spec) and runs the check against the committed baseline.
+fn check_after_edit(name: &str, file: Option<&str>, from: &str, to: &str) -> Output {
+    let root = tmp(name);
     let spec = copy_pipelines(&root);
-    let wall = root.join("pipelines/scenes/wall.toml");
-    let s = std::fs::read_to_string(&wall).unwrap();
-    std::fs::write(&wall, s.replace("theta_s = 60", "theta_s = 55")).unwrap();
-    let o = bin()
+    let path = file.map_or(spec.clone(), |f| root.join(f));
+    let s = std::fs::read_to_string(&path).unwrap();
+    assert!(s.contains(from), "{} lacks {from:?}", path.display());
+    std::fs::write(&path, s.replace(from, to)).unwrap();
+    bin()
         .args(["check", "--spec"])
         .arg(&spec)
         .arg("--baseline")
-        .arg(&base)
+        .arg(repo("data/baseline"))
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+#[test]
+fn a_changed_scene_sweep_or_spec_is_refused() {
+    // A scene edited since the baseline was made (the wall link-bot's side notch angle).
+    let o = check_after_edit(
+        "changed-scene",
+        Some("pipelines/scenes/wall.toml"),
+        "theta_s = 60",
+        "theta_s = 55",
+    );
     fails_with(
         &o,
         &[
@@ -132,35 +143,19 @@ fn a_changed_scene_sweep_or_spec_is_refused() {
             "linkbots baseline update",
         ],
     );
-    // A sweep edited (more seeds).
-    let root = tmp("changed-sweep");
-    let spec = copy_pipelines(&root);
-    let sw = root.join("pipelines/check/gap.toml");
-    let s = std::fs::read_to_string(&sw).unwrap();
-    std::fs::write(&sw, s.replace("wall.0.gap = 3.0", "wall.0.gap = 3.5")).unwrap();
-    let o = bin()
-        .args(["check", "--spec"])
-        .arg(&spec)
-        .arg("--baseline")
-        .arg(&base)
-        .output()
-        .unwrap();
+    // A sweep edited (a wider gap).
+    let o = check_after_edit(
+        "changed-sweep",
+        Some("pipelines/check/gap.toml"),
+        "wall.0.gap = 3.0",
+        "wall.0.gap = 3.5",
+    );
     fails_with(
         &o,
         &["different version of the sweep gap.toml", "baseline update"],
     );
     // The spec's family-wise rate changed.
-    let root = tmp("changed-spec");
-    let spec = copy_pipelines(&root);
-    let s = std::fs::read_to_string(&spec).unwrap();
-    std::fs::write(&spec, s.replace("alpha = 0.01", "alpha = 0.05")).unwrap();
-    let o = bin()
-        .args(["check", "--spec"])
-        .arg(&spec)
-        .arg("--baseline")
-        .arg(&base)
-        .output()
-        .unwrap();
+    let o = check_after_edit("changed-spec", None, "alpha = 0.01", "alpha = 0.05");
     fails_with(
         &o,
         &["another version of the check spec", "baseline update"],
