@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{bin, fails_with, repo};
+use common::{bin, fails_with, ok, repo};
 use linkbots_analysis::analyze::{Analysis, analyze_point};
 use linkbots_analysis::msd::{abp_msd, msd_direct, msd_fft};
 use linkbots_analysis::point::load;
@@ -17,22 +17,26 @@ fn tmp(name: &str) -> PathBuf {
     common::scratch("analysis", name)
 }
 
+/// `linkbots analyze DIR --out <scratch>/name`, which must succeed; returns the tables' folder.
+fn analyzed(dir: &Path, name: &str) -> PathBuf {
+    let out = tmp(name);
+    ok(bin().arg("analyze").arg(dir).arg("--out").arg(&out));
+    out
+}
+
 /// Runs a fixture sweep (once per test process) and returns its directory.
 fn ensemble(sweep: &str) -> PathBuf {
     static LOCK: OnceLock<std::sync::Mutex<()>> = OnceLock::new();
     let _g = LOCK.get_or_init(Default::default).lock().unwrap();
     let out = tmp(&format!("ens-{sweep}"));
     if !out.join("point-0000.h5").exists() {
-        let o = bin()
+        ok(bin()
             .args(["ensemble", "run"])
             .arg(repo(&format!(
                 "crates/analysis/tests/fixtures/{sweep}.toml"
             )))
             .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            .arg(&out));
     }
     out
 }
@@ -114,15 +118,7 @@ fn engine_msd_fft_equals_direct_and_matches_active_brownian() {
 #[test]
 fn calibrate_recovers_engine_parameters() {
     let dir = ensemble("free-bot-open-sweep");
-    let out = tmp("free-tables");
-    let o = bin()
-        .arg("analyze")
-        .arg(&dir)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = analyzed(&dir, "free-tables");
     let pts = csv(&out.join("points.csv"));
     let v0 = nums(&col(&pts, "fit_v0"))[0];
     let dr = nums(&col(&pts, "fit_d_r"))[0];
@@ -180,15 +176,7 @@ fn calibrate_recovers_engine_parameters() {
 #[test]
 fn wall_gaits_probabilities_and_phase_table() {
     let dir = ensemble("sweep-wall");
-    let out = tmp("wall-tables");
-    let o = bin()
-        .arg("analyze")
-        .arg(&dir)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = analyzed(&dir, "wall-tables");
     for t in ["runs", "points", "msd", "survival", "shape_modes", "phase"] {
         assert!(
             out.join(format!("{t}.parquet")).exists() && out.join(format!("{t}.csv")).exists(),
