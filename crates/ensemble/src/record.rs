@@ -343,9 +343,7 @@ pub fn run_batch(job: &BlockJob, mut b: Batch, seeds: &[u64]) -> (Records, u64) 
     let mut work = 0u64;
     let bots = plan.topo.bots as u64;
     while b.steps_taken() < plan.steps {
-        // Step to the next record step in one call; a failure keeps the step it happened at.
-        let n = (d.every - b.steps_taken() % d.every).min(plan.steps - b.steps_taken());
-        b.advance(plan, n);
+        let n = b.advance_to_frame(plan, d.every);
         work += n * bots * lanes as u64;
         for (l, dl) in done.iter_mut().enumerate() {
             if !*dl && let Some(f) = b.failures()[l] {

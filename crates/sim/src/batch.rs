@@ -348,6 +348,17 @@ impl Batch {
         dispatch::steps(plan, self, self.isa, n);
     }
 
+    /// Advances in one call to the next step that is a multiple of `every` (a recorded frame),
+    /// or to the plan's last step if that comes first; returns the steps taken. A lane that fails
+    /// on the way keeps the step it failed at ([`Batch::failures`]).
+    pub fn advance_to_frame(&mut self, plan: &Plan, every: u64) -> u64 {
+        let every = every.max(1);
+        let left = plan.steps.saturating_sub(self.step);
+        let n = (every - self.step % every).min(left);
+        self.advance(plan, n);
+        n
+    }
+
     /// Advances every lane by `n` steps with a chosen instruction set (for tests that prove the
     /// result does not depend on it, and for benchmarks). Falls back to the baseline if the CPU
     /// lacks it.

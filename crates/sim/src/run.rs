@@ -82,9 +82,7 @@ fn run_block(
     }
     let every = every.max(1);
     while b.steps_taken() < plan.steps {
-        // Step to the next recorded frame in one call; a failure keeps the step it happened at.
-        let to_frame = every - b.steps_taken() % every;
-        b.advance(plan, to_frame.min(plan.steps - b.steps_taken()));
+        b.advance_to_frame(plan, every);
         let due = b.steps_taken() % every == 0;
         for (l, t) in tracks.iter_mut().enumerate() {
             if t.failure.is_some() {
