@@ -53,7 +53,8 @@ const DATASETS: &[&str] = &[
     "events/touched_surface",
     "events/left_surface",
     "events/reached_boundary",
-    "events/crossed_wall",
+    "events/centre_crossed_wall",
+    "events/chain_crossed_wall",
     "full/linkbot0/position",
     "full/linkbot0/heading",
 ];
@@ -116,7 +117,7 @@ fn point_file_reads_back_with_the_rust_reader() {
     assert_eq!(status, vec![0; 12]);
     let (_, seeds) = r.i64s("runs/seed_index").unwrap();
     assert_eq!(seeds, (0..12).collect::<Vec<i64>>());
-    let (cs, _) = r.f64s("events/crossed_wall").unwrap();
+    let (cs, _) = r.f64s("events/chain_crossed_wall").unwrap();
     assert_eq!(cs, vec![12, 1, 1]);
     let (_, touched) = r.f64s("events/touched_surface").unwrap();
     assert!(

@@ -5,9 +5,9 @@
 use linkbots_sim::{Plan, run_batch};
 use std::path::PathBuf;
 
-/// Largest allowed relative link-length error |r - L| / L. Links are penalty springs at 200 /s
-/// (the paper's k*dt); jammed scenes (two link-bots at a gap) reach about 16 %.
-const LINK_TOL: f64 = 0.2;
+/// Largest allowed relative link-length error |r - L| / L. Links are rigid (projected every
+/// step); before that they were penalty springs that stretched up to 16 % in jammed scenes.
+const LINK_TOL: f64 = 0.02;
 /// Largest allowed overlap of two bots, as a fraction of d.
 const OVERLAP_TOL: f64 = 0.2;
 /// Largest allowed penetration of a bot into a wall, as a fraction of d.
@@ -40,6 +40,7 @@ fn the_paper_scenes_are_all_there() {
         "curved-r3.5",
         "curved-r2.8",
         "curved-r2",
+        "curved-three",
         "mobile-disc",
         "two-linkbots-gap",
     ] {

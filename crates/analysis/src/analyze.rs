@@ -564,7 +564,11 @@ fn gaits(
 }
 
 fn escape(p: &PointData, o: &Options, g: &Geometry, runs: &mut [Row], out: &mut PointOut) {
-    let nw = p.crossed.len().checked_div(p.runs * p.chains).unwrap_or(0);
+    let nw = p
+        .chain_crossed
+        .len()
+        .checked_div(p.runs * p.chains)
+        .unwrap_or(0);
     let ends: Vec<f64> = (0..p.runs).map(|r| observed_until(p, r)).collect();
     // Reaching the event boundary: every scene.
     let obs: Vec<(f64, bool)> = (0..p.runs)
@@ -589,7 +593,7 @@ fn escape(p: &PointData, o: &Options, g: &Geometry, runs: &mut [Row], out: &mut 
                     .segments
                     .iter()
                     .filter(|(w, _, _)| *w < nw)
-                    .map(|(w, _, _)| p.crossed[r * p.chains * nw + w])
+                    .map(|(w, _, _)| p.chain_crossed[r * p.chains * nw + w])
                     .collect();
                 if !times.is_empty() && times.iter().all(|&t| t >= 0.0) {
                     (times.iter().copied().fold(0.0, f64::max), true)

@@ -14,6 +14,7 @@ pub mod gait;
 pub mod msd;
 pub mod point;
 pub mod shape;
+pub mod solid;
 pub mod stats;
 pub mod tables;
 pub mod transport;

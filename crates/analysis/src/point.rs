@@ -37,6 +37,8 @@ pub struct PointData {
     pub path: PathBuf,
     /// Point index.
     pub index: i64,
+    /// The point's name in its sweep (`[[point]] name = "..."`), empty when unnamed.
+    pub name: String,
     /// Swept values `(dotted path, value)`; non-numeric values are NaN here.
     pub swept: Vec<(String, f64)>,
     /// `/parameters` values the analysis uses, by key (NaN when missing).
@@ -66,7 +68,10 @@ pub struct PointData {
     /// `[runs, chains]`.
     pub reached_boundary: Vec<f64>,
     /// `[runs, chains, walls]`.
-    pub crossed: Vec<f64>,
+    pub centre_crossed: Vec<f64>,
+    /// `[runs, chains, walls]`: first time the whole chain was through (every bot on the far
+    /// side of the wall's line), -1 never.
+    pub chain_crossed: Vec<f64>,
     /// Full tracks of chain 0: `(full runs, n, [full, frames, n, 2])`, when present.
     pub full0: Option<(usize, usize, Vec<f64>)>,
     /// Walls of the scene in file order.
@@ -238,6 +243,10 @@ pub fn load(path: &Path) -> Result<PointData, String> {
     }
     let sweep_text = text("sweep_text")?;
     let scene_text = text("scene_text")?;
+    let name = match r.attr("", "point_name") {
+        Ok(Attr::Str(s)) => s,
+        _ => String::new(),
+    };
     let index = match r.attr("", "point") {
         Ok(Attr::I64(i)) => i,
         Ok(Attr::F64(f)) => f as i64,
@@ -279,12 +288,14 @@ pub fn load(path: &Path) -> Result<PointData, String> {
     expect("events/left_surface", &s, &[runs, chains])?;
     let (s, reached_boundary) = ev("events/reached_boundary")?;
     expect("events/reached_boundary", &s, &[runs, chains])?;
-    let (cw, crossed) = ev("events/crossed_wall")?;
+    let (cw, centre_crossed) = ev("events/centre_crossed_wall")?;
     if cw.len() != 3 || cw[..2] != [runs, chains] {
         return Err(bad(format!(
-            "dataset /events/crossed_wall has shape {cw:?}, expected [{runs}, {chains}, walls]"
+            "dataset /events/centre_crossed_wall has shape {cw:?}, expected [{runs}, {chains}, walls]"
         )));
     }
+    let (s, chain_crossed) = ev("events/chain_crossed_wall")?;
+    expect("events/chain_crossed_wall", &s, &cw)?;
     let (objects, object_track) = if r.has("objects/value") {
         let (os, ov) = f64s("objects/value")?;
         if os.len() != 4 || os[..2] != [runs, frames] || os[3] != 3 {
@@ -330,6 +341,7 @@ pub fn load(path: &Path) -> Result<PointData, String> {
     Ok(PointData {
         path: path.to_path_buf(),
         index,
+        name,
         swept,
         params,
         time,
@@ -344,7 +356,8 @@ pub fn load(path: &Path) -> Result<PointData, String> {
         touched,
         left_surface,
         reached_boundary,
-        crossed,
+        centre_crossed,
+        chain_crossed,
         full0,
         walls,
         object_shapes,

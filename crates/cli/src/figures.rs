@@ -74,7 +74,13 @@ const FIGURES: &[(&str, &str, Make)] = &[
         broken_walls_trajectories,
     ),
     ("broken-walls", "Fig 3C", broken_walls),
+    ("broken-walls-z", "Fig 3C (spacing z)", broken_walls_z),
     ("curved-trajectories", "Fig 3D", curved_trajectories),
+    (
+        "curved-three-trajectories",
+        "Fig 3D (three curvatures)",
+        curved_trajectories,
+    ),
     ("curved-leaving", "Fig 3D", curved_leaving),
     ("transport", "Fig 4A", transport),
     ("transport-snapshots", "Fig 4A", transport_snapshots),
@@ -1331,6 +1337,61 @@ fn gap_passage(c: &Ctx) -> Result<String, String> {
     ))
 }
 
+/// Inputs: `[tables/broken-walls-z]`: passage against the spacing z of the broken walls, one
+/// series per design (the sweep varies theta_c with one alpha_s each).
+fn broken_walls_z(c: &Ctx) -> Result<String, String> {
+    let t = Tables::read(c.input(0)?)?;
+    let zcol = "wall.1.segment.0.1";
+    t.points.need("passage_prob")?;
+    t.points.need(zcol)?;
+    let d = t.points.num(0, "physics.d");
+    let mut series = grouped_series(
+        &t.points,
+        "linkbot0.theta_c",
+        |tc| {
+            let alpha = (0..t.points.rows.len())
+                .find(|&r| t.points.num(r, "linkbot0.theta_c") == tc)
+                .map_or(f64::NAN, |r| t.points.num(r, "linkbot0.alpha_s"));
+            format!("({}°, {}°)", fmt_num(tc), fmt_num(alpha))
+        },
+        zcol,
+        "passage_prob",
+        false,
+    );
+    // The lower wall lies on y = 0, so the upper wall's y is the spacing z.
+    for s in &mut series {
+        for v in s.x.iter_mut() {
+            *v /= d;
+        }
+    }
+    dodge(&mut series);
+    let runs = t.runs_per_point();
+    let fig = linkbots_report::SeriesWithErrors {
+        title: format!("Broken walls: passage against spacing ({runs} runs per point)"),
+        x: Axis::dimensionless("wall spacing z / d"),
+        y: Axis::dimensionless("passage probability"),
+        series,
+        y_range: Some((0.0, 1.05)),
+        legend: Corner::Auto,
+        x_whole: false,
+    };
+    render(linkbots_report::series_with_errors(
+        &fig,
+        &Style::default(),
+        c.dir,
+        c.stem,
+    ))?;
+    Ok(format!(
+        "Probability that the whole link-bot gets past both broken walls within {} s \
+         (Kaplan-Meier, censored runs kept, 95 % intervals; series shifted slightly along x) \
+         against the spacing z between the walls in bot diameters (d = {} cm), for designs \
+         (theta_c, alpha_s). {}",
+        fmt_num(t.points.num(0, "duration_s")),
+        fmt_num(d),
+        size_note(runs, t.points.rows.len(), true)
+    ))
+}
+
 /// Inputs: `[tables/channel-n7, tables/channel-n9, tables/channel-n11]`.
 fn channel_speed(c: &Ctx) -> Result<String, String> {
     let mut series = Vec::new();
@@ -1460,6 +1521,19 @@ fn design(p: &Point) -> String {
     )
 }
 
+/// The distinct arc radii of a point's walls, in wall order (cm).
+fn arc_radii(p: &Point) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::new();
+    for w in &p.scene.walls {
+        if let Wall::Arc { radius, .. } = w
+            && !out.iter().any(|r| (r - radius).abs() < 1e-9)
+        {
+            out.push(*radius);
+        }
+    }
+    out
+}
+
 fn arc_radius(p: &Point) -> f64 {
     p.scene
         .walls
@@ -1498,12 +1572,33 @@ fn curved_trajectories(c: &Ctx) -> Result<String, String> {
         labels.push(label);
     }
     let first = pts.first().ok_or("curved obstacles: no points")?;
-    let r = arc_radius(first);
+    let radii = arc_radii(first);
+    let rd: Vec<String> = radii.iter().map(|r| fmt_num(r / first.d())).collect();
+    let (title_what, caption_what) = if radii.len() == 1 {
+        (
+            format!("Curved obstacle r/d = {}", rd[0]),
+            format!(
+                "a circular obstacle of radius {} cm (r/d = {})",
+                fmt_num(radii[0]),
+                rd[0]
+            ),
+        )
+    } else {
+        (
+            format!(
+                "Obstacle of {} curvatures r/d = {}",
+                radii.len(),
+                rd.join(", ")
+            ),
+            format!(
+                "one convex obstacle made of arcs of {} radii joined smoothly (r/d = {})",
+                radii.len(),
+                rd.join(", ")
+            ),
+        )
+    };
     let fig = Trajectories {
-        title: format!(
-            "Curved obstacle r/d = {}: three designs, seed 0",
-            fmt_num(r / first.d())
-        ),
+        title: format!("{title_what}: three designs, seed 0"),
         x: cm("x"),
         y: cm("y"),
         tracks,
@@ -1518,12 +1613,11 @@ fn curved_trajectories(c: &Ctx) -> Result<String, String> {
         c.stem,
     ))?;
     Ok(format!(
-        "Centre-bot tracks (first {} s, seed 0) of three link-bot designs meeting a circular \
-         obstacle of radius {} cm (r/d = {}): {}. Designs that stay on the surface circle it, \
-         the others leave: the obstacle sorts designs. One run of the {} per design.",
+        "Centre-bot tracks (first {} s, seed 0) of three link-bot designs meeting {}: {}. \
+         Designs that stay on the surface follow it round, the others leave: the obstacle sorts \
+         designs. One run of the {} per design.",
         fmt_num(t_max),
-        fmt_num(r),
-        fmt_num(r / first.d()),
+        caption_what,
         labels.join("; "),
         first.data.runs
     ))
@@ -1936,40 +2030,26 @@ fn enclosure_snapshots(c: &Ctx) -> Result<String, String> {
     ))
 }
 
-/// First time (s) chain `chain` of run `r` crossed a wall's line, -1 when never. The events are
+/// First time (s) the whole of chain `chain` of run `r` was through a wall's line, -1 when never. The events are
 /// per `[[wall]]` entry of the scene file, which is not the scene's wall count (a wall with a
 /// gap is two segments), so the count comes from the dataset's length.
 fn crossed_time(p: &Point, r: usize, chain: usize) -> f64 {
     let per_run = (p.data.runs * p.data.chains).max(1);
-    let walls = p.data.crossed.len() / per_run;
+    let walls = p.data.chain_crossed.len() / per_run;
     if chain >= p.data.chains {
         return -1.0;
     }
     (0..walls)
-        .map(|k| p.data.crossed[(r * p.data.chains + chain) * walls + k])
+        .map(|k| p.data.chain_crossed[(r * p.data.chains + chain) * walls + k])
         .filter(|t| *t >= 0.0)
         .fold(-1.0, |a: f64, t| if a < 0.0 { t } else { a.min(t) })
 }
 
-/// Whether chain `chain` of run `r` ends on the other side of the first wall's line than it
-/// started: a net passage. The crossed-wall event fires on the first crossing, which a chain
-/// straddling the gap at the start (the large chain of the two-link-bot scene) can make and undo
-/// within a second, so the outcome counts where the chain ends up.
+/// Whether the whole of chain `chain` of run `r` got through a wall (every bot on the far side
+/// of its line at some recorded frame; the runner's `chain_crossed_wall` event). A chain that
+/// only pokes its centre bot into a gap has not passed.
 fn chain_crossed(p: &Point, r: usize, chain: usize) -> bool {
-    let Some(Wall::Segment { a, b }) = p.scene.walls.first() else {
-        return crossed_time(p, r, chain) >= 0.0;
-    };
-    let side = |f: usize| {
-        let c = p.data.centre_at(r, f, chain);
-        (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-    };
-    let last = (0..p.data.frames)
-        .rev()
-        .find(|&f| p.data.centre_at(r, f, chain)[0].is_finite());
-    match last {
-        Some(f) if chain < p.data.chains => side(0) * side(f) < 0.0,
-        _ => false,
-    }
+    crossed_time(p, r, chain) >= 0.0
 }
 
 fn chain_label(p: &Point, chain: usize) -> String {
@@ -1977,10 +2057,15 @@ fn chain_label(p: &Point, chain: usize) -> String {
     format!("N = {n}")
 }
 
-/// Point 0 of `two-linkbots` is the competitive case (the chains meet the gap from opposite
-/// sides), point 1 the cooperative one (both on the same side).
-fn two_case(c: &Ctx, point: usize, case: &str) -> Result<String, String> {
-    let p = load_index(c.input(1)?, point)?;
+/// One named case of the `two-linkbots` sweep: its point is found by the name the sweep gives it
+/// (`[[point]] name = "cooperative"`), so the sweep file is the one place that says which is
+/// which.
+fn two_case(c: &Ctx, case: &str) -> Result<String, String> {
+    let dir = c.input(1)?;
+    let p = load_all(dir)?
+        .into_iter()
+        .find(|p| p.data.name == case)
+        .ok_or_else(|| format!("{}: no point named \"{case}\" in the sweep", dir.display()))?;
     let r = 0;
     let t_max = 15.0;
     let mut tracks = Vec::new();
@@ -2031,10 +2116,10 @@ fn two_case(c: &Ctx, point: usize, case: &str) -> Result<String, String> {
         c.dir,
         c.stem,
     ))?;
-    let how = if point == 0 {
-        "the small chain comes from the other side of the wall, so the two compete for the gap"
+    let how = if case == "cooperative" {
+        "the small chain comes from the other side of the wall (the paper's cooperative case)"
     } else {
-        "the small chain starts behind the large one on the same side and pushes it through"
+        "the small chain comes from behind, on the blocker's side (the paper's competitive case)"
     };
     Ok(format!(
         "Centre tracks (first {} s, seed 0) of a large (N = {}) and a small (N = {}) link-bot at \
@@ -2049,16 +2134,15 @@ fn two_case(c: &Ctx, point: usize, case: &str) -> Result<String, String> {
 
 /// Inputs: `[tables/two-linkbots, runs/two-linkbots]`.
 fn two_competitive(c: &Ctx) -> Result<String, String> {
-    two_case(c, 0, "competitive")
+    two_case(c, "competitive")
 }
 
 fn two_cooperative(c: &Ctx) -> Result<String, String> {
-    two_case(c, 1, "cooperative")
+    two_case(c, "cooperative")
 }
 
 fn two_outcomes(c: &Ctx) -> Result<String, String> {
     let pts = load_all(c.input(1)?)?;
-    let names = ["competitive", "cooperative"];
     let mut conditions = Vec::new();
     let mut outcomes = Vec::new();
     for (k, p) in pts.iter().enumerate() {
@@ -2086,7 +2170,11 @@ fn two_outcomes(c: &Ctx) -> Result<String, String> {
         }
         let w: Vec<(f64, f64, f64)> = cnt.iter().map(|&k| wilson(k, n)).collect();
         conditions.push(Condition {
-            label: names.get(k).map_or(format!("point {k}"), |s| s.to_string()),
+            label: if p.data.name.is_empty() {
+                format!("point {k}")
+            } else {
+                p.data.name.clone()
+            },
             probabilities: w.iter().map(|x| x.0).collect(),
             lower: w.iter().map(|x| x.1).collect(),
             upper: w.iter().map(|x| x.2).collect(),
@@ -2109,10 +2197,9 @@ fn two_outcomes(c: &Ctx) -> Result<String, String> {
         c.stem,
     ))?;
     Ok(format!(
-        "Which chains end the run on the other side of the wall than they started (a net \
-         passage through the gap), in the competitive case (chains on opposite sides) and the \
-         cooperative case (same side), from both chains' centre tracks; whiskers: Wilson 95 % \
-         interval of \"both through\". {}",
+        "Which chains got wholly through the gap (every bot past the wall's line), in the \
+         cases the sweep names (cooperative: the small chain from the other side; competitive: \
+         from the blocker's side); whiskers: Wilson 95 % interval of \"both through\". {}",
         size_note(runs, pts.len(), true)
     ))
 }

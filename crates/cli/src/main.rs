@@ -2,6 +2,7 @@
 //! user-facing error is printed as one line naming the file and field, with a non-zero exit.
 
 mod analyze_cmd;
+mod audit_cmd;
 mod bench;
 mod check_cmd;
 mod ensemble_cmd;
@@ -131,6 +132,9 @@ enum Command {
     /// Analyse an ensemble directory: MSD, gaits, escape/passage, transport, shape modes; tidy
     /// Parquet + CSV tables (one row per run and one per sweep point).
     Analyze(analyze_cmd::AnalyzeArgs),
+    /// Check solid bodies from an ensemble's full-chain tracks: frames with a link through a
+    /// wall, an object or another link, and the worst link stretch (exit 1 on any violation).
+    Audit(audit_cmd::AuditArgs),
     /// Re-run the CI-sized check ensemble with seeds disjoint from the baseline's and compare
     /// every statistic with data/baseline (Holm-corrected tests); fails on a difference.
     Check(check_cmd::CheckArgs),
@@ -281,6 +285,7 @@ fn run(cli: Cli) -> Result<(), String> {
         ),
         Command::Ensemble(a) => ensemble_cmd::run(a),
         Command::Analyze(a) => analyze_cmd::run(a),
+        Command::Audit(a) => audit_cmd::run(a),
         Command::Calibrate { csv } => analyze_cmd::calibrate(&csv),
         Command::Check(a) => check_cmd::check(a),
         Command::Baseline(a) => check_cmd::baseline(a),

@@ -55,8 +55,13 @@ pub struct Records {
     pub left_surface: Vec<f64>,
     /// `[runs, chains]`: first time the centre bot was beyond the boundary.
     pub reached_boundary: Vec<f64>,
-    /// `[runs, chains, walls]`: first time the centre bot crossed the line of scene wall w.
-    pub crossed: Vec<f64>,
+    /// `[runs, chains, walls]`: first time the centre bot crossed the line of scene wall w
+    /// (within the wall's span).
+    pub centre_crossed: Vec<f64>,
+    /// `[runs, chains, walls]`: first time every bot of the chain was on the far side of the
+    /// line of scene wall w (the side the centre bot did not start on): the whole chain is
+    /// through. Passage is measured with this one.
+    pub chain_crossed: Vec<f64>,
 }
 
 /// Sizes shared by every file of a point: what shapes a block or point file must have.
@@ -248,7 +253,8 @@ fn empty(job: &BlockJob, runs: usize) -> Records {
         touched: vec![NEVER; runs * d.chains],
         left_surface: vec![NEVER; runs * d.chains],
         reached_boundary: vec![NEVER; runs * d.chains],
-        crossed: vec![NEVER; runs * d.chains * d.walls],
+        centre_crossed: vec![NEVER; runs * d.chains * d.walls],
+        chain_crossed: vec![NEVER; runs * d.chains * d.walls],
     }
 }
 
@@ -279,7 +285,10 @@ fn interleave_init_failures(job: &BlockJob, ran: Records, seeds: &[u64]) -> Reco
         out.reached_boundary[i * c..(i + 1) * c]
             .copy_from_slice(&ran.reached_boundary[j * c..(j + 1) * c]);
         let cw = c * d.walls;
-        out.crossed[i * cw..(i + 1) * cw].copy_from_slice(&ran.crossed[j * cw..(j + 1) * cw]);
+        out.centre_crossed[i * cw..(i + 1) * cw]
+            .copy_from_slice(&ran.centre_crossed[j * cw..(j + 1) * cw]);
+        out.chain_crossed[i * cw..(i + 1) * cw]
+            .copy_from_slice(&ran.chain_crossed[j * cw..(j + 1) * cw]);
         if j < ran.full_runs {
             full_rows[i] = Some(j);
         }
@@ -408,11 +417,17 @@ fn record(
             // Crossing the line of each scene wall, through the segment's span.
             for (wi, w) in job.lines.iter().enumerate() {
                 let k = c * d.walls + wi;
-                if rec.crossed[k] == NEVER
-                    && w.side(p) != ev[l].side0[ci * d.walls + wi]
-                    && w.spans(p)
-                {
-                    rec.crossed[k] = t;
+                let side0 = ev[l].side0[ci * d.walls + wi];
+                if rec.centre_crossed[k] == NEVER && w.side(p) != side0 && w.spans(p) {
+                    rec.centre_crossed[k] = t;
+                }
+                if rec.chain_crossed[k] == NEVER {
+                    let start = plan.topo.chain_start[ci];
+                    let through =
+                        (start..start + d.chain_len[ci]).all(|bot| w.side(b.pos(bot, l)) != side0);
+                    if through {
+                        rec.chain_crossed[k] = t;
+                    }
                 }
             }
             // Surface contact: the nearest approach of any bot of the chain to any wall.
@@ -477,7 +492,8 @@ mod tests {
     /// stability limit, which the scene crate would refuse.)
     #[test]
     fn nonfinite_runs_are_recorded_as_failed() {
-        let text = "[integrator]\ndt = 1e-3\nduration = 0.2\nrecord_every = 10\n[[linkbot]]\nn = 3\n[[wall]]\nsegment = [[-10, 3], [10, 3]]\n";
+        // Penalty-spring links (link_iterations = 0), so raising the spring rate breaks the step.
+        let text = "[integrator]\ndt = 1e-3\nduration = 0.2\nrecord_every = 10\n[physics]\nlink_iterations = 0\n[[linkbot]]\nn = 3\n[[wall]]\nsegment = [[-10, 3], [10, 3]]\n";
         let scene = linkbots_scene::parse(text, "t.toml", "t").unwrap();
         let doc: Table = text.parse().unwrap();
         let mut plan = Plan::compile(&scene);

@@ -88,6 +88,7 @@ fn root_attrs(
         ("sweep_text".into(), s(&sweep.text)),
         ("sweep_fingerprint".into(), s(&sweep.fingerprint())),
         ("point".into(), Attr::I64(point.index as i64)),
+        ("point_name".into(), s(point.name.as_deref().unwrap_or(""))),
         ("points".into(), Attr::I64(sweep.points.len() as i64)),
         (
             "scene_file".into(),
@@ -154,7 +155,14 @@ fn shapes(d: &Dims, runs: usize, full: usize) -> Vec<(String, Vec<usize>)> {
         ("events/touched_surface".into(), vec![runs, d.chains]),
         ("events/left_surface".into(), vec![runs, d.chains]),
         ("events/reached_boundary".into(), vec![runs, d.chains]),
-        ("events/crossed_wall".into(), vec![runs, d.chains, d.walls]),
+        (
+            "events/centre_crossed_wall".into(),
+            vec![runs, d.chains, d.walls],
+        ),
+        (
+            "events/chain_crossed_wall".into(),
+            vec![runs, d.chains, d.walls],
+        ),
     ];
     if d.objects > 0 {
         v.push(("objects/value".into(), vec![runs, d.frames, d.objects, 3]));
@@ -267,7 +275,8 @@ pub fn file_spec(
             "events/touched_surface" => (f64d(&r.touched), Some("s")),
             "events/left_surface" => (f64d(&r.left_surface), Some("s")),
             "events/reached_boundary" => (f64d(&r.reached_boundary), Some("s")),
-            "events/crossed_wall" => (f64d(&r.crossed), Some("s")),
+            "events/centre_crossed_wall" => (f64d(&r.centre_crossed), Some("s")),
+            "events/chain_crossed_wall" => (f64d(&r.chain_crossed), Some("s")),
             other => {
                 let (i, what) = full_key(other);
                 let v = if what == "position" {
@@ -334,7 +343,8 @@ pub fn read_records(
         touched: Vec::new(),
         left_surface: Vec::new(),
         reached_boundary: Vec::new(),
-        crossed: Vec::new(),
+        centre_crossed: Vec::new(),
+        chain_crossed: Vec::new(),
     };
     for (p, want) in shapes(d, runs, full) {
         let wrong =
@@ -365,7 +375,8 @@ pub fn read_records(
                 "events/touched_surface" => rec.touched = v,
                 "events/left_surface" => rec.left_surface = v,
                 "events/reached_boundary" => rec.reached_boundary = v,
-                "events/crossed_wall" => rec.crossed = v,
+                "events/centre_crossed_wall" => rec.centre_crossed = v,
+                "events/chain_crossed_wall" => rec.chain_crossed = v,
                 other => {
                     let (i, what) = full_key(other);
                     if let Some(slot) = if what == "position" {
@@ -401,7 +412,8 @@ pub fn append(a: &mut Records, b: Records) {
     a.touched.extend(b.touched);
     a.left_surface.extend(b.left_surface);
     a.reached_boundary.extend(b.reached_boundary);
-    a.crossed.extend(b.crossed);
+    a.centre_crossed.extend(b.centre_crossed);
+    a.chain_crossed.extend(b.chain_crossed);
 }
 
 /// The lock text: the fingerprint and a readable list of the resolved points.

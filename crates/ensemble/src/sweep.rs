@@ -70,6 +70,9 @@ impl Default for EventSpec {
 pub struct Point {
     /// Index in the sweep (file `point-NNNN.h5`).
     pub index: usize,
+    /// The point's `name` in a `[[point]]` list (for example "cooperative"), which figures and
+    /// tables use instead of its index; `None` for grid points and unnamed points.
+    pub name: Option<String>,
     /// The swept values, `(dotted path, value)` in the order they were applied.
     pub values: Vec<(String, Value)>,
     /// The scene document after applying the point (as TOML text); recorded in the output.
@@ -280,7 +283,7 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
         }
     })?;
     let mut points = Vec::with_capacity(point_values.len());
-    for (index, values) in point_values.into_iter().enumerate() {
+    for (index, (name, values)) in point_values.into_iter().enumerate() {
         let mut doc = base.clone();
         for (p, v) in &values {
             // Apply and check each value alone first, so an error names the parameter that
@@ -304,6 +307,7 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
         })?;
         points.push(Point {
             index,
+            name,
             values,
             scene_text,
             scene_doc: doc,
@@ -444,7 +448,10 @@ fn no_duplicates(items: &[(String, Value)], file: &str, what: &str) -> Result<()
 
 /// The list of points: the Cartesian product of `[grid]` (parameters in sorted path order,
 /// the last varying fastest) or the `[[point]]` list as written.
-fn point_values(root: &Table, file: &str) -> Result<Vec<Vec<(String, Value)>>, Error> {
+/// The points of a sweep: an optional name and the `(dotted path, value)` edits of each.
+type PointValues = Vec<(Option<String>, Vec<(String, Value)>)>;
+
+fn point_values(root: &Table, file: &str) -> Result<PointValues, Error> {
     match (root.get("grid"), root.get("point")) {
         (Some(_), Some(_)) => Err(Error::new(format!(
             "{file}: grid, point: give either a [grid] or a list of [[point]] tables, not both"
@@ -490,7 +497,7 @@ fn point_values(root: &Table, file: &str) -> Result<Vec<Vec<(String, Value)>>, E
                 }
                 points = next;
             }
-            Ok(points)
+            Ok(points.into_iter().map(|p| (None, p)).collect())
         }
         (Some(v), None) => Err(Error::new(format!(
             "{file}: grid: expected a table of parameter lists, found {}",
@@ -508,10 +515,29 @@ fn point_values(root: &Table, file: &str) -> Result<Vec<Vec<(String, Value)>>, E
                         it.type_str()
                     )));
                 };
+                let mut t = t.clone();
+                let name = match t.remove("name") {
+                    None => None,
+                    Some(Value::String(s)) if !s.is_empty() => Some(s),
+                    Some(v) => {
+                        return Err(Error::new(format!(
+                            "{file}: point[{i}].name: expected a non-empty string naming the point, found {v}"
+                        )));
+                    }
+                };
+                if let Some(n) = &name
+                    && points
+                        .iter()
+                        .any(|(m, _): &(Option<String>, _)| m.as_ref() == Some(n))
+                {
+                    return Err(Error::new(format!(
+                        "{file}: point[{i}].name: \"{n}\" names two points; names must be unique"
+                    )));
+                }
                 let mut vals = Vec::new();
-                flatten("", t, &mut vals);
+                flatten("", &t, &mut vals);
                 no_duplicates(&vals, file, &format!("point[{i}]"))?;
-                points.push(vals);
+                points.push((name, vals));
             }
             Ok(points)
         }

@@ -486,6 +486,8 @@ impl Cx<'_> {
             ph.notch_onset = g("notch_onset")?.to_radians();
             ph.align_length = g("align_length")?;
             ph.contact_rate = g("contact_rate")?;
+            ph.link_width = g("link_width")?;
+            ph.link_iterations = g("link_iterations")? as u64;
             ph.notch_form = self.choice(
                 t,
                 "notch_form",

@@ -10,6 +10,7 @@
 //! (links, sterics, notches, objects), then the position and heading update (propulsion, noise,
 //! alignment), objects move, walls, then the crest clamp at the new positions.
 
+use crate::contacts;
 use crate::dispatch;
 use crate::geometry::{dist2, nearest_on_wall, signed_distance};
 use crate::kernels;
@@ -113,6 +114,20 @@ pub struct Batch {
     /// there); kept only for scenes with several walls.
     pub(crate) prev_x: Vec<Lane>,
     pub(crate) prev_y: Vec<Lane>,
+    /// Velocity of the last (sub)step's contact and rigid-link projections (cm/s), which the
+    /// heading alignment of the next one adds to the forces; empty unless the plan has them.
+    pub(crate) cx: Vec<Lane>,
+    pub(crate) cy: Vec<Lane>,
+    /// Positions before the projections (to measure their displacement).
+    pub(crate) pre_x: Vec<Lane>,
+    pub(crate) pre_y: Vec<Lane>,
+    /// Scratch of the rigid-link solve (bars, eliminated coefficients).
+    pub(crate) solve: Vec<Lane>,
+    /// Wall contacts of the wall projection before a rigid-link solve
+    /// (`kernels::WallContacts`); empty unless the plan has rigid links and walls.
+    pub(crate) wall_nx: Vec<Lane>,
+    pub(crate) wall_ny: Vec<Lane>,
+    pub(crate) wall_hits: Vec<Lane>,
 }
 
 /// Attempts at redrawing a jittered initial condition that overlaps before giving up.
@@ -225,7 +240,38 @@ fn overlap(plan: &Plan, init: &Initial) -> Option<String> {
             }
         }
     }
+    // Bars: no link may start across a wall or with a wall end point on it.
+    for link in &plan.topo.links {
+        let (p, q) = (init.pos[link.inner], init.pos[link.outer]);
+        let (ci, bi) = chain_bot(link.inner);
+        for (wi, w) in plan.walls.iter().enumerate() {
+            if let crate::scene::Wall::Segment { a, b } = *w
+                && segments_cross(p, q, a, b)
+            {
+                return Some(format!(
+                    "the link at bot {bi} of linkbot {ci} crosses wall {wi}"
+                ));
+            }
+        }
+        for e in &plan.wall_points {
+            let n = crate::geometry::nearest_on_segment(*e, p, q);
+            if dist2(*e, n) < plan.bar_radius * plan.bar_radius {
+                return Some(format!(
+                    "the link at bot {bi} of linkbot {ci} lies on a wall end point ({:.3}, {:.3})",
+                    e[0], e[1]
+                ));
+            }
+        }
+    }
     None
+}
+
+/// Whether segments p-q and a-b cross (strictly).
+fn segments_cross(p: [f64; 2], q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> bool {
+    let o = |u: [f64; 2], v: [f64; 2], w: [f64; 2]| {
+        (v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0])
+    };
+    o(p, q, a) * o(p, q, b) < 0.0 && o(a, b, p) * o(a, b, q) < 0.0
 }
 
 /// Checks the scene's initial configuration without jitter (what the scene file literally says).
@@ -256,6 +302,7 @@ impl Batch {
         let mut keys = [replicas[0]; LANES];
         keys[..replicas.len()].copy_from_slice(replicas);
         let z = || vec![[0.0; LANES]; nb];
+        let rigid_walls = plan.runs(Kernel::RigidLinks) && plan.runs(Kernel::Walls);
         let zo = || vec![[0.0; LANES]; no];
         let mut b = Batch {
             replicas: replicas.to_vec(),
@@ -288,6 +335,22 @@ impl Batch {
             noise_sum: Vec::new(),
             prev_x: Vec::new(),
             prev_y: Vec::new(),
+            cx: if plan.projections_turn() {
+                z()
+            } else {
+                Vec::new()
+            },
+            cy: if plan.projections_turn() {
+                z()
+            } else {
+                Vec::new()
+            },
+            pre_x: Vec::new(),
+            pre_y: Vec::new(),
+            solve: Vec::new(),
+            wall_nx: if rigid_walls { z() } else { Vec::new() },
+            wall_ny: if rigid_walls { z() } else { Vec::new() },
+            wall_hits: if rigid_walls { z() } else { Vec::new() },
         };
         for l in 0..replicas.len() {
             let mut tries = 0;
@@ -396,6 +459,12 @@ impl Batch {
                     | Kernel::Propulsion
                     | Kernel::TranslationalNoise
                     | Kernel::RotationalNoise
+                    | Kernel::RigidLinks
+                    | Kernel::LinkCrossing
+                    | Kernel::InterChainLinks
+                    | Kernel::LinkObjects
+                    | Kernel::ObjectObjects
+                    | Kernel::LinkWalls
                     | Kernel::Walls
                     | Kernel::Crest => {}
                 }
@@ -411,9 +480,7 @@ impl Batch {
             if plan.runs(Kernel::Objects) {
                 kernels::move_objects(plan, self, frac);
             }
-            if plan.runs(Kernel::Walls) {
-                kernels::walls(plan, self);
-            }
+            self.project(plan, frac);
         }
         if plan.runs(Kernel::Crest) {
             kernels::bar_angles(plan, self);
@@ -422,6 +489,61 @@ impl Batch {
         self.step += 1;
         kernels::check_finite(self);
         kernels::maybe_rebuild_neighbours(plan, self);
+    }
+
+    /// The solid-body projections after the update, in the plan's order: rigid links, bots
+    /// against other bars, bars against objects (their displacement, as a velocity, turns the
+    /// next headings like a force), objects against objects, bars against wall end points, and
+    /// last bots and objects against walls, so no bot ends a step inside a wall.
+    #[inline(always)]
+    fn project(&mut self, plan: &Plan, frac: f64) {
+        let turn = !self.cx.is_empty();
+        if turn {
+            self.pre_x.clone_from(&self.x);
+            self.pre_y.clone_from(&self.y);
+        }
+        if plan.runs(Kernel::RigidLinks) {
+            // Each round: walls, then a rigid-link solve in which bots on a wall slide along it,
+            // so the wall projection at the end changes link lengths by second-order amounts only
+            // (with the projection after the solve alone, a bot driven into a wall left its links
+            // a few per cent off).
+            for _ in 0..plan.link_iterations {
+                if plan.runs(Kernel::Walls) {
+                    kernels::walls(plan, self, true);
+                }
+                contacts::rigid_links(plan, self);
+            }
+        }
+        if plan.runs(Kernel::LinkCrossing) || plan.runs(Kernel::InterChainLinks) {
+            contacts::link_contacts(plan, self);
+        }
+        if plan.runs(Kernel::LinkObjects) {
+            contacts::link_objects(plan, self);
+        }
+        if turn {
+            let inv = 1.0 / (plan.dt * frac);
+            for i in 0..self.x.len() {
+                let (x, y, px, py) = (self.x[i], self.y[i], self.pre_x[i], self.pre_y[i]);
+                let (mut cx, mut cy) = ([0.0; LANES], [0.0; LANES]);
+                for l in 0..LANES {
+                    cx[l] = (x[l] - px[l]) * inv;
+                    cy[l] = (y[l] - py[l]) * inv;
+                }
+                (self.cx[i], self.cy[i]) = (cx, cy);
+            }
+        }
+        if plan.runs(Kernel::ObjectObjects) {
+            contacts::object_objects(plan, self);
+        }
+        if plan.runs(Kernel::LinkWalls) {
+            contacts::link_walls(plan, self);
+        }
+        if plan.runs(Kernel::Walls) {
+            kernels::walls(plan, self, false);
+            if plan.runs(Kernel::Objects) {
+                contacts::object_walls(plan, self);
+            }
+        }
     }
 
     /// Number of real replicas.

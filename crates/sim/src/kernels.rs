@@ -402,11 +402,23 @@ pub fn update(plan: &Plan, b: &mut Batch, frac: f64) {
     match plan.heading {
         HeadingRule::Align { inv_length } => {
             let turn = inv_length * dt;
+            let projections = !b.cx.is_empty();
             for i in 0..b.x.len() {
                 let (nx, ny, nr) = noise(b, i);
                 let (fx, fy) = (b.fx[i], b.fy[i]);
                 let (mut x, mut y, mut phi) = (b.x[i], b.y[i], b.phi[i]);
-                if forces {
+                if projections {
+                    // The heading also turns toward the displacement the rigid links and contact
+                    // projections gave last step (their forces, in the rigid limit).
+                    let (cx, cy) = (b.cx[i], b.cy[i]);
+                    for l in 0..LANES {
+                        let (s, c) = sin_cos(phi[l]);
+                        x[l] += (v0 * c + fx[l]) * dt + ta * nx[l];
+                        y[l] += (v0 * s + fy[l]) * dt + ta * ny[l];
+                        let (hx, hy) = (fx[l] + cx[l], fy[l] + cy[l]);
+                        phi[l] += turn * (c * hy - s * hx) + ra * nr[l];
+                    }
+                } else if forces {
                     for l in 0..LANES {
                         let (s, c) = sin_cos(phi[l]);
                         x[l] += (v0 * c + fx[l]) * dt + ta * nx[l];
@@ -447,8 +459,8 @@ pub fn update(plan: &Plan, b: &mut Batch, frac: f64) {
     }
 }
 
-/// Moves objects by their accumulated velocities over `frac` of a step, then keeps them out of
-/// walls.
+/// Moves objects by their accumulated velocities over `frac` of a step (walls keep them out
+/// later, with the bots: `contacts::object_walls`).
 #[inline(always)]
 pub fn move_objects(plan: &Plan, b: &mut Batch, frac: f64) {
     let dt = plan.dt * frac;
@@ -457,11 +469,6 @@ pub fn move_objects(plan: &Plan, b: &mut Batch, frac: f64) {
             b.ox[o][l] += b.ofx[o][l] * dt;
             b.oy[o][l] += b.ofy[o][l] * dt;
             b.oa[o][l] += b.otq[o][l] * dt;
-        }
-    }
-    for (oi, o) in plan.objects.iter().enumerate() {
-        for w in &plan.walls {
-            push_out(w, o.bound, &mut b.ox[oi], &mut b.oy[oi]);
         }
     }
 }
@@ -515,10 +522,20 @@ fn nearest_lanes(w: &Wall, x: &Lane, y: &Lane) -> (Lane, Lane) {
     (qx, qy)
 }
 
+/// Which walls a bot touched in a wall projection, per lane: the last contact normal and the
+/// number of distinct contact directions (0 free, 1 on one wall, 2 or more: pinned). The
+/// rigid-link solve that follows lets a bot on one wall slide along it only (a pinned bot not at
+/// all), so the wall projection after the solve has almost nothing left to undo.
+pub(crate) struct WallContacts<'a> {
+    pub nx: &'a mut Lane,
+    pub ny: &'a mut Lane,
+    pub hits: &'a mut Lane,
+}
+
 /// Moves every lane's point out to distance `r` from wall `w` where it is closer; returns whether
-/// any lane moved.
+/// any lane moved. With `rec`, records the contact normals of the lanes it moved.
 #[inline(always)]
-fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane) -> bool {
+fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane, rec: Option<&mut WallContacts>) -> bool {
     let (qx, qy) = nearest_lanes(w, x, y);
     // Direction used when a point sits exactly on the wall: the segment's left normal, or toward
     // an arc's centre. Precomputed so the lane loop has no branches.
@@ -541,6 +558,7 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane) -> bool {
     if !any {
         return false;
     }
+    let (x0, y0) = (*x, *y);
     for l in 0..LANES {
         let (dx, dy) = (x[l] - qx[l], y[l] - qy[l]);
         let d2 = dx * dx + dy * dy;
@@ -562,6 +580,19 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane) -> bool {
         let inside = d2 < r * r;
         x[l] = if inside { qx[l] + r * ux } else { x[l] };
         y[l] = if inside { qy[l] + r * uy } else { y[l] };
+    }
+    if let Some(c) = rec {
+        // A lane that moved now sits at distance r from the wall, along the contact normal.
+        let inv_r = 1.0 / r;
+        for l in 0..LANES {
+            let moved = (x[l] != x0[l]) | (y[l] != y0[l]);
+            let (ux, uy) = ((x[l] - qx[l]) * inv_r, (y[l] - qy[l]) * inv_r);
+            let same = (c.hits[l] > 0.0) & ((c.nx[l] * ux + c.ny[l] * uy).abs() > 0.999);
+            let hits = if same { c.hits[l] } else { c.hits[l] + 1.0 };
+            c.hits[l] = if moved { hits } else { c.hits[l] };
+            c.nx[l] = if moved { ux } else { c.nx[l] };
+            c.ny[l] = if moved { uy } else { c.ny[l] };
+        }
     }
     true
 }
@@ -589,13 +620,25 @@ const WALL_SWEEPS: usize = 16;
 /// sweeps) until none moves the bot. Where no position satisfies every wall (a gap narrower
 /// than d) the sweeps cannot converge; the bot then stays where it was at the start of the step,
 /// which did satisfy them: it cannot enter the gap, and never ends a step inside a wall.
+///
+/// With `record` (the projections before a rigid-link solve) it notes, per bot and lane, the
+/// walls the bot touched ([`WallContacts`] in `Batch::wall_*`; a stuck bot counts as pinned).
 #[inline(always)]
-pub fn walls(plan: &Plan, b: &mut Batch) {
+pub fn walls(plan: &Plan, b: &mut Batch, record: bool) {
     let r = plan.radius;
+    let record = record && !b.wall_hits.is_empty();
+    if record {
+        b.wall_hits.fill([0.0; LANES]);
+    }
     if plan.walls.len() == 1 {
         let w = &plan.walls[0];
         for i in 0..b.x.len() {
-            push_out(w, r, &mut b.x[i], &mut b.y[i]);
+            let mut rec = record.then(|| WallContacts {
+                nx: &mut b.wall_nx[i],
+                ny: &mut b.wall_ny[i],
+                hits: &mut b.wall_hits[i],
+            });
+            push_out(w, r, &mut b.x[i], &mut b.y[i], rec.as_mut());
         }
         return;
     }
@@ -604,7 +647,12 @@ pub fn walls(plan: &Plan, b: &mut Batch) {
         for _ in 0..WALL_SWEEPS {
             let mut moved = false;
             for w in &plan.walls {
-                moved |= push_out(w, r, &mut x, &mut y);
+                let mut rec = record.then(|| WallContacts {
+                    nx: &mut b.wall_nx[i],
+                    ny: &mut b.wall_ny[i],
+                    hits: &mut b.wall_hits[i],
+                });
+                moved |= push_out(w, r, &mut x, &mut y, rec.as_mut());
             }
             if !moved {
                 break;
@@ -620,6 +668,11 @@ pub fn walls(plan: &Plan, b: &mut Batch) {
         for l in 0..LANES {
             x[l] = if stuck[l] { b.prev_x[i][l] } else { x[l] };
             y[l] = if stuck[l] { b.prev_y[i][l] } else { y[l] };
+        }
+        if record {
+            for l in 0..LANES {
+                b.wall_hits[i][l] = if stuck[l] { 2.0 } else { b.wall_hits[i][l] };
+            }
         }
         (b.x[i], b.y[i]) = (x, y);
     }

@@ -14,6 +14,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod batch;
+pub mod contacts;
 pub mod dispatch;
 pub mod geometry;
 pub mod kernels;

@@ -6,13 +6,14 @@
 //! are k*dt and its noise is a per-step velocity kick; the consistent model keeps rates fixed.
 
 use crate::geometry::{bounding_radius, radius_of_gyration};
-use crate::scene::{NotchForm, ObjectSpec, Scene, Scheme, Wall};
+use crate::scene::{NotchForm, ObjectShape, ObjectSpec, Scene, Scheme, Wall};
 use crate::topology::Topology;
 
 /// One effect of the model. The step runs the kernels of a plan in this order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kernel {
-    /// Spring between chain neighbours (rest length L).
+    /// Spring between chain neighbours (rest length L): the paper map's links, and the
+    /// consistent model's when `link_iterations = 0`.
     Links,
     /// One-sided overlap repulsion between bots of the same chain.
     Sterics,
@@ -28,7 +29,20 @@ pub enum Kernel {
     TranslationalNoise,
     /// Rotational noise on the heading.
     RotationalNoise,
-    /// Bots (and objects) pushed out of walls.
+    /// Rigid links: every link length projected back to L (Gauss-Seidel sweeps), the
+    /// displacement fed to the heading alignment like a force.
+    RigidLinks,
+    /// A bot and a bar of its own chain that it is not part of kept apart (no link crossing).
+    LinkCrossing,
+    /// A bot and a bar of another chain kept apart (chains cannot cross each other).
+    InterChainLinks,
+    /// Bars kept out of mobile objects (disc edges, polygon corners), reaction on the object.
+    LinkObjects,
+    /// Objects kept out of each other.
+    ObjectObjects,
+    /// Bars kept off the end points of walls (gap edges, free wall ends).
+    LinkWalls,
+    /// Bots (and objects, by their true shape) pushed out of walls.
     Walls,
     /// Heading clamped into the intersection of the crest windows of its links.
     Crest,
@@ -46,6 +60,12 @@ impl Kernel {
             Kernel::Propulsion => "propulsion",
             Kernel::TranslationalNoise => "translational_noise",
             Kernel::RotationalNoise => "rotational_noise",
+            Kernel::RigidLinks => "rigid_links",
+            Kernel::LinkCrossing => "link_crossing",
+            Kernel::InterChainLinks => "inter_chain_links",
+            Kernel::LinkObjects => "link_objects",
+            Kernel::ObjectObjects => "object_objects",
+            Kernel::LinkWalls => "link_walls",
             Kernel::Walls => "walls",
             Kernel::Crest => "crest",
         }
@@ -84,7 +104,14 @@ pub struct PlannedObject {
     pub bound: f64,
     /// Angular mobility per unit torque (1/(cm^2)), relative to a bot's translational mobility.
     pub rot_gain: f64,
+    /// Body-frame corners sharp enough to reach a bar between two bots that touch the object
+    /// (turning angle above [`SHARP_CORNER`]); a disc has none, its edge is handled whole.
+    pub corners: Vec<[f64; 2]>,
 }
+
+/// Polygon corners turning by less than this (rad) cannot reach a bar whose bots keep d/2 from
+/// the edges (docs/model.md, "Solid bodies"): an ellipse's 64-gon has none, a square has four.
+pub const SHARP_CORNER: f64 = 20.0 * std::f64::consts::PI / 180.0;
 
 /// The compiled scene.
 #[derive(Debug, Clone)]
@@ -129,6 +156,18 @@ pub struct Plan {
     pub inter_pairs: Vec<[usize; 2]>,
     /// Walls.
     pub walls: Vec<Wall>,
+    /// End points of the walls (segment ends, ends of arcs short of a full circle), duplicates
+    /// removed: the only parts of a wall a bar can touch while its bots keep d/2 from the wall.
+    pub wall_points: Vec<[f64; 2]>,
+    /// Half the bar width (cm).
+    pub bar_radius: f64,
+    /// Rigid-link projection sweeps per step (0 when links are springs).
+    pub link_iterations: usize,
+    /// For every bot, the links it is part of (one or two; none for a free bot).
+    pub links_of: Vec<Vec<usize>>,
+    /// For every chain: its links (a range of `topo.links`), its centre bot and the radius about
+    /// that bot within which all of its bars lie (with 10 % of stretch to spare).
+    pub chain_reach: Vec<(std::ops::Range<usize>, usize, f64)>,
     /// Objects.
     pub objects: Vec<PlannedObject>,
     /// Optional noise transform (symmetry tests).
@@ -141,8 +180,8 @@ pub struct Plan {
     pub noise_substeps: usize,
     /// Whether any force kernel runs (cached: asked every step).
     forces: bool,
-    /// Which kernels run, as bits indexed by `Kernel as u16` (cached: asked every step).
-    mask: u16,
+    /// Which kernels run, as bits indexed by `Kernel as u32` (cached: asked every step).
+    mask: u32,
 }
 
 /// Why a time step cannot be used.
@@ -190,6 +229,7 @@ impl Plan {
                     spec: o.clone(),
                     bound: bounding_radius(&o.shape),
                     rot_gain: o.rot_mobility * o.mobility / (rg * rg),
+                    corners: sharp_corners(&o.shape),
                 }
             })
             .collect();
@@ -204,8 +244,15 @@ impl Plan {
                 },
             )
         };
+        // The paper map keeps its springs (k dt); the consistent model projects links rigid.
+        let link_iterations = if paper {
+            0
+        } else {
+            ph.link_iterations as usize
+        };
+        let chains = !topo.links.is_empty();
         let mut kernels = Vec::new();
-        if !topo.links.is_empty() {
+        if chains && link_iterations == 0 {
             kernels.push(Kernel::Links);
         }
         if !pairs.is_empty() {
@@ -229,6 +276,45 @@ impl Plan {
         if rot_amp > 0.0 {
             kernels.push(Kernel::RotationalNoise);
         }
+        if chains && link_iterations > 0 {
+            kernels.push(Kernel::RigidLinks);
+        }
+        if chains {
+            kernels.push(Kernel::LinkCrossing);
+        }
+        if chains && !inter_pairs.is_empty() {
+            kernels.push(Kernel::InterChainLinks);
+        }
+        if chains && !objects.is_empty() {
+            kernels.push(Kernel::LinkObjects);
+        }
+        if objects.len() > 1 {
+            kernels.push(Kernel::ObjectObjects);
+        }
+        let wall_points = wall_end_points(&scene.walls);
+        let chain_reach = (0..topo.chain_len.len())
+            .map(|c| {
+                let ks: Vec<usize> = (0..topo.links.len())
+                    .filter(|&k| topo.chain_of[topo.links[k].inner] == c)
+                    .collect();
+                let range = ks
+                    .first()
+                    .map_or(0..0, |&a| a..ks.last().map_or(a, |&b| b + 1));
+                let half = (topo.chain_len[c].saturating_sub(1) / 2) as f64;
+                let rest = ks.first().map_or(0.0, |&k| topo.links[k].rest);
+                (range, topo.centre_bot(c), 1.1 * half * rest)
+            })
+            .collect();
+        let links_of = (0..topo.bots)
+            .map(|b| {
+                (0..topo.links.len())
+                    .filter(|&k| topo.links[k].inner == b || topo.links[k].outer == b)
+                    .collect()
+            })
+            .collect();
+        if chains && !wall_points.is_empty() {
+            kernels.push(Kernel::LinkWalls);
+        }
         if !scene.walls.is_empty() {
             kernels.push(Kernel::Walls);
         }
@@ -238,7 +324,7 @@ impl Plan {
         Plan {
             topo,
             forces: Self::any_force_kernel(&kernels),
-            mask: kernels.iter().fold(0, |m, &k| m | 1 << k as u16),
+            mask: kernels.iter().fold(0, |m, &k| m | 1 << k as u32),
             kernels,
             dt,
             steps: it.steps(),
@@ -261,6 +347,11 @@ impl Plan {
             pairs,
             inter_pairs,
             walls: scene.walls.clone(),
+            wall_points,
+            bar_radius: 0.5 * ph.link_width,
+            link_iterations,
+            links_of,
+            chain_reach,
             objects,
             noise_frame: None,
             substeps: if it.scheme == Scheme::Substep {
@@ -275,7 +366,17 @@ impl Plan {
 
     /// Whether the plan runs a kernel.
     pub fn runs(&self, k: Kernel) -> bool {
-        self.mask & (1 << k as u16) != 0
+        self.mask & (1 << k as u32) != 0
+    }
+
+    /// Whether projections that stand for contact or link forces run and turn headings (the
+    /// consistent model's alignment; the paper map sets headings from velocities).
+    pub fn projections_turn(&self) -> bool {
+        matches!(self.heading, HeadingRule::Align { .. })
+            && (self.runs(Kernel::RigidLinks)
+                || self.runs(Kernel::LinkCrossing)
+                || self.runs(Kernel::InterChainLinks)
+                || self.runs(Kernel::LinkObjects))
     }
 
     /// Whether any force acts on bots (so headings can be turned by forces).
@@ -292,6 +393,10 @@ impl Plan {
                     | Kernel::InterChainSterics
                     | Kernel::Notch
                     | Kernel::Objects
+                    | Kernel::RigidLinks
+                    | Kernel::LinkCrossing
+                    | Kernel::InterChainLinks
+                    | Kernel::LinkObjects
             )
         })
     }
@@ -315,6 +420,7 @@ impl Plan {
             .map(|c| c.l)
             .fold(f64::INFINITY, f64::min);
         let mut effects: Vec<(&'static str, f64, f64)> = Vec::new(); // (name, factor, rate)
+        // Rigid links are a projection, stable at any dt; only spring links limit it.
         if self.runs(Kernel::Links) {
             effects.push(("links", 4.0, ph.link_rate));
         }
@@ -374,4 +480,54 @@ impl Plan {
         }
         best
     }
+}
+
+/// End points of walls, without repeats: segment ends and the ends of arcs that are not full
+/// circles. Two segments meeting at a corner share one point.
+fn wall_end_points(walls: &[Wall]) -> Vec<[f64; 2]> {
+    let mut pts: Vec<[f64; 2]> = Vec::new();
+    for w in walls {
+        for p in wall_ends(w) {
+            if !pts.iter().any(|q| (q[0] - p[0]).hypot(q[1] - p[1]) < 1e-9) {
+                pts.push(p);
+            }
+        }
+    }
+    pts
+}
+
+/// The end points of one wall: a segment's two ends, an arc's two ends unless it is a full
+/// circle.
+pub fn wall_ends(w: &Wall) -> Vec<[f64; 2]> {
+    match *w {
+        Wall::Segment { a, b } => vec![a, b],
+        Wall::Arc {
+            center,
+            radius,
+            start,
+            sweep,
+        } if sweep < 2.0 * std::f64::consts::PI => [start, start + sweep]
+            .iter()
+            .map(|a| [center[0] + radius * a.cos(), center[1] + radius * a.sin()])
+            .collect(),
+        Wall::Arc { .. } => Vec::new(),
+    }
+}
+
+/// The convex corners of a polygon that turn by more than [`SHARP_CORNER`] (body frame).
+fn sharp_corners(shape: &ObjectShape) -> Vec<[f64; 2]> {
+    let ObjectShape::Polygon { vertices: v } = shape else {
+        return Vec::new();
+    };
+    let n = v.len();
+    (0..n)
+        .filter(|&i| {
+            let (a, b, c) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+            let (e1, e2) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+            // Counter-clockwise polygon: a convex corner turns left (positive cross product).
+            let turn = (e1[0] * e2[1] - e1[1] * e2[0]).atan2(e1[0] * e2[0] + e1[1] * e2[1]);
+            turn > SHARP_CORNER
+        })
+        .map(|i| v[i])
+        .collect()
 }

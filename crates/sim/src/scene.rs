@@ -74,6 +74,10 @@ pub struct Physics {
     pub align_length: f64,
     /// Bot-object contact spring rate (1/s).
     pub contact_rate: f64,
+    /// Width of a link's bar (cm): the bar is a capsule of radius `link_width / 2`.
+    pub link_width: f64,
+    /// Rigid-link projection sweeps per step (0: penalty springs only).
+    pub link_iterations: u64,
 }
 
 impl Default for Physics {
@@ -91,6 +95,8 @@ impl Default for Physics {
             notch_form: NotchForm::Continuous,
             align_length: g("align_length"),
             contact_rate: g("contact_rate"),
+            link_width: g("link_width"),
+            link_iterations: g("link_iterations") as u64,
         }
     }
 }

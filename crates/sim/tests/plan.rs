@@ -24,16 +24,25 @@ fn free_chain_runs_no_wall_object_or_inter_chain_code() {
     assert_eq!(
         plan.kernels,
         vec![
-            Links,
             Sterics,
             Notch,
             Propulsion,
             TranslationalNoise,
             RotationalNoise,
+            RigidLinks,
+            LinkCrossing,
             Crest
         ]
     );
     assert!(plan.inter_pairs.is_empty());
+    // Penalty-spring links instead of the rigid projection when asked for (and in the paper map).
+    s.physics.link_iterations = 0;
+    let springs = Plan::compile(&s);
+    assert!(springs.runs(Links) && !springs.runs(RigidLinks));
+    s.physics.link_iterations = 1;
+    s.integrator.scheme = linkbots_sim::Scheme::Paper;
+    let paper = Plan::compile(&s);
+    assert!(paper.runs(Links) && !paper.runs(RigidLinks) && paper.runs(LinkCrossing));
 }
 
 #[test]
@@ -56,6 +65,28 @@ fn wall_and_object_and_second_chain_add_their_kernels() {
     let plan = Plan::compile(&s);
     assert!(plan.runs(Objects) && plan.runs(InterChainSterics));
     assert_eq!(plan.inter_pairs.len(), 49);
+    // Solid bodies: bars against the wall's end points, the object and the other chain; one
+    // object collides with nothing.
+    assert!(plan.runs(LinkWalls) && plan.runs(LinkObjects) && plan.runs(InterChainLinks));
+    assert!(!plan.runs(ObjectObjects));
+    assert_eq!(plan.wall_points.len(), 2);
+    let mut two = s.clone();
+    two.objects.push(two.objects[0].clone());
+    two.objects[1].x = 6.0;
+    assert!(Plan::compile(&two).runs(ObjectObjects));
+    // A closed circle has no end points: no bar-wall kernel.
+    let mut arena = Scene::empty("arena");
+    arena
+        .linkbots
+        .push(common::chain(7, 20.0, 15.0, [0.0, 0.0], 90.0));
+    arena.walls.push(linkbots_sim::scene::Wall::Arc {
+        center: [0.0, 0.0],
+        radius: 20.0,
+        start: 0.0,
+        sweep: 2.0 * std::f64::consts::PI,
+    });
+    let p = Plan::compile(&arena);
+    assert!(p.runs(Walls) && !p.runs(LinkWalls) && !p.runs(InterChainLinks));
 }
 
 #[test]
