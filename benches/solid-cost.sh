@@ -9,7 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 old=$1; new=$2; reps=${3:-5}
 machine=$(lscpu | sed -n 's/^Model name: *//p' | tr ' ()' '-__' | head -1)-$(nproc)cpu
-out=benches/results/$(date -u +%Y-%m-%d)-solid-cost-$machine.csv
+mkdir -p benches/results/solid
+out=benches/results/solid/$(date -u +%Y-%m-%d)-solid-cost-$machine.csv
 echo "binary,scene,repeat,bot_steps_per_s" > "$out"
 for rep in $(seq 1 "$reps"); do
   for which in old new; do
