@@ -1295,70 +1295,80 @@ fn dodge(series: &mut [ErrorSeries]) {
 
 fn gap_passage(c: &Ctx) -> Result<String, String> {
     let t = Tables::read(c.input(0)?)?;
-    t.points.need("passage_prob")?;
-    let d = t.points.num(0, "physics.d");
-    let mut series = grouped_series(
-        &t.points,
-        "linkbot0.n",
-        |n| format!("N = {}", fmt_num(n)),
+    passage_against_length(
+        c,
+        &t,
+        ("linkbot0.n", &|_, n| format!("N = {}", fmt_num(n))),
         "wall.0.gap",
-        "passage_prob",
-        false,
-    );
-    for s in &mut series {
-        for v in s.x.iter_mut() {
-            *v /= d;
-        }
-    }
-    dodge(&mut series);
-    let runs = t.runs_per_point();
-    let fig = linkbots_report::SeriesWithErrors {
-        title: format!("Gap passage within the run ({runs} runs per point)"),
-        x: Axis::dimensionless("gap width b / d"),
-        y: Axis::dimensionless("passage probability"),
-        series,
-        y_range: Some((0.0, 1.05)),
-        legend: Corner::LowerRight,
-        x_whole: false,
-    };
-    render(linkbots_report::series_with_errors(
-        &fig,
-        &Style::default(),
-        c.dir,
-        c.stem,
-    ))?;
-    Ok(format!(
-        "Probability that the link-bot passes the gap within {} s (Kaplan-Meier, censored runs \
-                  kept) against the gap width in bot diameters (d = {} cm), for each chain length, with \
-         95 % intervals (series shifted slightly along x so the whiskers do not overlap). {}",
-        fmt_num(t.points.num(0, "duration_s")),
-        fmt_num(d),
-        size_note(runs, t.points.rows.len(), true)
-    ))
+        "Gap passage within the run",
+        "gap width b / d",
+        LegendAt::LowerRight,
+        "Probability that the link-bot passes the gap",
+        "against the gap width in bot diameters",
+        "for each chain length",
+    )
 }
 
 /// Inputs: `[tables/broken-walls-z]`: passage against the spacing z of the broken walls, one
-/// series per design (the sweep varies theta_c with one alpha_s each).
+/// series per design (the sweep varies theta_c with one alpha_s each). The lower wall lies on
+/// y = 0, so the upper wall's y is the spacing z.
 fn broken_walls_z(c: &Ctx) -> Result<String, String> {
     let t = Tables::read(c.input(0)?)?;
-    let zcol = "wall.1.segment.0.1";
+    let design = |t: &Tables, tc: f64| {
+        let alpha = (0..t.points.rows.len())
+            .find(|&r| t.points.num(r, "linkbot0.theta_c") == tc)
+            .map_or(f64::NAN, |r| t.points.num(r, "linkbot0.alpha_s"));
+        format!("({}°, {}°)", fmt_num(tc), fmt_num(alpha))
+    };
+    passage_against_length(
+        c,
+        &t,
+        ("linkbot0.theta_c", &design),
+        "wall.1.segment.0.1",
+        "Broken walls: passage against spacing",
+        "wall spacing z / d",
+        LegendAt::Auto,
+        "Probability that the whole link-bot gets past both broken walls",
+        "against the spacing z between the walls in bot diameters",
+        "for designs (theta_c, alpha_s)",
+    )
+}
+
+/// Names a series from its group value (and the tables, for companion columns).
+type GroupLabel = dyn Fn(&Tables, f64) -> String;
+
+/// Where a passage figure puts its legend.
+enum LegendAt {
+    Auto,
+    LowerRight,
+}
+
+/// Passage probability (Kaplan-Meier, `passage_prob` with its interval) against a swept length
+/// `xcol` (cm, drawn in bot diameters), one series per value of `group.0` labelled by `group.1`.
+#[allow(clippy::too_many_arguments)]
+fn passage_against_length(
+    c: &Ctx,
+    t: &Tables,
+    group: (&str, &GroupLabel),
+    xcol: &str,
+    title: &str,
+    xlabel: &str,
+    legend: LegendAt,
+    what: &str,
+    against: &str,
+    per: &str,
+) -> Result<String, String> {
     t.points.need("passage_prob")?;
-    t.points.need(zcol)?;
+    t.points.need(xcol)?;
     let d = t.points.num(0, "physics.d");
     let mut series = grouped_series(
         &t.points,
-        "linkbot0.theta_c",
-        |tc| {
-            let alpha = (0..t.points.rows.len())
-                .find(|&r| t.points.num(r, "linkbot0.theta_c") == tc)
-                .map_or(f64::NAN, |r| t.points.num(r, "linkbot0.alpha_s"));
-            format!("({}°, {}°)", fmt_num(tc), fmt_num(alpha))
-        },
-        zcol,
+        group.0,
+        |v| (group.1)(t, v),
+        xcol,
         "passage_prob",
         false,
     );
-    // The lower wall lies on y = 0, so the upper wall's y is the spacing z.
     for s in &mut series {
         for v in s.x.iter_mut() {
             *v /= d;
@@ -1367,12 +1377,15 @@ fn broken_walls_z(c: &Ctx) -> Result<String, String> {
     dodge(&mut series);
     let runs = t.runs_per_point();
     let fig = linkbots_report::SeriesWithErrors {
-        title: format!("Broken walls: passage against spacing ({runs} runs per point)"),
-        x: Axis::dimensionless("wall spacing z / d"),
+        title: format!("{title} ({runs} runs per point)"),
+        x: Axis::dimensionless(xlabel),
         y: Axis::dimensionless("passage probability"),
         series,
         y_range: Some((0.0, 1.05)),
-        legend: Corner::Auto,
+        legend: match legend {
+            LegendAt::Auto => Corner::Auto,
+            LegendAt::LowerRight => Corner::LowerRight,
+        },
         x_whole: false,
     };
     render(linkbots_report::series_with_errors(
@@ -1382,10 +1395,8 @@ fn broken_walls_z(c: &Ctx) -> Result<String, String> {
         c.stem,
     ))?;
     Ok(format!(
-        "Probability that the whole link-bot gets past both broken walls within {} s \
-         (Kaplan-Meier, censored runs kept, 95 % intervals; series shifted slightly along x) \
-         against the spacing z between the walls in bot diameters (d = {} cm), for designs \
-         (theta_c, alpha_s). {}",
+        "{what} within {} s (Kaplan-Meier, censored runs kept) {against} (d = {} cm), {per}, with \
+         95 % intervals (series shifted slightly along x so the whiskers do not overlap). {}",
         fmt_num(t.points.num(0, "duration_s")),
         fmt_num(d),
         size_note(runs, t.points.rows.len(), true)
