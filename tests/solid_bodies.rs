@@ -8,7 +8,8 @@
 //! checked by `linkbots_analysis::solid`, which works from the recorded positions alone (not the
 //! engine's contact code). The per-scene counts are printed (`--nocapture`).
 //!
-//! Run: `cargo test --release -p linkbots --test solid_bodies -- --nocapture`.
+//! Run: `cargo test --release -p linkbots --test solid_bodies -- --nocapture`; at 1000 seeds for
+//! some sweeps: `LINKBOTS_SOLID_SEEDS=1000 LINKBOTS_SOLID_ONLY=gap-width.toml,two-linkbots.toml ...`.
 #![allow(clippy::unwrap_used)]
 
 mod common;
@@ -87,8 +88,17 @@ fn no_link_crosses_a_wall_an_object_or_another_link_in_any_shipped_sweep() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(64);
+    // LINKBOTS_SOLID_ONLY=a.toml,b.toml restricts the run to those sweeps (for the long
+    // 1000-seed audit by hand); CI runs them all.
+    let only: Option<Vec<String>> = std::env::var("LINKBOTS_SOLID_ONLY")
+        .ok()
+        .map(|s| s.split(',').map(|x| x.trim().to_string()).collect());
     let mut jobs = Vec::new();
     for file in sweep_files() {
+        let fname = file.file_name().unwrap().to_string_lossy().into_owned();
+        if only.as_ref().is_some_and(|o| !o.contains(&fname)) {
+            continue;
+        }
         let sweep = linkbots_ensemble::sweep::load(&file, Some(seeds)).unwrap();
         for p in &sweep.points {
             let s = &p.scene;
@@ -102,7 +112,11 @@ fn no_link_crosses_a_wall_an_object_or_another_link_in_any_shipped_sweep() {
             jobs.push((name, p.index, s.clone(), sweep.base_seed));
         }
     }
-    assert!(jobs.len() > 50, "only {} points found", jobs.len());
+    assert!(
+        only.is_some() || jobs.len() > 50,
+        "only {} points found",
+        jobs.len()
+    );
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results = std::sync::Mutex::new(Vec::new());
