@@ -498,9 +498,11 @@ impl Batch {
     #[inline(always)]
     fn project(&mut self, plan: &Plan, frac: f64) {
         let turn = !self.cx.is_empty();
+        let inv = 1.0 / (plan.dt * frac);
         if turn {
-            self.pre_x.clone_from(&self.x);
-            self.pre_y.clone_from(&self.y);
+            for c in self.cx.iter_mut().chain(self.cy.iter_mut()) {
+                *c = [0.0; LANES];
+            }
         }
         if plan.runs(Kernel::RigidLinks) {
             // Each round: walls, then a rigid-link solve in which bots on a wall slide along it,
@@ -511,27 +513,20 @@ impl Batch {
                 if plan.runs(Kernel::Walls) {
                     kernels::walls(plan, self, true);
                 }
+                // Only the solve's displacement turns headings, not the wall's.
+                self.mark(turn);
                 contacts::rigid_links(plan, self);
+                self.add_turn(turn, inv);
             }
         }
+        self.mark(turn);
         if plan.runs(Kernel::LinkCrossing) || plan.runs(Kernel::InterChainLinks) {
             contacts::link_contacts(plan, self);
         }
         if plan.runs(Kernel::LinkObjects) {
             contacts::link_objects(plan, self);
         }
-        if turn {
-            let inv = 1.0 / (plan.dt * frac);
-            for i in 0..self.x.len() {
-                let (x, y, px, py) = (self.x[i], self.y[i], self.pre_x[i], self.pre_y[i]);
-                let (mut cx, mut cy) = ([0.0; LANES], [0.0; LANES]);
-                for l in 0..LANES {
-                    cx[l] = (x[l] - px[l]) * inv;
-                    cy[l] = (y[l] - py[l]) * inv;
-                }
-                (self.cx[i], self.cy[i]) = (cx, cy);
-            }
-        }
+        self.add_turn(turn, inv);
         if plan.runs(Kernel::ObjectObjects) {
             contacts::object_objects(plan, self);
         }
@@ -543,6 +538,32 @@ impl Batch {
             if plan.runs(Kernel::Objects) {
                 contacts::object_walls(plan, self);
             }
+        }
+    }
+
+    /// Remembers the positions before a projection whose displacement turns headings.
+    #[inline(always)]
+    fn mark(&mut self, turn: bool) {
+        if turn {
+            self.pre_x.clone_from(&self.x);
+            self.pre_y.clone_from(&self.y);
+        }
+    }
+
+    /// Adds the displacement since [`Batch::mark`], as a velocity, to the heading-turning `C_i`.
+    #[inline(always)]
+    fn add_turn(&mut self, turn: bool, inv: f64) {
+        if !turn {
+            return;
+        }
+        for i in 0..self.x.len() {
+            let (x, y, px, py) = (self.x[i], self.y[i], self.pre_x[i], self.pre_y[i]);
+            let (mut cx, mut cy) = (self.cx[i], self.cy[i]);
+            for l in 0..LANES {
+                cx[l] += (x[l] - px[l]) * inv;
+                cy[l] += (y[l] - py[l]) * inv;
+            }
+            (self.cx[i], self.cy[i]) = (cx, cy);
         }
     }
 

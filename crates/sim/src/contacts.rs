@@ -123,7 +123,7 @@ fn rigid_links_with<const WALLS: bool>(plan: &Plan, b: &mut Batch) {
                         b.any_broken = true;
                         for l in 0..LANES {
                             if broken[l] && b.broken[l].is_none() {
-                                b.broken[l] = Some(base + j);
+                                b.broken[l] = Some(plan.topo.links[range.start + j].inner);
                             }
                         }
                     }
@@ -153,8 +153,8 @@ fn rigid_links_with<const WALLS: bool>(plan: &Plan, b: &mut Batch) {
                     let diag = 2.0 * (ejx[l] * (wlx + whx) + ejy[l] * (wly + why));
                     // A link whose bots the walls leave (almost) no way to change its length
                     // (both pinned, or sliding across the bar) is left as it is this step: its
-                    // multiplier would be unbounded. Free bots give diag = 4 |e|^2, one pinned
-                    // bot 2 |e|^2; below |e|^2 / 2 the row is dropped (lam = 0).
+                    // multiplier would be unbounded. Free bots give diag = 4 |e|^2, one held
+                    // a bot sliding across the bar less; below |e|^2 / 2 the row is dropped (lam = 0).
                     let ok = diag > 0.5 * e2;
                     // Zero neighbours at the chain's ends make these terms vanish.
                     let sub = if ok {
@@ -405,7 +405,9 @@ pub fn link_objects(plan: &Plan, b: &mut Batch) {
             }
             crate::scene::ObjectShape::Polygon { .. } => (o.corners.clone(), plan.bar_radius),
         };
-        let far = o.bound + plan.d;
+        // Within this of the centroid some point of a bar can touch the object (its inner bot
+        // may be a link length further off than the contact point).
+        let far = o.bound + 1.1 * plan.topo.links.first().map_or(0.0, |k| k.rest) + plan.bar_radius;
         for link in &plan.topo.links {
             let (i, j) = (link.inner, link.outer);
             let mut near = false;
@@ -458,7 +460,7 @@ pub fn link_objects(plan: &Plan, b: &mut Batch) {
 /// The world-frame test points of an object and their reach: a disc's centre (reach: its
 /// radius), or a polygon's vertices (reach 0).
 fn object_points(shape: &crate::scene::ObjectShape, pose: [f64; 3]) -> (Vec<[f64; 2]>, f64) {
-    let (sn, cs) = pose[2].sin_cos();
+    let (sn, cs) = crate::math::sin_cos(pose[2]);
     let world = |v: &[f64; 2]| {
         [
             pose[0] + cs * v[0] - sn * v[1],
@@ -480,7 +482,7 @@ fn object_distance(
     pose: [f64; 3],
     p: [f64; 2],
 ) -> (f64, [f64; 2], [f64; 2]) {
-    let (sn, cs) = pose[2].sin_cos();
+    let (sn, cs) = crate::math::sin_cos(pose[2]);
     let rel = [p[0] - pose[0], p[1] - pose[1]];
     let body = [cs * rel[0] + sn * rel[1], -sn * rel[0] + cs * rel[1]];
     let (sd, q) = crate::geometry::signed_distance(body, shape);
@@ -488,11 +490,11 @@ fn object_distance(
     if sd < 0.0 {
         (nx, ny) = (-nx, -ny);
     }
-    let len = nx.hypot(ny);
+    let len = len2(nx, ny);
     let (nx, ny) = if len > 1e-12 {
         (nx / len, ny / len)
     } else {
-        let ql = q[0].hypot(q[1]).max(1e-300);
+        let ql = len2(q[0], q[1]).max(1e-300);
         (q[0] / ql, q[1] / ql)
     };
     let n = [cs * nx - sn * ny, sn * nx + cs * ny];
@@ -533,7 +535,7 @@ pub fn object_objects(plan: &Plan, b: &mut Batch) {
             for l in 0..LANES {
                 let pa = [b.ox[ia][l], b.oy[ia][l], b.oa[ia][l]];
                 let pb = [b.ox[ib][l], b.oy[ib][l], b.oa[ib][l]];
-                if (pa[0] - pb[0]).hypot(pa[1] - pb[1]) >= reach {
+                if len2(pa[0] - pb[0], pa[1] - pb[1]) >= reach {
                     continue;
                 }
                 // a's points in b move a along n; b's points in a move b along n, i.e. a along -n.
@@ -575,7 +577,7 @@ fn wall_side(w: &crate::scene::Wall, p: [f64; 2]) -> bool {
             (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) >= 0.0
         }
         crate::scene::Wall::Arc { center, radius, .. } => {
-            (p[0] - center[0]).hypot(p[1] - center[1]) >= radius
+            len2(p[0] - center[0], p[1] - center[1]) >= radius
         }
     }
 }
@@ -598,12 +600,12 @@ pub fn object_walls(plan: &Plan, b: &mut Batch) {
                 };
                 for w in &plan.walls {
                     let qc = nearest_on_wall(c, w);
-                    if (qc[0] - c[0]).hypot(qc[1] - c[1]) >= o.bound {
+                    if len2(qc[0] - c[0], qc[1] - c[1]) >= o.bound {
                         continue;
                     }
                     match &o.spec.shape {
                         crate::scene::ObjectShape::Disc { radius } => {
-                            let d = (c[0] - qc[0]).hypot(c[1] - qc[1]);
+                            let d = len2(c[0] - qc[0], c[1] - qc[1]);
                             if d > 1e-12 {
                                 consider(radius - d, [(c[0] - qc[0]) / d, (c[1] - qc[1]) / d]);
                             }
@@ -614,13 +616,13 @@ pub fn object_walls(plan: &Plan, b: &mut Batch) {
                             for v in verts {
                                 let q = nearest_on_wall(v, w);
                                 let (dx, dy) = (q[0] - v[0], q[1] - v[1]);
-                                let d = dx.hypot(dy);
+                                let d = len2(dx, dy);
                                 // A vertex across the wall, with the wall under it (its nearest
                                 // point is not an end, past which the other side is open): move it
                                 // back to the wall.
                                 let at_end = crate::plan::wall_ends(w)
                                     .iter()
-                                    .any(|e| (e[0] - q[0]).hypot(e[1] - q[1]) < 1e-12);
+                                    .any(|e| len2(e[0] - q[0], e[1] - q[1]) < 1e-12);
                                 if wall_side(w, v) != side && d > 0.0 && !at_end {
                                     consider(d, [dx / d, dy / d]);
                                 }
@@ -640,6 +642,12 @@ pub fn object_walls(plan: &Plan, b: &mut Batch) {
             }
         }
     }
+}
+
+/// Length of (x, y) by an exactly rounded square root (libm's `hypot` may differ by machine).
+#[inline(always)]
+fn len2(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
 }
 
 #[cfg(test)]

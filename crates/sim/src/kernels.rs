@@ -523,9 +523,9 @@ fn nearest_lanes(w: &Wall, x: &Lane, y: &Lane) -> (Lane, Lane) {
 }
 
 /// Which walls a bot touched in a wall projection, per lane: the last contact normal and the
-/// number of distinct contact directions (0 free, 1 on one wall, 2 or more: pinned). The
-/// rigid-link solve that follows lets a bot on one wall slide along it only (a pinned bot not at
-/// all), so the wall projection after the solve has almost nothing left to undo.
+/// number of distinct contact directions (0 free, 1 on one wall, 2 or more: a corner, or stuck).
+/// The rigid-link solve that follows lets a bot on one wall slide along it only (a bot in a
+/// corner moves freely), so the wall projection after the solve has little left to undo.
 pub(crate) struct WallContacts<'a> {
     pub nx: &'a mut Lane,
     pub ny: &'a mut Lane,

@@ -29,8 +29,8 @@ pub enum Kernel {
     TranslationalNoise,
     /// Rotational noise on the heading.
     RotationalNoise,
-    /// Rigid links: every link length projected back to L (Gauss-Seidel sweeps), the
-    /// displacement fed to the heading alignment like a force.
+    /// Rigid links: every link length projected back to L (an exact tridiagonal Newton solve per
+    /// chain), the displacement fed to the heading alignment like a force.
     RigidLinks,
     /// A bot and a bar of its own chain that it is not part of kept apart (no link crossing).
     LinkCrossing,
@@ -300,7 +300,8 @@ impl Plan {
                 let range = ks
                     .first()
                     .map_or(0..0, |&a| a..ks.last().map_or(a, |&b| b + 1));
-                let half = (topo.chain_len[c].saturating_sub(1) / 2) as f64;
+                // The longer arm: (n - 1) / 2 links for odd n, n / 2 for even.
+                let half = (topo.chain_len[c] / 2) as f64;
                 let rest = ks.first().map_or(0.0, |&k| topo.links[k].rest);
                 (range, topo.centre_bot(c), 1.1 * half * rest)
             })
