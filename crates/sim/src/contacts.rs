@@ -64,7 +64,7 @@ fn wmul(w: &[Lane; 4], l: usize, vx: f64, vy: f64) -> (f64, f64) {
 #[inline(always)]
 fn rigid_links_with<const WALLS: bool>(plan: &Plan, b: &mut Batch) {
     let mut s = std::mem::take(&mut b.solve);
-    // The mobility of every bot: free, on one wall, or pinned.
+    // The mobility of every bot: free, or sliding along the one wall it touches.
     let free: [Lane; 4] = [[1.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]];
     let wof = |b: &Batch, k: usize| -> [Lane; 4] {
         if !WALLS {
@@ -152,7 +152,7 @@ fn rigid_links_with<const WALLS: bool>(plan: &Plan, b: &mut Batch) {
                     let (whx, why) = wmul(&w_hi, l, ejx[l], ejy[l]);
                     let diag = 2.0 * (ejx[l] * (wlx + whx) + ejy[l] * (wly + why));
                     // A link whose bots the walls leave (almost) no way to change its length
-                    // (both pinned, or sliding across the bar) is left as it is this step: its
+                    // (both sliding across the bar) is left as it is this step: its
                     // multiplier would be unbounded. Free bots give diag = 4 |e|^2, one held
                     // a bot sliding across the bar less; below |e|^2 / 2 the row is dropped (lam = 0).
                     let ok = diag > 0.5 * e2;
