@@ -27,7 +27,7 @@ const STRETCH_TOL: f64 = 0.02;
 /// points, where the wall projection after the rigid-link solve moves bots across their bars
 /// (`docs/model.md`, "Known limitations"); they are the open part of issue 12.
 const STRETCH_EXCEPTIONS: &[(&str, f64)] = &[
-    // Measured 0.050: the N = 15 and N = 7 chains jammed in the 4 cm gap.
+    // Measured 0.048: the N = 15 and N = 7 chains jammed in the 4 cm gap.
     ("two-linkbots.toml", 0.06),
     // Measured 0.062: the z = 3 cm (2d) corridor between the broken walls.
     ("broken-walls-z.toml", 0.075),
