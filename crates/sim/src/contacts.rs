@@ -53,35 +53,34 @@ pub fn rigid_links(plan: &Plan, b: &mut Batch) {
     }
 }
 
-/// W_k v for one lane: `w = [keep, single, nx, ny]` (single 1 for a bot on one wall with
-/// normal n; keep is 1, the slot kept so a later rule may hold bots still).
+/// W_k v for one lane: `w = [single, nx, ny]` (single 1 for a bot on one wall with normal n,
+/// which then slides along it; 0 for a free bot).
 #[inline(always)]
-fn wmul(w: &[Lane; 4], l: usize, vx: f64, vy: f64) -> (f64, f64) {
-    let on = w[1][l] * (vx * w[2][l] + vy * w[3][l]);
-    (w[0][l] * (vx - on * w[2][l]), w[0][l] * (vy - on * w[3][l]))
+fn wmul(w: &[Lane; 3], l: usize, vx: f64, vy: f64) -> (f64, f64) {
+    let on = w[0][l] * (vx * w[1][l] + vy * w[2][l]);
+    (vx - on * w[1][l], vy - on * w[2][l])
 }
 
 #[inline(always)]
 fn rigid_links_with<const WALLS: bool>(plan: &Plan, b: &mut Batch) {
     let mut s = std::mem::take(&mut b.solve);
     // The mobility of every bot: free, or sliding along the one wall it touches.
-    let free: [Lane; 4] = [[1.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]];
-    let wof = |b: &Batch, k: usize| -> [Lane; 4] {
+    let free: [Lane; 3] = [[0.0; LANES]; 3];
+    let wof = |b: &Batch, k: usize| -> [Lane; 3] {
         if !WALLS {
             return free;
         }
         let (h, nx, ny) = (b.wall_hits[k], b.wall_nx[k], b.wall_ny[k]);
-        let mut w = [[0.0; LANES]; 4];
+        let mut w = [[0.0; LANES]; 3];
         for l in 0..LANES {
             // Only a bot on exactly one wall is held to its tangent; a bot in a corner or stuck
             // takes part freely (holding it fixed left some chains with no way to satisfy
             // their links, and the solve then kicked bots by centimetres); the wall projection
             // after the solve keeps it out of the walls.
-            w[0][l] = 1.0;
-            w[1][l] = if h[l] == 1.0 { 1.0 } else { 0.0 };
+            w[0][l] = if h[l] == 1.0 { 1.0 } else { 0.0 };
         }
-        w[2] = nx;
-        w[3] = ny;
+        w[1] = nx;
+        w[2] = ny;
         w
     };
     for (range, _, _) in &plan.chain_reach {
