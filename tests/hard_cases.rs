@@ -688,10 +688,9 @@ fn dt_above_the_stability_limit_is_refused_with_the_limit() {
 // enters an object or crosses another link, that nothing went non-finite, and that no link is
 // more than 2 % off its length.
 
-/// Worst relative link-length error the rigid links may show in these deliberately rough cases
-/// (the shipped scenes are held to 2 %, `tests/solid_bodies.rs`). Measured: gap edge 0.021,
-/// free wall end 0.014, object corner 0.015, two chains 0.018.
-const SOLID_STRETCH: f64 = 0.03;
+/// Worst relative link-length error the rigid links may show in these deliberately rough cases,
+/// as in the shipped scenes (`tests/solid_bodies.rs`).
+const SOLID_STRETCH: f64 = 0.02;
 
 fn solid_scene(text: &str, name: &str) -> Scene {
     let s = linkbots_scene::parse(text, &format!("{name}.toml"), name).unwrap();

@@ -8,9 +8,6 @@ use std::path::PathBuf;
 /// Largest allowed relative link-length error |r - L| / L. Links are rigid (projected every
 /// step); before that they were penalty springs that stretched up to 16 % in jammed scenes.
 const LINK_TOL: f64 = 0.02;
-/// The one scene above [`LINK_TOL`]: two chains jammed in a gap (measured 0.021 here, 0.048 at
-/// 64 seeds x 30 s in `tests/solid_bodies.rs`; `docs/model.md`, "Known limitations").
-const JAMMED: (&str, f64) = ("two-linkbots-gap", 0.06);
 /// Largest allowed overlap of two bots, as a fraction of d.
 const OVERLAP_TOL: f64 = 0.2;
 /// Largest allowed penetration of a bot into a wall, as a fraction of d.
@@ -93,9 +90,11 @@ fn every_scene_runs_20_s_within_tolerances() {
             overlap,
             wall_pen
         );
-        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-        let tol = if stem == JAMMED.0 { JAMMED.1 } else { LINK_TOL };
-        assert!(link_err < tol, "{}: link error {link_err}", path.display());
+        assert!(
+            link_err < LINK_TOL,
+            "{}: link error {link_err}",
+            path.display()
+        );
         assert!(
             overlap < OVERLAP_TOL,
             "{}: overlap {overlap} d",

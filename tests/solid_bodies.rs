@@ -22,17 +22,6 @@ use std::path::PathBuf;
 /// Worst relative link-length error allowed in a shipped sweep.
 const STRETCH_TOL: f64 = 0.02;
 
-/// Sweeps known to exceed [`STRETCH_TOL`], with the bound they are held to (about 1.2x the
-/// worst value measured at 64 seeds on 2026-12-16). Both squeeze chains hard against wall end
-/// points, where the wall projection after the rigid-link solve moves bots across their bars
-/// (`docs/model.md`, "Known limitations"); they are the open part of issue 12.
-const STRETCH_EXCEPTIONS: &[(&str, f64)] = &[
-    // Measured 0.048: the N = 15 and N = 7 chains jammed in the 4 cm gap.
-    ("two-linkbots.toml", 0.06),
-    // Measured 0.062: the z = 3 cm (2d) corridor between the broken walls.
-    ("broken-walls-z.toml", 0.075),
-];
-
 fn sweep_files() -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in ["pipelines/sweeps", "pipelines/check"] {
@@ -139,11 +128,7 @@ fn no_link_crosses_a_wall_an_object_or_another_link_in_any_shipped_sweep() {
     let mut bad = Vec::new();
     for (name, point, a) in &results {
         per_sweep.entry(name.clone()).or_default().add(a);
-        let tol = STRETCH_EXCEPTIONS
-            .iter()
-            .find(|(n, _)| n == name)
-            .map_or(STRETCH_TOL, |e| e.1);
-        if a.violations() > 0 || a.worst_stretch > tol {
+        if a.violations() > 0 || a.worst_stretch > STRETCH_TOL {
             bad.push(format!("{name} point {point}: {a:?}"));
         }
     }
@@ -160,4 +145,29 @@ fn no_link_crosses_a_wall_an_object_or_another_link_in_any_shipped_sweep() {
         bad.len(),
         bad.join("\n")
     );
+}
+
+/// The settle rounds that unjam a replica (`Batch::settle`) run per lane and restore the others
+/// bit for bit, so a jammed replica's run must not depend on the replicas beside it in its
+/// batch: the z = 3 cm broken-wall corridor (where chains jam and settle rounds run), each replica
+/// alone and in a batch of 16, bit-identical.
+#[test]
+fn a_jammed_replica_runs_the_same_alone_and_in_a_batch() {
+    let file = common::repo("pipelines/sweeps/broken-walls-z.toml");
+    let sweep = linkbots_ensemble::sweep::load(&file, Some(16)).unwrap();
+    let p = sweep
+        .points
+        .iter()
+        .find(|p| p.scene.walls.len() == 2 && p.scene.linkbots[0].theta_c > 0.6)
+        .unwrap();
+    let mut scene = p.scene.clone();
+    scene.integrator.duration = 15.0;
+    let plan = Plan::compile(&scene);
+    assert!(plan.settles());
+    let replicas: Vec<u64> = (0..16).collect();
+    let batch = run_batch(&plan, sweep.base_seed, &replicas, 50).unwrap();
+    for t in &batch {
+        let alone = linkbots_sim::run_one(&plan, sweep.base_seed, t.replica, 50).unwrap();
+        assert_eq!(&alone, t, "replica {} differs alone", t.replica);
+    }
 }

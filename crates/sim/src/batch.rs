@@ -128,7 +128,16 @@ pub struct Batch {
     pub(crate) wall_nx: Vec<Lane>,
     pub(crate) wall_ny: Vec<Lane>,
     pub(crate) wall_hits: Vec<Lane>,
+    /// Bot positions and object poses before a settle round (`Batch::settle`).
+    pub(crate) save: Vec<Lane>,
 }
+
+/// Settle rounds run on a replica while one of its links is off its length by more than this
+/// fraction after the projections.
+pub const JAM_TOL: f64 = 0.01;
+
+/// Most settle rounds per (sub)step.
+pub const MAX_SETTLE: usize = 8;
 
 /// Attempts at redrawing a jittered initial condition that overlaps before giving up.
 const MAX_REDRAWS: usize = 1000;
@@ -351,6 +360,7 @@ impl Batch {
             wall_nx: if rigid_walls { z() } else { Vec::new() },
             wall_ny: if rigid_walls { z() } else { Vec::new() },
             wall_hits: if rigid_walls { z() } else { Vec::new() },
+            save: Vec::new(),
         };
         for l in 0..replicas.len() {
             let mut tries = 0;
@@ -491,19 +501,27 @@ impl Batch {
         kernels::maybe_rebuild_neighbours(plan, self);
     }
 
-    /// The solid-body projections after the update, in the plan's order: rigid links, bots
-    /// against other bars, bars against objects (their displacement, as a velocity, turns the
-    /// next headings like a force), objects against objects, bars against wall end points, and
-    /// last bots and objects against walls, so no bot ends a step inside a wall.
+    /// The solid-body projections after the update, then settle rounds for jammed replicas.
     #[inline(always)]
     fn project(&mut self, plan: &Plan, frac: f64) {
         let turn = !self.cx.is_empty();
-        let inv = 1.0 / (plan.dt * frac);
         if turn {
             for c in self.cx.iter_mut().chain(self.cy.iter_mut()) {
                 *c = [0.0; LANES];
             }
         }
+        self.projections(plan, turn, 1.0 / (plan.dt * frac));
+        if plan.settles() {
+            self.settle(plan);
+        }
+    }
+
+    /// The solid-body projections in the plan's order: rigid links, bots against other bars,
+    /// bars against objects (their displacement, as a velocity, turns the next headings like a
+    /// force, when `turn`), objects against objects, bars against wall end points, and last bots
+    /// and objects against walls, so no bot ends a step inside a wall.
+    #[inline(always)]
+    fn projections(&mut self, plan: &Plan, turn: bool, inv: f64) {
         if plan.runs(Kernel::RigidLinks) {
             // Each round: walls, then a rigid-link solve in which bots on a wall slide along it,
             // so the wall projection at the end changes link lengths by second-order amounts only
@@ -537,6 +555,44 @@ impl Batch {
             kernels::walls(plan, self, false);
             if plan.runs(Kernel::Objects) {
                 contacts::object_walls(plan, self);
+            }
+        }
+    }
+
+    /// Settle rounds: where the contacts after the solve left a replica's link more than
+    /// [`JAM_TOL`] off its length (a chain jammed against wall end points, another chain or an
+    /// object, where the last projections push bots across their links), the whole sequence of
+    /// projections runs again, at most [`MAX_SETTLE`] times, on those replicas only: the others
+    /// are restored bit for bit, so a replica's run does not depend on the replicas beside it
+    /// in the batch. Settle rounds do not turn headings (they correct a jam, they are not part
+    /// of the step's motion).
+    #[inline(always)]
+    fn settle(&mut self, plan: &Plan) {
+        for _ in 0..MAX_SETTLE {
+            let jammed = contacts::jammed(plan, self, JAM_TOL);
+            if !jammed.iter().any(|&j| j) {
+                return;
+            }
+            self.save.clear();
+            for v in [&self.x, &self.y, &self.ox, &self.oy, &self.oa] {
+                self.save.extend_from_slice(v);
+            }
+            self.projections(plan, false, 0.0);
+            let mut k = 0;
+            for v in [
+                &mut self.x,
+                &mut self.y,
+                &mut self.ox,
+                &mut self.oy,
+                &mut self.oa,
+            ] {
+                for lane in v.iter_mut() {
+                    let old = self.save[k];
+                    for l in 0..LANES {
+                        lane[l] = if jammed[l] { lane[l] } else { old[l] };
+                    }
+                    k += 1;
+                }
             }
         }
     }

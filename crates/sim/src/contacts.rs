@@ -25,6 +25,9 @@ use crate::rng::LANES;
 /// Largest move of one bot in one rigid-link solve, as a fraction of L.
 const MAX_MOVE: f64 = 0.1;
 
+/// A link's row in the solve is dropped when its diagonal is below this fraction of |e|^2.
+const DROP_ROW: f64 = 0.05;
+
 /// Rigid links: one Newton step on every chain's length constraints (the step runs
 /// `link_iterations` of them, each after a wall projection), an exact solve of the linearised
 /// problem (SHAKE for an overdamped chain of equal mobilities, solved directly instead of by
@@ -152,9 +155,14 @@ fn rigid_links_with<const WALLS: bool>(plan: &Plan, b: &mut Batch) {
                     let diag = 2.0 * (ejx[l] * (wlx + whx) + ejy[l] * (wly + why));
                     // A link whose bots the walls leave (almost) no way to change its length
                     // (both sliding across the bar) is left as it is this step: its
-                    // multiplier would be unbounded. Free bots give diag = 4 |e|^2, one held
-                    // a bot sliding across the bar less; below |e|^2 / 2 the row is dropped (lam = 0).
-                    let ok = diag > 0.5 * e2;
+                    // multiplier would be unbounded. Free bots give diag = 4 |e|^2, bots
+                    // sliding along walls 4 |e|^2 cos^2 of the bar's angle to the wall; below
+                    // |e|^2 / 20 (both bots sliding, bar within 6.4 degrees of the normal) the
+                    // row is dropped (lam = 0). A link in a corridor between two walls, at 72
+                    // degrees to them, is corrected (a bound of |e|^2 / 2 dropped it, and the
+                    // jammed chain stayed 6 % off); MAX_MOVE bounds the larger moves this
+                    // allows.
+                    let ok = diag > DROP_ROW * e2;
                     // Zero neighbours at the chain's ends make these terms vanish.
                     let sub = if ok {
                         -2.0 * (wlx * epx[l] + wly * epy[l])
@@ -216,6 +224,25 @@ fn rigid_links_with<const WALLS: bool>(plan: &Plan, b: &mut Batch) {
         }
     }
     b.solve = s;
+}
+
+/// Per lane, whether some link is off its rest length by more than the fraction `tol`
+/// (stretched or compressed): the test for a settle round (`Batch::settle`).
+pub fn jammed(plan: &Plan, b: &Batch, tol: f64) -> [bool; LANES] {
+    let mut out = [false; LANES];
+    for lk in &plan.topo.links {
+        let (lo, hi) = (
+            (1.0 - tol) * (1.0 - tol) * lk.rest * lk.rest,
+            (1.0 + tol) * (1.0 + tol) * lk.rest * lk.rest,
+        );
+        let (xi, yi, xo, yo) = (b.x[lk.inner], b.y[lk.inner], b.x[lk.outer], b.y[lk.outer]);
+        for l in 0..LANES {
+            let (dx, dy) = (xo[l] - xi[l], yo[l] - yi[l]);
+            let e2 = dx * dx + dy * dy;
+            out[l] |= (e2 < lo) | (e2 > hi);
+        }
+    }
+    out
 }
 
 /// One bar against one point per lane: where the point is closer than `reach` to the interior

@@ -533,7 +533,9 @@ pub(crate) struct WallContacts<'a> {
 }
 
 /// Moves every lane's point out to distance `r` from wall `w` where it is closer; returns whether
-/// any lane moved. With `rec`, records the contact normals of the lanes it moved.
+/// any lane moved. With `rec`, records the contact normals of the lanes it moved and of those it
+/// found touching the wall (within [`TOUCH`] of `r`): a bot left on a wall by the last
+/// projection must slide along it in the next solve too, or the solve pushes it back in.
 #[inline(always)]
 fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane, rec: Option<&mut WallContacts>) -> bool {
     let (qx, qy) = nearest_lanes(w, x, y);
@@ -548,17 +550,19 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane, rec: Option<&mut WallC
         Wall::Arc { center, radius, .. } => (0.0, 0.0, center, 1.0 / radius),
     };
     let is_arc = inv_radius > 0.0;
+    let touch = if rec.is_some() { r * (1.0 + TOUCH) } else { r };
     // Most bots are far from most walls: skip the square root and division unless some lane
     // is in contact (a whole-vector test, so it cannot change any lane's result).
     let mut any = false;
     for l in 0..LANES {
         let (dx, dy) = (x[l] - qx[l], y[l] - qy[l]);
-        any |= dx * dx + dy * dy < r * r;
+        any |= dx * dx + dy * dy < touch * touch;
     }
     if !any {
         return false;
     }
-    let (x0, y0) = (*x, *y);
+    let (mut moved, mut touching) = ([false; LANES], [false; LANES]);
+    let (mut nx, mut ny) = ([0.0; LANES], [0.0; LANES]);
     for l in 0..LANES {
         let (dx, dy) = (x[l] - qx[l], y[l] - qy[l]);
         let d2 = dx * dx + dy * dy;
@@ -580,21 +584,20 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane, rec: Option<&mut WallC
         let inside = d2 < r * r;
         x[l] = if inside { qx[l] + r * ux } else { x[l] };
         y[l] = if inside { qy[l] + r * uy } else { y[l] };
+        moved[l] = inside;
+        touching[l] = d2 < touch * touch;
+        (nx[l], ny[l]) = (ux, uy);
     }
     if let Some(c) = rec {
-        // A lane that moved now sits at distance r from the wall, along the contact normal.
-        let inv_r = 1.0 / r;
         for l in 0..LANES {
-            let moved = (x[l] != x0[l]) | (y[l] != y0[l]);
-            let (ux, uy) = ((x[l] - qx[l]) * inv_r, (y[l] - qy[l]) * inv_r);
-            let same = (c.hits[l] > 0.0) & ((c.nx[l] * ux + c.ny[l] * uy).abs() > 0.999);
+            let same = (c.hits[l] > 0.0) & ((c.nx[l] * nx[l] + c.ny[l] * ny[l]).abs() > 0.999);
             let hits = if same { c.hits[l] } else { c.hits[l] + 1.0 };
-            c.hits[l] = if moved { hits } else { c.hits[l] };
-            c.nx[l] = if moved { ux } else { c.nx[l] };
-            c.ny[l] = if moved { uy } else { c.ny[l] };
+            c.hits[l] = if touching[l] { hits } else { c.hits[l] };
+            c.nx[l] = if touching[l] { nx[l] } else { c.nx[l] };
+            c.ny[l] = if touching[l] { ny[l] } else { c.ny[l] };
         }
     }
-    true
+    moved.iter().any(|&m| m)
 }
 
 /// Lanes whose point is inside wall `w` by more than rounding.
@@ -609,6 +612,10 @@ fn inside_wall(w: &Wall, r: f64, x: &Lane, y: &Lane) -> [bool; LANES] {
     }
     out
 }
+
+/// Relative slack within which a bot counts as touching a wall when contacts are recorded (a
+/// bot the last projection put on a wall sits at d/2 up to rounding).
+const TOUCH: f64 = 1e-6;
 
 /// Most projection sweeps over several walls before a bot is declared stuck.
 const WALL_SWEEPS: usize = 16;

@@ -380,6 +380,16 @@ impl Plan {
                 || self.runs(Kernel::LinkObjects))
     }
 
+    /// Whether jammed replicas get extra rounds of projections (`Batch::settle`): rigid links
+    /// with something that can push bots across their links after the solve (walls, another
+    /// chain, objects). A free chain's solve already leaves second-order errors only.
+    pub fn settles(&self) -> bool {
+        self.runs(Kernel::RigidLinks)
+            && (self.runs(Kernel::Walls)
+                || self.runs(Kernel::InterChainLinks)
+                || self.runs(Kernel::LinkObjects))
+    }
+
     /// Whether any force acts on bots (so headings can be turned by forces).
     pub fn has_forces(&self) -> bool {
         self.forces
