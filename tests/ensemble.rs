@@ -469,3 +469,61 @@ print("h5py ok")
         .args(["-c", py])
         .arg(out.join("point-0001.h5")));
 }
+
+/// A run re-simulated from a point file's own scene and seed (`linkbots_analysis::replay`, what
+/// `linkbots inspect` draws for seeds beyond `full_tracks`) is bit-identical to the full tracks
+/// the ensemble recorded, for every recorded seed of a walled and an object scene; and `inspect`
+/// writes a sheet for a seed with centre tracks only, and refuses seeds out of range.
+#[test]
+fn resimulated_runs_equal_the_recorded_full_tracks() {
+    use linkbots_analysis::replay::{Source, load_run};
+    let dir = tmp("replay");
+    for (name, scene) in [
+        ("wall", "pipelines/scenes/broken-walls.toml"),
+        ("disc", "pipelines/scenes/mobile-disc.toml"),
+    ] {
+        let sweep = write_sweep(
+            &dir,
+            &format!(
+                "scene = {:?}\nseeds = 10\nbase_seed = 5\nduration = 3.0\nrecord_every = 20\nfull_tracks = 3\n[grid]\nlinkbot.0.alpha_s = [30]\n",
+                repo(scene).display().to_string()
+            ),
+        );
+        let out = dir.join(name);
+        ok(&mut ensemble(&sweep, &out, &["--threads", "2"]));
+        let file = out.join("point-0000.h5");
+        for seed in 0..3 {
+            let rec = load_run(&file, seed, false).unwrap();
+            let sim = load_run(&file, seed, true).unwrap();
+            assert_eq!(rec.source, Source::Recorded);
+            assert_eq!(sim.source, Source::Resimulated);
+            assert!(rec.frames() > 100);
+            let bits = |r: &linkbots_analysis::replay::FullRun| -> Vec<u64> {
+                r.bots
+                    .iter()
+                    .flatten()
+                    .flat_map(|p| [p[0].to_bits(), p[1].to_bits()])
+                    .chain(r.heading.iter().flatten().map(|h| h.to_bits()))
+                    .chain(r.objects.iter().flatten().flat_map(|o| o.map(f64::to_bits)))
+                    .chain(r.time.iter().map(|t| t.to_bits()))
+                    .collect()
+            };
+            assert_eq!(bits(&rec), bits(&sim), "{name} seed {seed}");
+        }
+        let sheet = dir.join(format!("{name}-seed-7.png"));
+        let o = ok(bin()
+            .args(["inspect"])
+            .arg(&out)
+            .args(["--point", "0", "--seed", "7", "--out"])
+            .arg(&sheet));
+        assert!(String::from_utf8_lossy(&o.stdout).contains("seed-7.png"));
+        assert!(std::fs::metadata(&sheet).unwrap().len() > 10_000);
+        let o = bin()
+            .args(["inspect"])
+            .arg(&out)
+            .args(["--point", "0", "--seed", "10"])
+            .output()
+            .unwrap();
+        fails_with(&o, &["point-0000.h5", "seed index 10", "0..9"]);
+    }
+}

@@ -13,6 +13,7 @@ pub mod fit;
 pub mod gait;
 pub mod msd;
 pub mod point;
+pub mod replay;
 pub mod shape;
 pub mod solid;
 pub mod stats;

@@ -17,10 +17,12 @@ use linkbots_h5::{Attr, H5Reader};
 use linkbots_report::{
     Axis, ChainSnapshot, Condition, Corner, ErrorFloor, ErrorSeries, LogLogMsd, Panel, PhaseCell,
     PhaseDiagram, Series, StackedProbabilities, Style, TimeSeries, Trajectories, WorkCurve,
-    WorkPrecision, arc_polyline,
+    WorkPrecision,
 };
-use linkbots_sim::scene::{ObjectShape, Scene, Wall};
+use linkbots_sim::scene::{Scene, Wall};
 use std::path::{Path, PathBuf};
+
+use crate::scene_draw::{self, clip_walls};
 
 /// Below this many runs per point a probability figure cannot resolve differences between
 /// conditions (a Wilson interval at p = 0.5 is about +-0.2 wide at 16 runs), and the caption
@@ -417,27 +419,9 @@ impl Point {
         self.data.full0.as_ref().map_or(0, |f| f.0)
     }
 
-    /// Walls as polylines (degrees for the arc helper: the scene holds radians).
+    /// Walls as polylines.
     fn walls(&self) -> Vec<Vec<(f64, f64)>> {
-        self.scene
-            .walls
-            .iter()
-            .map(|w| match w {
-                Wall::Segment { a, b } => vec![(a[0], a[1]), (b[0], b[1])],
-                Wall::Arc {
-                    center,
-                    radius,
-                    start,
-                    sweep,
-                } => arc_polyline(
-                    (center[0], center[1]),
-                    *radius,
-                    start.to_degrees(),
-                    sweep.to_degrees(),
-                    180,
-                ),
-            })
-            .collect()
+        scene_draw::wall_polylines(&self.scene)
     }
 
     /// Outline of object `o` at frame `f` of run `r` (body shape moved to the recorded pose).
@@ -446,73 +430,8 @@ impl Point {
         if o >= self.data.objects {
             return None;
         }
-        let [x, y, a] = self.data.object_at(r, f, o);
-        if !(x.is_finite() && y.is_finite() && a.is_finite()) {
-            return None;
-        }
-        Some(match &spec.shape {
-            ObjectShape::Disc { radius } => arc_polyline((x, y), *radius, 0.0, 360.0, 72),
-            ObjectShape::Polygon { vertices } => {
-                let (s, c) = a.sin_cos();
-                vertices
-                    .iter()
-                    .map(|v| (x + c * v[0] - s * v[1], y + s * v[0] + c * v[1]))
-                    .collect()
-            }
-        })
+        scene_draw::object_outline(&spec.shape, self.data.object_at(r, f, o))
     }
-}
-
-/// Clips every wall polyline to a box, so a 200 cm wall does not shrink a 20 cm picture to a
-/// line (Liang-Barsky on each segment).
-fn clip_walls(walls: Vec<Vec<(f64, f64)>>, bx: (f64, f64, f64, f64)) -> Vec<Vec<(f64, f64)>> {
-    let (x0, x1, y0, y1) = bx;
-    let mut out = Vec::new();
-    for w in walls {
-        let mut cur: Vec<(f64, f64)> = Vec::new();
-        for s in w.windows(2) {
-            let (p, q) = (s[0], s[1]);
-            let (dx, dy) = (q.0 - p.0, q.1 - p.1);
-            let (mut t0, mut t1) = (0.0f64, 1.0f64);
-            let mut ok = true;
-            for (pk, qk) in [
-                (-dx, p.0 - x0),
-                (dx, x1 - p.0),
-                (-dy, p.1 - y0),
-                (dy, y1 - p.1),
-            ] {
-                if pk == 0.0 {
-                    if qk < 0.0 {
-                        ok = false;
-                    }
-                } else {
-                    let t = qk / pk;
-                    if pk < 0.0 {
-                        t0 = t0.max(t);
-                    } else {
-                        t1 = t1.min(t);
-                    }
-                }
-            }
-            if ok && t0 <= t1 {
-                let a = (p.0 + t0 * dx, p.1 + t0 * dy);
-                let b = (p.0 + t1 * dx, p.1 + t1 * dy);
-                if cur.last() != Some(&a) && !cur.is_empty() {
-                    out.push(std::mem::take(&mut cur));
-                }
-                if cur.is_empty() {
-                    cur.push(a);
-                }
-                cur.push(b);
-            } else if !cur.is_empty() {
-                out.push(std::mem::take(&mut cur));
-            }
-        }
-        if cur.len() >= 2 {
-            out.push(cur);
-        }
-    }
-    out
 }
 
 /// Bounding box of tracks and snapshots, padded by `pad` cm.

@@ -7,8 +7,10 @@ mod bench;
 mod check_cmd;
 mod ensemble_cmd;
 mod figures;
+mod inspect_cmd;
 mod output;
 mod reproduce_cmd;
+mod scene_draw;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use linkbots_scene::{Overrides, load, with_overrides};
@@ -135,6 +137,9 @@ enum Command {
     /// Check solid bodies from an ensemble's full-chain tracks: frames with a link through a
     /// wall, an object or another link, and the worst link stretch (exit 1 on any violation).
     Audit(audit_cmd::AuditArgs),
+    /// Draw one run's contact sheet (the chain in the plane beside the signals the classifiers
+    /// read, no verdict shown); a seed beyond the point's full tracks is simulated again.
+    Inspect(inspect_cmd::InspectArgs),
     /// Re-run the CI-sized check ensemble with seeds disjoint from the baseline's and compare
     /// every statistic with data/baseline (Holm-corrected tests); fails on a difference.
     Check(check_cmd::CheckArgs),
@@ -286,6 +291,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Ensemble(a) => ensemble_cmd::run(a),
         Command::Analyze(a) => analyze_cmd::run(a),
         Command::Audit(a) => audit_cmd::run(a),
+        Command::Inspect(a) => inspect_cmd::run(a),
         Command::Calibrate { csv } => analyze_cmd::calibrate(&csv),
         Command::Check(a) => check_cmd::check(a),
         Command::Baseline(a) => check_cmd::baseline(a),

@@ -26,6 +26,7 @@
 //! # Ok::<(), linkbots_report::ReportError>(())
 //! ```
 
+mod contact_sheet;
 mod data;
 mod error;
 mod errors;
@@ -43,6 +44,7 @@ mod tests;
 
 use std::path::{Path, PathBuf};
 
+pub use contact_sheet::ContactSheet;
 pub use data::{Axis, Corner, ErrorSeries, IntervalStyle, Series};
 pub use error::{ErrorKind, ReportError};
 pub use errors::SeriesWithErrors;
@@ -57,6 +59,16 @@ pub use work_precision::{ErrorFloor, WorkCurve, WorkPrecision};
 /// 2-D tracks at equal aspect with walls, objects and chain snapshots (paper Fig 2A, 2B, 3).
 pub fn trajectories(
     fig: &Trajectories,
+    style: &Style,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
+    render::write_figure(fig, style, dir, name)
+}
+
+/// One run's contact sheet: the plane beside the signals a classifier reads (`linkbots inspect`).
+pub fn contact_sheet(
+    fig: &ContactSheet,
     style: &Style,
     dir: &Path,
     name: &str,
