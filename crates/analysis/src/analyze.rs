@@ -15,7 +15,7 @@
 use crate::fit::{bootstrap_se, fit_abp};
 use crate::gait::{Gait, GaitParams, classify as classify_gait};
 use crate::msd::{log_lags, mean_se_across, per_track_msd};
-use crate::point::{PointData, Wall};
+use crate::point::{PointData, Swept, Wall};
 use crate::shape::shape_modes;
 use crate::stats::{Z95, kaplan_meier, km_median, mean_se, wilson};
 use crate::transport::{CLASSES, TransportParams, classify as classify_transport};
@@ -292,7 +292,10 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
     out.point.push(i("point", p.index));
     out.point.push(s("file", &file));
     for (k, v) in &p.swept {
-        out.point.push(f(k, *v));
+        out.point.push(match v {
+            Swept::Num(x) => f(k, *x),
+            Swept::Text(t) => s(k, t),
+        });
     }
     for (k, v) in &p.params {
         out.point.push(f(k, *v));
@@ -606,6 +609,24 @@ fn escape(p: &PointData, o: &Options, g: &Geometry, runs: &mut [Row], out: &mut 
             runs[r].push(f("passage_time_s", if ob.1 { ob.0 } else { f64::NAN }));
         }
         survival(out, p.index, "passage", &obs);
+        // The other chains' whole-chain passage, for scenes with several (two link-bots at a
+        // gap): `passage_time_s_chain<c>`, null when chain c did not get through every wall.
+        for c in 1..p.chains {
+            for r in 0..p.runs {
+                let times: Vec<f64> = g
+                    .segments
+                    .iter()
+                    .filter(|(w, _, _)| *w < nw)
+                    .map(|(w, _, _)| p.chain_crossed[(r * p.chains + c) * nw + w])
+                    .collect();
+                let t = if !times.is_empty() && times.iter().all(|&t| t >= 0.0) {
+                    times.iter().copied().fold(0.0, f64::max)
+                } else {
+                    f64::NAN
+                };
+                runs[r].push(f(&format!("passage_time_s_chain{c}"), t));
+            }
+        }
     }
 
     if let Some((c, rad)) = g.obstacle {

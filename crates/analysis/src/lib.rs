@@ -8,9 +8,11 @@
 //! file and the problem.
 
 pub mod analyze;
+pub mod csv;
 pub mod fft;
 pub mod fit;
 pub mod gait;
+pub mod labels;
 pub mod msd;
 pub mod point;
 pub mod replay;

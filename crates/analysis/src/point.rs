@@ -30,6 +30,15 @@ pub enum Wall {
     },
 }
 
+/// A swept value of a point: a number, or the TOML text of a string or list.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Swept {
+    /// A number (integers exact below 2^53).
+    Num(f64),
+    /// A string or list, as written (`"cross"`, `["left_end"]`, `[0, -22]`).
+    Text(String),
+}
+
 /// Everything read from one point file.
 #[derive(Debug, Clone)]
 pub struct PointData {
@@ -40,7 +49,7 @@ pub struct PointData {
     /// The point's name in its sweep (`[[point]] name = "..."`), empty when unnamed.
     pub name: String,
     /// Swept values `(dotted path, value)`; non-numeric values are NaN here.
-    pub swept: Vec<(String, f64)>,
+    pub swept: Vec<(String, Swept)>,
     /// `/parameters` values the analysis uses, by key (NaN when missing).
     pub params: Vec<(String, f64)>,
     /// Frame times (s).
@@ -323,11 +332,18 @@ pub fn load(path: &Path) -> Result<PointData, String> {
         Ok(Attr::I64(v)) => v as f64,
         _ => f64::NAN,
     };
+    // Numbers as numbers; strings and lists (an object's shape, an inverted link, a position)
+    // as their text; a key this point does not set is left out (a null cell).
     let swept = swept_keys(&sweep_text)
         .into_iter()
-        .map(|k| {
-            let v = attr_f64("point", &k);
-            (k, v)
+        .filter_map(|k| {
+            let v = match r.attr("point", &k) {
+                Ok(Attr::F64(v)) => Swept::Num(v),
+                Ok(Attr::I64(v)) => Swept::Num(v as f64),
+                Ok(Attr::Str(t)) => Swept::Text(t),
+                _ => return None,
+            };
+            Some((k, v))
         })
         .collect();
     let params = PARAM_KEYS

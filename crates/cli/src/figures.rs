@@ -13,6 +13,7 @@
 //! human-readable form of every table (`docs/analysis.md`).
 
 use linkbots_analysis::point::{PointData, load, point_files};
+use linkbots_analysis::stats::wilson;
 use linkbots_h5::{Attr, H5Reader};
 use linkbots_report::{
     Axis, ChainSnapshot, Condition, Corner, ErrorFloor, ErrorSeries, LogLogMsd, Panel, PhaseCell,
@@ -206,26 +207,6 @@ struct Csv {
     rows: Vec<Vec<String>>,
 }
 
-fn split_csv(line: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut cur = String::new();
-    let mut quoted = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '"' if quoted && chars.peek() == Some(&'"') => {
-                cur.push('"');
-                chars.next();
-            }
-            '"' => quoted = !quoted,
-            ',' if !quoted => out.push(std::mem::take(&mut cur)),
-            _ => cur.push(c),
-        }
-    }
-    out.push(cur);
-    out
-}
-
 impl Csv {
     fn read(path: &Path) -> Result<Csv, String> {
         let text = std::fs::read_to_string(path).map_err(|e| {
@@ -237,9 +218,9 @@ impl Csv {
         let mut lines = text.lines().filter(|l| !l.trim().is_empty());
         let header = lines
             .next()
-            .map(split_csv)
+            .map(linkbots_analysis::csv::split_line)
             .ok_or_else(|| format!("{}: empty table", path.display()))?;
-        let rows = lines.map(split_csv).collect();
+        let rows = lines.map(linkbots_analysis::csv::split_line).collect();
         Ok(Csv {
             path: path.to_path_buf(),
             header,
@@ -460,20 +441,6 @@ fn cm(name: &str) -> Axis {
 
 fn prob_axis() -> Axis {
     Axis::dimensionless("probability")
-}
-
-/// Wilson 95 % interval of k successes in n (the analysis crate's interval, recomputed for
-/// outcome classes the tables do not hold, such as "trapped" at broken walls).
-fn wilson(k: usize, n: usize) -> (f64, f64, f64) {
-    if n == 0 {
-        return (f64::NAN, f64::NAN, f64::NAN);
-    }
-    let (k, n, z) = (k as f64, n as f64, 1.96f64);
-    let p = k / n;
-    let den = 1.0 + z * z / n;
-    let mid = (p + z * z / (2.0 * n)) / den;
-    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / den;
-    (p, (mid - half).max(0.0), (mid + half).min(1.0))
 }
 
 /// The caption sentence about the ensemble size, with a warning when it is too small to show a
@@ -2388,7 +2355,7 @@ fn performance(c: &Ctx) -> Result<String, String> {
     // measurement,scene,threads,isa,repeat,value,unit
     let mut by: std::collections::BTreeMap<String, Vec<(f64, f64)>> = Default::default();
     for line in text.lines().skip(1) {
-        let f = split_csv(line);
+        let f = linkbots_analysis::csv::split_line(line);
         if f.len() < 7 || f[0] != "bench" {
             continue;
         }
@@ -2446,14 +2413,6 @@ fn performance(c: &Ctx) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn csv_cells_with_quotes_and_nulls() {
-        assert_eq!(
-            split_csv("a,\"b,c\",,\"d\"\"e\""),
-            vec!["a", "b,c", "", "d\"e"]
-        );
-    }
 
     #[test]
     fn wilson_stays_in_unit_interval() {

@@ -38,6 +38,10 @@ pub struct InspectArgs {
     /// Simulate the run again even where the file has its full tracks.
     #[arg(long)]
     pub resimulate: bool,
+    /// Also write every bot at every frame as CSV (frame, time_s, bot, chain, x_cm, y_cm,
+    /// heading_rad).
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
 }
 
 /// Moving-average window of the speed signal (s), the gait classifier's smoothing.
@@ -71,6 +75,10 @@ pub fn run(a: InspectArgs) -> Result<(), String> {
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .map_or_else(|| PathBuf::from("."), PathBuf::from);
+    if let Some(path) = &a.csv {
+        write_csv(&run, path)?;
+        println!("{}", path.display());
+    }
     let sheet = sheet(&run, &a, &file.display().to_string());
     let written = linkbots_report::contact_sheet(&sheet, &Style::default(), &dir, &stem)
         .map_err(|e| e.to_string())?;
@@ -78,6 +86,23 @@ pub fn run(a: InspectArgs) -> Result<(), String> {
         println!("{}", w.display());
     }
     Ok(())
+}
+
+fn write_csv(run: &FullRun, path: &std::path::Path) -> Result<(), String> {
+    let mut text = String::from("frame,time_s,bot,chain,x_cm,y_cm,heading_rad\n");
+    let chain_of: Vec<usize> = chains(run)
+        .iter()
+        .flat_map(|&(i, _, n)| std::iter::repeat_n(i, n))
+        .collect();
+    for f in 0..run.frames() {
+        for (b, p) in run.bots[f].iter().enumerate() {
+            text.push_str(&format!(
+                "{f},{},{b},{},{},{},{}\n",
+                run.time[f], chain_of[b], p[0], p[1], run.heading[f][b]
+            ));
+        }
+    }
+    std::fs::write(path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))
 }
 
 /// The chains with a centre bot (n >= 1), as (chain index, first bot, bots).
@@ -159,7 +184,10 @@ fn sheet(run: &FullRun, a: &InspectArgs, shown: &str) -> ContactSheet {
         y0 = y0.min(p.1);
         y1 = y1.max(p.1);
     }
-    let pad = 3.0 * d;
+    // The plane is drawn at equal aspect, so its visible area reaches beyond the chains' box
+    // along the shorter side; clip the walls to a box that covers it (a wall just outside a
+    // tight box was left out); walls drawn widen the view a little.
+    let pad = (3.0 * d).max((x1 - x0).max(y1 - y0));
     let walls = clip_walls(
         wall_polylines(&run.scene),
         (x0 - pad, x1 + pad, y0 - pad, y1 + pad),

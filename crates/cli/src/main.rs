@@ -8,6 +8,7 @@ mod check_cmd;
 mod ensemble_cmd;
 mod figures;
 mod inspect_cmd;
+mod labels_cmd;
 mod output;
 mod reproduce_cmd;
 mod scene_draw;
@@ -140,6 +141,9 @@ enum Command {
     /// Draw one run's contact sheet (the chain in the plane beside the signals the classifiers
     /// read, no verdict shown); a seed beyond the point's full tracks is simulated again.
     Inspect(inspect_cmd::InspectArgs),
+    /// Compare the labelled runs (data/labels/labels.csv) with the classifiers' tables:
+    /// confusion matrices with per-class agreement and Wilson 95 % intervals.
+    Labels(labels_cmd::LabelsArgs),
     /// Re-run the CI-sized check ensemble with seeds disjoint from the baseline's and compare
     /// every statistic with data/baseline (Holm-corrected tests); fails on a difference.
     Check(check_cmd::CheckArgs),
@@ -292,6 +296,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Analyze(a) => analyze_cmd::run(a),
         Command::Audit(a) => audit_cmd::run(a),
         Command::Inspect(a) => inspect_cmd::run(a),
+        Command::Labels(a) => labels_cmd::run(a),
         Command::Calibrate { csv } => analyze_cmd::calibrate(&csv),
         Command::Check(a) => check_cmd::check(a),
         Command::Baseline(a) => check_cmd::baseline(a),

@@ -1,0 +1,370 @@
+//! The labelled set against the classifiers: runs labelled by eye from their contact sheets,
+//! blind to the classifiers (`data/labels/labels.csv`, `docs/analysis.md`, "Labelled runs"),
+//! compared with what the analysis tables say about the same runs, per class, as confusion
+//! matrices with Wilson 95 % intervals.
+//!
+//! Each classifier is compared in the vocabulary it has: the passage classifier knows only
+//! passed / not passed, so the eye's `blocked` and `slid away` both count as `not passed` there;
+//! the other classes compare one to one. Runs labelled `other` (fits no class of its scene) are
+//! counted but left out of the agreement.
+
+use crate::csv;
+use crate::stats::wilson;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// One labelled run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Label {
+    /// Opaque id the labeller saw (`r000`, ...).
+    pub id: String,
+    /// Sweep file stem (`gaits-phase`, ...): its tables are `<tables>/<sweep>/runs.csv`.
+    pub sweep: String,
+    /// Point index.
+    pub point: i64,
+    /// Seed index.
+    pub seed: i64,
+    /// How the run was drawn: `random` per point, or `stratified` from a rare predicted class.
+    pub drawn: String,
+    /// The eye's class.
+    pub label: String,
+    /// `sure` or `unsure`.
+    pub confidence: String,
+    /// One line: what the labeller saw.
+    pub reason: String,
+}
+
+/// The classifier a sweep's runs are compared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Classifier {
+    /// `gait` column: translation, oscillation, stationary.
+    Gait,
+    /// `passage_time_s` at a gap: passed / not passed.
+    GapPassage,
+    /// `passage_time_s` at broken walls: passed / trapped.
+    BrokenWalls,
+    /// `leave_time_s` at a curved obstacle: left / followed.
+    Curved,
+    /// `transport` column: push, pull, pass, wrap, enclosure, none.
+    Transport,
+    /// `passage_time_s` and `passage_time_s_chain1`: the two-link-bot outcome.
+    TwoLinkbots,
+}
+
+impl Classifier {
+    /// The classifier of a sweep's labels, by sweep name.
+    pub fn of_sweep(sweep: &str) -> Option<Classifier> {
+        Some(match sweep {
+            s if s.starts_with("gaits") || s.starts_with("wall") => Classifier::Gait,
+            "gap-width" => Classifier::GapPassage,
+            s if s.starts_with("broken-walls") => Classifier::BrokenWalls,
+            s if s.starts_with("curved") => Classifier::Curved,
+            "transport" | "enclosure" => Classifier::Transport,
+            "two-linkbots" => Classifier::TwoLinkbots,
+            _ => return None,
+        })
+    }
+
+    /// Name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Classifier::Gait => "gait at a wall",
+            Classifier::GapPassage => "passage through a gap",
+            Classifier::BrokenWalls => "broken walls",
+            Classifier::Curved => "curved obstacle",
+            Classifier::Transport => "transport",
+            Classifier::TwoLinkbots => "two link-bots",
+        }
+    }
+
+    /// The eye's label in this classifier's vocabulary.
+    pub fn human(self, label: &str) -> String {
+        match (self, label) {
+            (Classifier::GapPassage, "blocked" | "slid away") => "not passed".into(),
+            _ => label.to_string(),
+        }
+    }
+
+    /// The classifier's label of one row of the runs table (`col` gives a cell by name;
+    /// `""` is null).
+    pub fn machine(self, col: &dyn Fn(&str) -> Option<String>) -> Result<String, String> {
+        let cell = |name: &str| col(name).ok_or_else(|| format!("no column {name:?}"));
+        let has = |name: &str| cell(name).map(|v| !v.is_empty());
+        Ok(match self {
+            Classifier::Gait | Classifier::Transport => {
+                let v = cell(if self == Classifier::Gait {
+                    "gait"
+                } else {
+                    "transport"
+                })?;
+                if v.is_empty() {
+                    "unclassified".into()
+                } else {
+                    v
+                }
+            }
+            Classifier::GapPassage => {
+                if has("passage_time_s")? {
+                    "passed".into()
+                } else {
+                    "not passed".into()
+                }
+            }
+            Classifier::BrokenWalls => {
+                if has("passage_time_s")? {
+                    "passed".into()
+                } else {
+                    "trapped".into()
+                }
+            }
+            Classifier::Curved => {
+                if has("leave_time_s")? {
+                    "left".into()
+                } else {
+                    "followed".into()
+                }
+            }
+            Classifier::TwoLinkbots => {
+                match (has("passage_time_s")?, has("passage_time_s_chain1")?) {
+                    (true, true) => "both through".into(),
+                    (true, false) => "only N = 15 through".into(),
+                    (false, true) => "only N = 7 through".into(),
+                    (false, false) => "neither through".into(),
+                }
+            }
+        })
+    }
+}
+
+/// Reads `labels.csv` (columns id, sweep, point, seed_index, drawn, label, confidence, reason).
+pub fn read_labels(path: &Path) -> Result<Vec<Label>, String> {
+    let (header, rows) = csv::read(path)?;
+    let at = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| format!("{}: no column {name:?}", path.display()))
+    };
+    let (id, sw, pt, sd, dr, lb, cf, rs) = (
+        at("id")?,
+        at("sweep")?,
+        at("point")?,
+        at("seed_index")?,
+        at("drawn")?,
+        at("label")?,
+        at("confidence")?,
+        at("reason")?,
+    );
+    rows.iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let int = |k: usize, what: &str| {
+                r[k].parse::<i64>().map_err(|_| {
+                    format!(
+                        "{}: line {}: {what} {:?} is not an integer",
+                        path.display(),
+                        i + 2,
+                        r[k]
+                    )
+                })
+            };
+            Ok(Label {
+                id: r[id].clone(),
+                sweep: r[sw].clone(),
+                point: int(pt, "point")?,
+                seed: int(sd, "seed_index")?,
+                drawn: r[dr].clone(),
+                label: r[lb].clone(),
+                confidence: r[cf].clone(),
+                reason: r[rs].clone(),
+            })
+        })
+        .collect()
+}
+
+/// Labels against one classifier: counts of (eye, classifier) pairs.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Confusion {
+    /// (eye's class, classifier's class) -> runs.
+    pub counts: BTreeMap<(String, String), usize>,
+    /// Runs the eye labelled `other`, left out.
+    pub other: usize,
+}
+
+/// Agreement on one class of the eye: runs the classifier gave the same class, of all runs
+/// the eye put in it, with the Wilson 95 % interval.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClassAgreement {
+    /// The eye's class.
+    pub class: String,
+    /// Runs the classifier agrees on.
+    pub agree: usize,
+    /// Runs the eye put in the class.
+    pub runs: usize,
+    /// agree / runs and its interval.
+    pub p: (f64, f64, f64),
+}
+
+impl Confusion {
+    fn add(&mut self, human: String, machine: String) {
+        *self.counts.entry((human, machine)).or_insert(0) += 1;
+    }
+
+    /// Every class that occurs on either side, sorted.
+    pub fn classes(&self) -> Vec<String> {
+        let mut c: Vec<String> = self
+            .counts
+            .keys()
+            .flat_map(|(h, m)| [h.clone(), m.clone()])
+            .collect();
+        c.sort();
+        c.dedup();
+        c
+    }
+
+    /// Agreement per class of the eye.
+    pub fn per_class(&self) -> Vec<ClassAgreement> {
+        let mut by: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
+        for ((h, m), &n) in &self.counts {
+            let e = by.entry(h).or_default();
+            e.1 += n;
+            if h == m {
+                e.0 += n;
+            }
+        }
+        by.into_iter()
+            .map(|(c, (k, n))| ClassAgreement {
+                class: c.to_string(),
+                agree: k,
+                runs: n,
+                p: wilson(k, n),
+            })
+            .collect()
+    }
+
+    /// The matrix (rows: eye, columns: classifier) and the per-class agreement, as Markdown.
+    pub fn markdown(&self) -> String {
+        let cls = self.classes();
+        let mut s = String::from("| eye \\ classifier |");
+        for c in &cls {
+            s.push_str(&format!(" {c} |"));
+        }
+        s.push_str(" agreement (95 % interval) |\n|---|");
+        for _ in &cls {
+            s.push_str("---|");
+        }
+        s.push_str("---|\n");
+        let per: BTreeMap<String, ClassAgreement> = self
+            .per_class()
+            .into_iter()
+            .map(|a| (a.class.clone(), a))
+            .collect();
+        for h in &cls {
+            let Some(a) = per.get(h) else { continue };
+            s.push_str(&format!("| **{h}** |"));
+            for m in &cls {
+                let n = self
+                    .counts
+                    .get(&(h.clone(), m.clone()))
+                    .copied()
+                    .unwrap_or(0);
+                s.push_str(&format!(" {n} |"));
+            }
+            s.push_str(&format!(
+                " {}/{} = {:.2} ({:.2}-{:.2}) |\n",
+                a.agree, a.runs, a.p.0, a.p.1, a.p.2
+            ));
+        }
+        if self.other > 0 {
+            s.push_str(&format!(
+                "\n{} run(s) labelled `other` by eye are left out.\n",
+                self.other
+            ));
+        }
+        s
+    }
+}
+
+/// Compares every label with the runs table of its sweep under `tables` (the directory that
+/// holds `<sweep>/runs.csv`). Labels of sweeps with no classifier are an error.
+pub fn agreement(
+    labels: &[Label],
+    tables: &Path,
+) -> Result<BTreeMap<Classifier, Confusion>, String> {
+    let mut out: BTreeMap<Classifier, Confusion> = BTreeMap::new();
+    let mut cache: BTreeMap<String, (Vec<String>, Vec<Vec<String>>)> = BTreeMap::new();
+    for l in labels {
+        let k = Classifier::of_sweep(&l.sweep)
+            .ok_or_else(|| format!("label {}: no classifier for sweep {:?}", l.id, l.sweep))?;
+        if !cache.contains_key(&l.sweep) {
+            let path = tables.join(&l.sweep).join("runs.csv");
+            cache.insert(l.sweep.clone(), csv::read(&path)?);
+        }
+        let (header, rows) = &cache[&l.sweep];
+        let col = |name: &str| header.iter().position(|h| h == name);
+        let (pc, sc) = (
+            col("point").ok_or("runs table without a point column")?,
+            col("seed_index").ok_or("runs table without a seed_index column")?,
+        );
+        let row = rows
+            .iter()
+            .find(|r| r[pc] == l.point.to_string() && r[sc] == l.seed.to_string())
+            .ok_or_else(|| {
+                format!(
+                    "label {}: no run (point {}, seed {}) in {}/{}/runs.csv",
+                    l.id,
+                    l.point,
+                    l.seed,
+                    tables.display(),
+                    l.sweep
+                )
+            })?;
+        let cell = |name: &str| col(name).map(|i| row[i].clone());
+        let machine = k
+            .machine(&cell)
+            .map_err(|e| format!("{}/{}/runs.csv: {e}", tables.display(), l.sweep))?;
+        let c = out.entry(k).or_default();
+        if l.label == "other" {
+            c.other += 1;
+        } else {
+            c.add(k.human(&l.label), machine);
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn agreement_counts_the_diagonal_per_class_of_the_eye() {
+        let mut c = Confusion::default();
+        for (h, m, n) in [
+            ("push", "push", 8),
+            ("push", "wrap", 2),
+            ("wrap", "wrap", 5),
+        ] {
+            for _ in 0..n {
+                c.add(h.into(), m.into());
+            }
+        }
+        let per = c.per_class();
+        assert_eq!(per[0].class, "push");
+        assert_eq!((per[0].agree, per[0].runs), (8, 10));
+        assert!(per[0].p.1 < 0.8 && per[0].p.2 > 0.8);
+        assert_eq!((per[1].agree, per[1].runs), (5, 5));
+        let md = c.markdown();
+        assert!(md.contains("| **push** | 8 | 2 | 8/10 = 0.80"), "{md}");
+    }
+
+    #[test]
+    fn gap_labels_map_onto_the_passage_vocabulary() {
+        let k = Classifier::GapPassage;
+        assert_eq!(k.human("blocked"), "not passed");
+        assert_eq!(k.human("slid away"), "not passed");
+        assert_eq!(k.human("passed"), "passed");
+        let row = |name: &str| (name == "passage_time_s").then(String::new);
+        assert_eq!(k.machine(&row), Ok("not passed".to_string()));
+    }
+}

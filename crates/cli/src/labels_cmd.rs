@@ -1,0 +1,40 @@
+//! `linkbots labels`: the labelled set (`data/labels/labels.csv`) against the classifiers'
+//! tables: one confusion matrix per classifier with per-class agreement and Wilson 95 %
+//! intervals, as Markdown (`docs/analysis.md`, "Labelled runs").
+
+use linkbots_analysis::labels::{agreement, read_labels};
+use std::path::PathBuf;
+
+/// Arguments of `linkbots labels`.
+#[derive(clap::Args)]
+pub struct LabelsArgs {
+    /// The labelled runs.
+    #[arg(long, default_value = "data/labels/labels.csv")]
+    pub labels: PathBuf,
+    /// Directory holding `<sweep>/runs.csv` for every labelled sweep.
+    #[arg(long, default_value = "reports/tables")]
+    pub tables: PathBuf,
+    /// Also write the Markdown to this file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs the command.
+pub fn run(a: LabelsArgs) -> Result<(), String> {
+    let labels = read_labels(&a.labels)?;
+    let by = agreement(&labels, &a.tables)?;
+    let mut md = format!(
+        "Labelled runs: {} (`{}`), classifier tables from `{}`.\n",
+        labels.len(),
+        a.labels.display(),
+        a.tables.display()
+    );
+    for (k, c) in &by {
+        md.push_str(&format!("\n### {}\n\n{}", k.name(), c.markdown()));
+    }
+    print!("{md}");
+    if let Some(out) = a.out {
+        std::fs::write(&out, &md).map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
+    }
+    Ok(())
+}
