@@ -291,6 +291,7 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
     let n_ok = ok.iter().filter(|&&b| b).count();
     out.point.push(i("point", p.index));
     out.point.push(s("file", &file));
+    out.point.push(s("point_name", &p.name));
     for (k, v) in &p.swept {
         out.point.push(match v {
             Swept::Num(x) => f(k, *x),
