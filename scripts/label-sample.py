@@ -8,11 +8,16 @@ The classifier's label is used only to choose which runs to look at; it is never
 labeller, and the manifest the labeller sees has opaque ids only.
 
     python3 scripts/label-sample.py            # writes data/labels/sample.csv
+    python3 scripts/label-sample.py --round 2  # appends round 2 (ids r300...)
+
+Round 2 adds runs of the classes round 1 left with fewer than 20 labels, drawn (again by the
+classifier's label, never shown) from the quick-profile runs round 1 did not draw.
 Run from the repository root after `linkbots reproduce --profile quick` (it reads
 reports/tables/<sweep>/runs.csv).
 """
 import csv
 import random
+import sys
 
 # sweep -> (random runs per point, classifier column, extra runs per rare predicted class)
 PLAN = {
@@ -41,7 +46,41 @@ def predicted(row, col):
     return row[col]
 
 
+# Round 2: sweep -> (classifier column, predicted class, runs to add); None = every run left.
+ROUND2 = [
+    ("gaits-phase", "gait", "oscillation", 10),
+    ("curved-r2", "leave", "stayed", 2),
+    ("curved-three", "leave", "stayed", 2),
+    ("gap-width", "passage", "not passed", 14),
+    ("enclosure", "transport", "enclosure", 16),
+    ("transport", "transport", "wrap", 10),
+    ("two-linkbots", None, None, None),
+]
+
+
+def round2():
+    rng = random.Random(20261217)
+    have = list(csv.DictReader(open("data/labels/sample.csv")))
+    taken = {(r["sweep"], int(r["point"]), int(r["seed_index"])) for r in have}
+    out = []
+    for sweep, col, cls, k in ROUND2:
+        rows = list(csv.DictReader(open(f"reports/tables/{sweep}/runs.csv")))
+        pool = [r for r in rows if int(r["seed_index"]) < SEEDS and r["status"] == "0"
+                and (sweep, int(r["point"]), int(r["seed_index"])) not in taken
+                and (cls is None or predicted(r, col) == cls)]
+        pick = pool if k is None else rng.sample(pool, min(k, len(pool)))
+        out += [(sweep, int(r["point"]), int(r["seed_index"]), "round2") for r in pick]
+    rng.shuffle(out)
+    with open("data/labels/sample.csv", "a", newline="") as f:
+        w = csv.writer(f)
+        for i, (sweep, p, s, how) in enumerate(out):
+            w.writerow([f"r{len(have) + i:03d}", sweep, p, s, how])
+    print(f"{len(out)} runs appended -> data/labels/sample.csv")
+
+
 def main():
+    if "--round" in sys.argv:
+        return round2()
     rng = random.Random(20261216)
     out = []
     for sweep, (per_point, col, extra) in PLAN.items():

@@ -20,18 +20,18 @@ use std::collections::BTreeSet;
 /// held to 0.90. Why each is low: `docs/analysis.md`, "Labelled runs". They are the open part
 /// of the classifier work, not accepted values.
 const EXCEPTIONS: &[(Classifier, &str, f64)] = &[
-    // Slow creep (0.2-0.4 cm/s) and single-reversal runs the eye calls translation.
-    (Classifier::Gait, "translation", 20.0 / 26.0),
+    // Slow creep (0.2-0.4 cm/s), single reversals and rocking drift the eye calls translation.
+    (Classifier::Gait, "translation", 20.0 / 28.0),
     // Chains wholly through the gap for a moment that came back: the event counts them.
-    (Classifier::GapPassage, "not passed", 6.0 / 12.0),
+    (Classifier::GapPassage, "not passed", 13.0 / 19.0),
     // Centre-bot contact and end displacement: pass read as push or pull, rings as push.
-    (Classifier::Transport, "enclosure", 4.0 / 7.0),
+    (Classifier::Transport, "enclosure", 20.0 / 23.0),
     (Classifier::Transport, "pass", 7.0 / 34.0),
-    (Classifier::Transport, "pull", 1.0 / 2.0),
-    (Classifier::Transport, "push", 29.0 / 36.0),
-    (Classifier::Transport, "wrap", 10.0 / 15.0),
+    (Classifier::Transport, "pull", 1.0 / 4.0),
+    (Classifier::Transport, "push", 29.0 / 40.0),
+    (Classifier::Transport, "wrap", 14.0 / 19.0),
     // The N = 7 chain goes through, then round the 200 cm wall's end and back.
-    (Classifier::TwoLinkbots, "neither through", 9.0 / 18.0),
+    (Classifier::TwoLinkbots, "neither through", 15.0 / 29.0),
     (Classifier::TwoLinkbots, "only N = 15 through", 0.0),
 ];
 
