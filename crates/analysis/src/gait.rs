@@ -18,6 +18,18 @@
 //! drift of up to twice its amplitude over the window, which a drift test alone would call
 //! translation; a translating run practically never shows two large hysteresis reversals.
 
+/// Centred moving average over `2 half + 1` samples, shortened at the ends (the gait
+/// classifier's smoothing; `linkbots inspect` shows the same signal).
+pub fn moving_average(xs: &[f64], half: usize) -> Vec<f64> {
+    (0..xs.len())
+        .map(|i| {
+            let a = i.saturating_sub(half);
+            let b = (i + half + 1).min(xs.len());
+            xs[a..b].iter().sum::<f64>() / (b - a) as f64
+        })
+        .collect()
+}
+
 /// Thresholds of the gait classifier (see the module docs for how each is used).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaitParams {
@@ -129,14 +141,7 @@ pub fn classify(x: &[f64], frame_dt: f64, start: f64, p: &GaitParams) -> GaitRes
             ..GaitResult::unclassified()
         };
     }
-    let half = (p.smooth / frame_dt / 2.0).round() as usize;
-    let sm: Vec<f64> = (0..xs.len())
-        .map(|i| {
-            let a = i.saturating_sub(half);
-            let b = (i + half + 1).min(xs.len());
-            xs[a..b].iter().sum::<f64>() / (b - a) as f64
-        })
-        .collect();
+    let sm = moving_average(xs, (p.smooth / frame_dt / 2.0).round() as usize);
     let v: Vec<f64> = sm.windows(2).map(|w| (w[1] - w[0]) / frame_dt).collect();
     let mean_speed = v.iter().map(|v| v.abs()).sum::<f64>() / v.len() as f64;
     let drift = (sm[sm.len() - 1] - sm[0]) / window;

@@ -44,12 +44,6 @@ impl FullRun {
     pub fn frames(&self) -> usize {
         self.time.len()
     }
-
-    /// The bots of chain `c` at frame `f`.
-    pub fn chain(&self, f: usize, c: usize) -> &[[f64; 2]] {
-        let start: usize = self.scene.linkbots[..c].iter().map(|ch| ch.n).sum();
-        &self.bots[f][start..start + self.scene.linkbots[c].n]
-    }
 }
 
 fn int_attr(r: &H5Reader, name: &str, shown: &str) -> Result<i64, String> {

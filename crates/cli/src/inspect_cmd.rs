@@ -10,6 +10,7 @@
 //! beyond the point's `full_tracks` is simulated again, bit-identically
 //! (`linkbots_analysis::replay`).
 
+use linkbots_analysis::gait::{GaitParams, moving_average};
 use linkbots_analysis::replay::{FullRun, Source, load_run};
 use linkbots_report::{
     Axis, ChainSnapshot, ContactSheet, Corner, Panel, Series, Style, TimeSeries, Trajectories,
@@ -44,8 +45,10 @@ pub struct InspectArgs {
     pub csv: Option<PathBuf>,
 }
 
-/// Moving-average window of the speed signal (s), the gait classifier's smoothing.
-const SMOOTH_S: f64 = 0.5;
+/// Moving-average window of the speed signal (s): the gait classifier's default smoothing.
+fn smooth_s() -> f64 {
+    GaitParams::default().smooth
+}
 
 /// Runs the command: writes the sheet and prints where.
 pub fn run(a: InspectArgs) -> Result<(), String> {
@@ -269,7 +272,7 @@ fn sheet(run: &FullRun, a: &InspectArgs, shown: &str) -> ContactSheet {
             legend: Corner::Auto,
         },
         Panel {
-            title: format!("centre bot speed ({SMOOTH_S} s average)"),
+            title: format!("centre bot speed ({} s average)", smooth_s()),
             y: Axis::new("speed", "cm/s"),
             lines: speed,
             legend: Corner::Auto,
@@ -318,7 +321,8 @@ fn sheet(run: &FullRun, a: &InspectArgs, shown: &str) -> ContactSheet {
     }
 }
 
-/// Speed from frame differences, then a centred moving average over [`SMOOTH_S`].
+/// Speed from frame differences, then the gait classifier's centred moving average over
+/// [`smooth_s`].
 fn smoothed_speed(x: &[f64], y: &[f64], dt: f64) -> Vec<f64> {
     let n = x.len();
     if n < 2 {
@@ -330,13 +334,7 @@ fn smoothed_speed(x: &[f64], y: &[f64], dt: f64) -> Vec<f64> {
             ((x[b] - x[a]).powi(2) + (y[b] - y[a]).powi(2)).sqrt() / ((b - a) as f64 * dt)
         })
         .collect();
-    let h = ((SMOOTH_S / dt / 2.0).round() as usize).max(1);
-    (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(h), (i + h).min(n - 1));
-            raw[a..=b].iter().sum::<f64>() / (b - a + 1) as f64
-        })
-        .collect()
+    moving_average(&raw, ((smooth_s() / dt / 2.0).round() as usize).max(1))
 }
 
 #[cfg(test)]
