@@ -1976,9 +1976,9 @@ fn two_case(c: &Ctx, case: &str) -> Result<String, String> {
                 "{} centre ({})",
                 chain_label(&p, chain),
                 if passed {
-                    "ends through the gap"
+                    "got through the gap"
                 } else {
-                    "ends on its side"
+                    "never through"
                 }
             ),
         ));
@@ -2081,7 +2081,7 @@ fn two_outcomes(c: &Ctx) -> Result<String, String> {
     bottom_whiskers(&mut conditions);
     let runs = pts.iter().map(|p| p.data.runs).min().unwrap_or(0);
     let fig = StackedProbabilities {
-        title: format!("Two link-bots at a gap: who ends up through ({runs} runs each)"),
+        title: format!("Two link-bots at a gap: who got through ({runs} runs each)"),
         x: Axis::dimensionless("case"),
         y: prob_axis(),
         outcomes,
@@ -2094,7 +2094,8 @@ fn two_outcomes(c: &Ctx) -> Result<String, String> {
         c.stem,
     ))?;
     Ok(format!(
-        "Which chains got wholly through the gap (every bot past the wall's line), in the \
+        "Which chains got wholly through the gap at some time (every bot past the wall's line; \
+         a chain may come back later, e.g. round the 200 cm wall's end), in the \
          cases the sweep names (cooperative: the small chain from the other side; competitive: \
          from the blocker's side); whiskers: Wilson 95 % interval of \"both through\". {}",
         size_note(runs, pts.len(), true)
