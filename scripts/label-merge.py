@@ -4,9 +4,26 @@ the contact sheets alone) with the sample manifest (data/labels/sample.csv: whic
 is) into data/labels/labels.csv.
 
     python3 scripts/label-merge.py LABELLER=FILE.csv [LABELLER=FILE.csv ...]
+
+Labels that no longer describe the shipped runs go to data/labels/superseded.csv instead, with
+the reason (SUPERSEDED below): they are kept, not used.
 """
 import csv
 import sys
+
+
+# (sweep, rounds whose labels are superseded, why)
+SUPERSEDED = [
+    ("gaits-phase", {"random", "stratified", "round2"},
+     "labelled on 30 s runs; the gait sweeps run 60 s since round 3 (relabelled as relabel3)"),
+]
+
+
+def superseded(row):
+    for sweep, rounds, why in SUPERSEDED:
+        if row[1] == sweep and row[4] in rounds:
+            return why
+    return None
 
 
 def main():
@@ -22,11 +39,18 @@ def main():
     if missing:
         print(f"warning: {len(missing)} sampled runs have no label: {missing[:10]}", file=sys.stderr)
     rows.sort(key=lambda r: r[0])
+    head = ["id", "sweep", "point", "seed_index", "drawn", "label", "confidence", "reason", "labeller"]
+    old = [r + [superseded(r)] for r in rows if superseded(r)]
+    rows = [r for r in rows if not superseded(r)]
     with open("data/labels/labels.csv", "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["id", "sweep", "point", "seed_index", "drawn", "label", "confidence", "reason", "labeller"])
+        w.writerow(head)
         w.writerows(rows)
-    print(f"{len(rows)} labels -> data/labels/labels.csv")
+    with open("data/labels/superseded.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(head + ["superseded_because"])
+        w.writerows(old)
+    print(f"{len(rows)} labels -> data/labels/labels.csv, {len(old)} -> data/labels/superseded.csv")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ labeller, and the manifest the labeller sees has opaque ids only.
 
     python3 scripts/label-sample.py            # writes data/labels/sample.csv
     python3 scripts/label-sample.py --round 2  # appends round 2 (ids r300...)
+    python3 scripts/label-sample.py --round 3 TABLES  # appends round 3 (ids r400...)
 
 Round 2 adds runs of the classes round 1 left with fewer than 20 labels, drawn (again by the
 classifier's label, never shown) from the quick-profile runs round 1 did not draw.
@@ -78,8 +79,60 @@ def round2():
     print(f"{len(out)} runs appended -> data/labels/sample.csv")
 
 
+# Round 3 (after the transport, gap, two-link-bot and gait rules were changed and frozen; the
+# held-out labels of the changed rules): sweep -> (column, {predicted class: runs}, random runs
+# per point, relabel). Drawn from seed indices 16 on (never labelled before) of ensembles run
+# with more seeds (`linkbots ensemble run SWEEP --seeds K`, K in SEEDS3), plus, for the gait
+# sweep, every run labelled in rounds 1-2: those labels described 30 s runs, the gait runs are
+# 60 s now, so they are labelled again.
+ROUND3 = [
+    ("gaits-phase", "gait", {"oscillation": 8, "translation": 6, "stationary": 6}, 1, True),
+    ("transport", "transport", {"pull": 10, "wrap": 8, "push": 5}, 1, False),
+    ("enclosure", "transport", {"push": 6}, 2, False),
+    ("gap-width", "gap_outcome", {"blocked": 18, "passed": 6, "slid away": 8}, 0, False),
+    ("two-linkbots", "two_chain_outcome",
+     {"both": 12, "chain 0 only": 12, "chain 1 only": 12, "neither": 4}, 0, False),
+]
+SEEDS3 = {"gaits-phase": 64, "transport": 64, "enclosure": 64, "gap-width": 256,
+          "two-linkbots": 1000}
+
+
+def round3(tables):
+    rng = random.Random(20261218)
+    have = list(csv.DictReader(open("data/labels/sample.csv")))
+    out = []
+    for sweep, col, strata, per_point, relabel in ROUND3:
+        rows = [r for r in csv.DictReader(open(f"{tables}/{sweep}/runs.csv"))
+                if r["status"] == "0"]
+        fresh = [r for r in rows if SEEDS <= int(r["seed_index"]) < SEEDS3[sweep]]
+        chosen = []
+        by_point = {}
+        for r in fresh:
+            by_point.setdefault(int(r["point"]), []).append(r)
+        for p, rs in sorted(by_point.items()):
+            chosen += [(p, int(r["seed_index"]), "random3") for r in rng.sample(rs, per_point)]
+        taken = {(p, k) for p, k, _ in chosen}
+        for cls, k in strata.items():
+            pool = [r for r in fresh if r[col] == cls
+                    and (int(r["point"]), int(r["seed_index"])) not in taken]
+            chosen += [(int(r["point"]), int(r["seed_index"]), "stratified3")
+                       for r in rng.sample(pool, min(k, len(pool)))]
+        if relabel:
+            chosen += [(int(r["point"]), int(r["seed_index"]), "relabel3")
+                       for r in have if r["sweep"] == sweep]
+        out += [(sweep, p, k, how) for p, k, how in chosen]
+    rng.shuffle(out)
+    with open("data/labels/sample.csv", "a", newline="") as f:
+        w = csv.writer(f)
+        for i, (sweep, p, k, how) in enumerate(out):
+            w.writerow([f"r{400 + i:03d}", sweep, p, k, how])
+    print(f"{len(out)} runs appended -> data/labels/sample.csv")
+
+
 def main():
     if "--round" in sys.argv:
+        if sys.argv[sys.argv.index("--round") + 1] == "3":
+            return round3(sys.argv[sys.argv.index("--round") + 2])
         return round2()
     rng = random.Random(20261216)
     out = []

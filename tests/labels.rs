@@ -1,6 +1,7 @@
 //! The classifiers against the labelled set (`data/labels/labels.csv`, runs labelled by eye from
-//! their contact sheets, blind to the classifiers): every labelled sweep is run afresh at the
-//! quick profile's 16 seeds, analysed, and each classifier's agreement with the eye, per class,
+//! their contact sheets, blind to the classifiers): every labelled sweep is run afresh with as
+//! many seeds as its highest labelled seed index needs, analysed, and each classifier's agreement
+//! with the eye, per class,
 //! must stay at or above its floor: 0.90, or for a class measured below that (a documented
 //! exception, `docs/analysis.md`, "Labelled runs") its measured agreement less 0.05.
 //!
@@ -15,24 +16,18 @@ use common::{bin, ok, repo};
 use linkbots_analysis::labels::{Classifier, agreement, read_labels};
 use std::collections::BTreeSet;
 
-/// Classes measured below 0.90 when the labels were made (2026-12-16, quick-profile tables),
-/// with their measured agreement (classifier, eye's class, agreement); every other class is
-/// held to 0.90. Why each is low: `docs/analysis.md`, "Labelled runs". They are the open part
-/// of the classifier work, not accepted values.
+/// Classes measured below 0.90 with the rules of 2026-12-16 (round 3 of the labels held out),
+/// with their measured agreement (classifier, eye's class, agreement); every other class is held
+/// to 0.90. Why each is low: `docs/analysis.md`, "Labelled runs". They are the open part of the
+/// classifier work, not accepted values.
 const EXCEPTIONS: &[(Classifier, &str, f64)] = &[
-    // Slow creep (0.2-0.4 cm/s), single reversals and rocking drift the eye calls translation.
-    (Classifier::Gait, "translation", 20.0 / 28.0),
-    // Chains wholly through the gap for a moment that came back: the event counts them.
-    (Classifier::GapPassage, "not passed", 13.0 / 19.0),
-    // Centre-bot contact and end displacement: pass read as push or pull, rings as push.
-    (Classifier::Transport, "enclosure", 20.0 / 23.0),
-    (Classifier::Transport, "pass", 7.0 / 34.0),
-    (Classifier::Transport, "pull", 1.0 / 4.0),
-    (Classifier::Transport, "push", 29.0 / 40.0),
-    (Classifier::Transport, "wrap", 14.0 / 19.0),
-    // The N = 7 chain goes through, then round the 200 cm wall's end and back.
-    (Classifier::TwoLinkbots, "neither through", 15.0 / 29.0),
-    (Classifier::TwoLinkbots, "only N = 15 through", 0.0),
+    // Flat chains wandering within ~5 cm read as small oscillations (amplitude >= 1 cm), and
+    // chains that slid and then stopped for good, which the eye labels by the end.
+    (Classifier::Gait, "stationary", 42.0 / 52.0),
+    // Drifts with steps back of 2-12 cm: reversals by the rule, "small steps back" by eye.
+    (Classifier::Gait, "translation", 39.0 / 45.0),
+    // Carried, then brought back (net < 7.5 cm), and sideways carries that end just behind.
+    (Classifier::Transport, "push", 62.0 / 70.0),
 ];
 
 #[test]
@@ -44,12 +39,19 @@ fn every_classifier_agrees_with_the_labelled_runs() {
     let sweeps: BTreeSet<&str> = labels.iter().map(|l| l.sweep.as_str()).collect();
     for s in &sweeps {
         let out = dir.join(s);
+        let seeds = labels
+            .iter()
+            .filter(|l| l.sweep == *s)
+            .map(|l| l.seed + 1)
+            .max()
+            .unwrap_or(0)
+            .max(16);
         ok(bin()
             .args(["ensemble", "run"])
             .arg(repo(&format!("pipelines/sweeps/{s}.toml")))
             .arg("--out")
             .arg(&out)
-            .args(["--seeds", "16"]));
+            .args(["--seeds", &seeds.to_string()]));
         ok(bin()
             .arg("analyze")
             .arg(&out)

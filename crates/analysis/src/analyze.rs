@@ -628,6 +628,7 @@ fn escape(p: &PointData, o: &Options, g: &Geometry, runs: &mut [Row], out: &mut 
                 runs[r].push(f(&format!("passage_time_s_chain{c}"), t));
             }
         }
+        end_states(p, g, nw, &ends, runs);
     }
 
     if let Some((c, rad)) = g.obstacle {
@@ -711,14 +712,97 @@ fn escape(p: &PointData, o: &Options, g: &Geometry, runs: &mut [Row], out: &mut 
     }
 }
 
+/// End-state classes at a barrier, from the last valid frame (the eye labels a run by how it
+/// ends; `passage_time_s` is the first time the whole chain was through, which a chain that
+/// comes back also has):
+/// - `ended_through` (chain 0) and `ended_through_chain<c>`: 1 when at the end every bot of
+///   the chain is past every straight wall (the runner's `chain_last_crossed_wall` is the last
+///   frame), else 0;
+/// - `gap_outcome` (scenes with a gap): `passed` (ended through), `blocked` (not through, and
+///   some bot over the gap's opening within a bot diameter of the wall's line: at the gap,
+///   pressed into it or straddling it) or `slid away` (neither: beside the gap or off the wall);
+/// - `two_chain_outcome` (two chains): `both`, `chain 0 only`, `chain 1 only` or `neither`
+///   ended through.
+fn end_states(p: &PointData, g: &Geometry, nw: usize, ends: &[f64], runs: &mut [Row]) {
+    let half_frame = 0.5 * p.frame_dt();
+    let through = |r: usize, c: usize| -> bool {
+        let mut walls = g.segments.iter().filter(|(w, _, _)| *w < nw).peekable();
+        walls.peek().is_some()
+            && walls.all(|(w, _, _)| {
+                p.chain_last_crossed[(r * p.chains + c) * nw + w] >= ends[r] - half_frame
+            })
+    };
+    let d = p.param("physics.d");
+    let openings: Vec<([f64; 2], [f64; 2], f64)> = p
+        .walls
+        .iter()
+        .filter_map(|w| match w {
+            Wall::Segment { a, b, gap, gap_at } if *gap > 0.0 => {
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                let l = dx.hypot(dy);
+                let u = [dx / l, dy / l];
+                Some(([a[0] + gap_at * dx, a[1] + gap_at * dy], u, *gap))
+            }
+            _ => None,
+        })
+        .collect();
+    for r in 0..p.runs {
+        let t: Vec<bool> = (0..p.chains).map(|c| through(r, c)).collect();
+        if p.status[r] != 0 {
+            runs[r].push(i("ended_through", -1));
+            for c in 1..p.chains {
+                runs[r].push(i(&format!("ended_through_chain{c}"), -1));
+            }
+            if !openings.is_empty() {
+                runs[r].push(s("gap_outcome", "failed"));
+            }
+            if p.chains == 2 {
+                runs[r].push(s("two_chain_outcome", "failed"));
+            }
+            continue;
+        }
+        runs[r].push(i("ended_through", t[0] as i64));
+        for (c, &tc) in t.iter().enumerate().skip(1) {
+            runs[r].push(i(&format!("ended_through_chain{c}"), tc as i64));
+        }
+        if !openings.is_empty() {
+            let (n, pos) = &p.final_pos[0];
+            let over = (0..*n).any(|k| {
+                let q = [pos[(r * n + k) * 2], pos[(r * n + k) * 2 + 1]];
+                openings.iter().any(|(m, u, gap)| {
+                    let (rx, ry) = (q[0] - m[0], q[1] - m[1]);
+                    let along = rx * u[0] + ry * u[1];
+                    let across = rx * u[1] - ry * u[0];
+                    along.abs() <= gap / 2.0 && across.abs() <= d
+                })
+            });
+            let outcome = match (t[0], over) {
+                (true, _) => "passed",
+                (false, true) => "blocked",
+                (false, false) => "slid away",
+            };
+            runs[r].push(s("gap_outcome", outcome));
+        }
+        if p.chains == 2 {
+            let outcome = match (t[0], t[1]) {
+                (true, true) => "both",
+                (true, false) => "chain 0 only",
+                (false, true) => "chain 1 only",
+                (false, false) => "neither",
+            };
+            runs[r].push(s("two_chain_outcome", outcome));
+        }
+    }
+}
+
 fn transport(p: &PointData, o: &Options, ok: &[bool], runs: &mut [Row], out: &mut PointOut) {
-    let (shape, size) = p
+    let (shape, _) = p
         .object_shapes
         .first()
         .cloned()
         .unwrap_or(("disc".to_string(), f64::NAN));
     let circular = shape == "disc";
-    let d = p.param("physics.d");
+    let dtf = p.frame_dt();
     let mut counts = vec![0usize; CLASSES.len()];
     let mut disp = Vec::new();
     let mut n = 0;
@@ -727,6 +811,10 @@ fn transport(p: &PointData, o: &Options, ok: &[bool], runs: &mut [Row], out: &mu
             runs[r].extend([
                 s("transport", "failed"),
                 f("object_displacement_cm", f64::NAN),
+                f("object_net_displacement_cm", f64::NAN),
+                f("object_path_cm", f64::NAN),
+                f("object_held_fraction", f64::NAN),
+                f("object_first_contact_s", f64::NAN),
             ]);
             continue;
         }
@@ -737,13 +825,26 @@ fn transport(p: &PointData, o: &Options, ok: &[bool], runs: &mut [Row], out: &mu
                 [q[0], q[1]]
             })
             .collect();
-        let (class, sd) = classify_transport(&c, &ob, size, circular, d, &o.transport);
-        if let Some(k) = CLASSES.iter().position(|c| *c == class) {
+        let gap: Vec<f64> = (0..p.frames)
+            .map(|k| p.object_gap[(r * p.frames + k) * p.objects])
+            .collect();
+        let t = classify_transport(&c, &ob, &gap, circular, &o.transport);
+        if let Some(k) = CLASSES.iter().position(|c| *c == t.class) {
             counts[k] += 1;
         }
         n += 1;
-        disp.push(sd);
-        runs[r].extend([s("transport", class), f("object_displacement_cm", sd)]);
+        disp.push(t.along);
+        runs[r].extend([
+            s("transport", t.class),
+            f("object_displacement_cm", t.along),
+            f("object_net_displacement_cm", t.net),
+            f("object_path_cm", t.path),
+            f("object_held_fraction", t.held),
+            f(
+                "object_first_contact_s",
+                t.first_contact.map_or(f64::NAN, |k| k as f64 * dtf),
+            ),
+        ]);
     }
     out.point.push(s("object_shape", &shape));
     out.point.push(i("transport_runs", n as i64));

@@ -10,9 +10,14 @@
 //!    `+reversal_speed` to below `-reversal_speed` (or back), so noise around zero never counts.
 //!    Oscillation period = 2 x mean time between reversals; amplitude = half the mean distance
 //!    travelled between consecutive reversals.
-//! 4. Oscillation if reversals >= `min_reversals` and amplitude >= `min_amplitude`; otherwise
-//!    translation if the net drift speed |x_end - x_start| / window >= `translation_speed`;
-//!    otherwise stationary.
+//! 4. Oscillation if reversals >= `min_reversals`, amplitude >= `min_amplitude`, and the
+//!    oscillation is periodic rather than a few turns: it persists to the end of the window (the
+//!    time after the last reversal is at most `persist_factor` times the longest time between
+//!    reversals, so a chain that turns twice and then stops is not oscillating) and goes back
+//!    and forth (the net drift is at most `max_drift_fraction` of the distance travelled, so a
+//!    chain creeping one way with small steps back is not oscillating); otherwise translation
+//!    if the net drift speed |x_end - x_start| / window >= `translation_speed`; otherwise
+//!    stationary.
 //!
 //! Why oscillation is tested first: an oscillating run that stops at a turning point has a net
 //! drift of up to twice its amplitude over the window, which a drift test alone would call
@@ -47,6 +52,11 @@ pub struct GaitParams {
     pub min_amplitude: f64,
     /// Net drift speed from which a run is a translation, cm/s.
     pub translation_speed: f64,
+    /// Longest quiet stretch after the last reversal, in units of the longest time between
+    /// reversals, for an oscillation.
+    pub persist_factor: f64,
+    /// Largest net drift of an oscillation, as a fraction of the distance travelled.
+    pub max_drift_fraction: f64,
 }
 
 impl Default for GaitParams {
@@ -58,7 +68,9 @@ impl Default for GaitParams {
             reversal_speed: 1.0,
             min_reversals: 2,
             min_amplitude: 1.0,
-            translation_speed: 1.0,
+            translation_speed: 0.2,
+            persist_factor: 2.0,
+            max_drift_fraction: 0.5,
         }
     }
 }
@@ -180,7 +192,18 @@ pub fn classify(x: &[f64], frame_dt: f64, start: f64, p: &GaitParams) -> GaitRes
     } else {
         (f64::NAN, f64::NAN)
     };
-    let gait = if rev.len() >= p.min_reversals && amplitude >= p.min_amplitude {
+    let travel: f64 = sm.windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+    let periodic = rev.len() >= 2 && {
+        let longest = rev
+            .windows(2)
+            .map(|w| w[1].0 - w[0].0)
+            .chain(std::iter::once(rev[0].0))
+            .fold(0.0, f64::max);
+        let quiet = window - rev[rev.len() - 1].0;
+        quiet <= p.persist_factor * longest
+            && (sm[sm.len() - 1] - sm[0]).abs() <= p.max_drift_fraction * travel
+    };
+    let gait = if rev.len() >= p.min_reversals && amplitude >= p.min_amplitude && periodic {
         Gait::Oscillation
     } else if drift.abs() >= p.translation_speed {
         Gait::Translation

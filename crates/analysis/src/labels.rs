@@ -3,10 +3,10 @@
 //! compared with what the analysis tables say about the same runs, per class, as confusion
 //! matrices with Wilson 95 % intervals.
 //!
-//! Each classifier is compared in the vocabulary it has: the passage classifier knows only
-//! passed / not passed, so the eye's `blocked` and `slid away` both count as `not passed` there;
-//! the other classes compare one to one. Runs labelled `other` (fits no class of its scene) are
-//! counted but left out of the agreement.
+//! Every classifier is compared one to one with the eye's classes, by end state where the class
+//! words are about the end (gap passage, two link-bots: `gap_outcome`, `two_chain_outcome`).
+//! Runs labelled `other` (fits no class of its scene) are counted but left out of the
+//! agreement.
 
 use crate::csv;
 use crate::stats::wilson;
@@ -39,7 +39,7 @@ pub struct Label {
 pub enum Classifier {
     /// `gait` column: translation, oscillation, stationary.
     Gait,
-    /// `passage_time_s` at a gap: passed / not passed.
+    /// `gap_outcome` at a gap: passed, blocked, slid away.
     GapPassage,
     /// `passage_time_s` at broken walls: passed / trapped.
     BrokenWalls,
@@ -47,7 +47,7 @@ pub enum Classifier {
     Curved,
     /// `transport` column: push, pull, pass, wrap, enclosure, none.
     Transport,
-    /// `passage_time_s` and `passage_time_s_chain1`: the two-link-bot outcome.
+    /// `two_chain_outcome`: which of the two link-bots ended through.
     TwoLinkbots,
 }
 
@@ -77,14 +77,6 @@ impl Classifier {
         }
     }
 
-    /// The eye's label in this classifier's vocabulary.
-    pub fn human(self, label: &str) -> String {
-        match (self, label) {
-            (Classifier::GapPassage, "blocked" | "slid away") => "not passed".into(),
-            _ => label.to_string(),
-        }
-    }
-
     /// The classifier's label of one row of the runs table (`col` gives a cell by name;
     /// `""` is null).
     pub fn machine(self, col: &dyn Fn(&str) -> Option<String>) -> Result<String, String> {
@@ -103,13 +95,7 @@ impl Classifier {
                     v
                 }
             }
-            Classifier::GapPassage => {
-                if has("passage_time_s")? {
-                    "passed".into()
-                } else {
-                    "not passed".into()
-                }
-            }
+            Classifier::GapPassage => cell("gap_outcome")?,
             Classifier::BrokenWalls => {
                 if has("passage_time_s")? {
                     "passed".into()
@@ -124,14 +110,14 @@ impl Classifier {
                     "followed".into()
                 }
             }
-            Classifier::TwoLinkbots => {
-                match (has("passage_time_s")?, has("passage_time_s_chain1")?) {
-                    (true, true) => "both through".into(),
-                    (true, false) => "only N = 15 through".into(),
-                    (false, true) => "only N = 7 through".into(),
-                    (false, false) => "neither through".into(),
-                }
-            }
+            // Chain 0 of the two-link-bot scene is the N = 15 blocker, chain 1 the N = 7.
+            Classifier::TwoLinkbots => match cell("two_chain_outcome")?.as_str() {
+                "both" => "both through".into(),
+                "chain 0 only" => "only N = 15 through".into(),
+                "chain 1 only" => "only N = 7 through".into(),
+                "neither" => "neither through".into(),
+                other => other.to_string(),
+            },
         })
     }
 }
@@ -327,7 +313,7 @@ pub fn agreement(
         if l.label == "other" {
             c.other += 1;
         } else {
-            c.add(k.human(&l.label), machine);
+            c.add(l.label.clone(), machine);
         }
     }
     Ok(out)
@@ -359,12 +345,26 @@ mod tests {
     }
 
     #[test]
-    fn gap_labels_map_onto_the_passage_vocabulary() {
-        let k = Classifier::GapPassage;
-        assert_eq!(k.human("blocked"), "not passed");
-        assert_eq!(k.human("slid away"), "not passed");
-        assert_eq!(k.human("passed"), "passed");
-        let row = |name: &str| (name == "passage_time_s").then(String::new);
-        assert_eq!(k.machine(&row), Ok("not passed".to_string()));
+    fn end_state_columns_give_the_eye_classes() {
+        let gap =
+            |v: &'static str| move |name: &str| (name == "gap_outcome").then(|| v.to_string());
+        assert_eq!(
+            Classifier::GapPassage.machine(&gap("blocked")),
+            Ok("blocked".into())
+        );
+        let two = |v: &'static str| {
+            move |name: &str| (name == "two_chain_outcome").then(|| v.to_string())
+        };
+        let k = Classifier::TwoLinkbots;
+        assert_eq!(
+            k.machine(&two("chain 0 only")),
+            Ok("only N = 15 through".into())
+        );
+        assert_eq!(
+            k.machine(&two("chain 1 only")),
+            Ok("only N = 7 through".into())
+        );
+        assert_eq!(k.machine(&two("neither")), Ok("neither through".into()));
+        assert!(k.machine(&gap("blocked")).is_err());
     }
 }

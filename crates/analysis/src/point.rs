@@ -20,6 +20,8 @@ pub enum Wall {
         b: [f64; 2],
         /// Gap width (cm), 0 when none.
         gap: f64,
+        /// Where the gap's centre lies along `a`-`b` (fraction of the length).
+        gap_at: f64,
     },
     /// A circular arc (or circle) of centre `c` and radius `r` (cm).
     Arc {
@@ -70,6 +72,9 @@ pub struct PointData {
     pub centre: Vec<f64>,
     /// `[runs, frames, objects, 3]` (empty without objects).
     pub object_track: Vec<f64>,
+    /// `[runs, frames, objects]`: gap between the object's surface and the nearest bot of any
+    /// chain (cm, <= 0 in contact; empty without objects).
+    pub object_gap: Vec<f64>,
     /// `[runs, chains]` event times, -1 never.
     pub touched: Vec<f64>,
     /// `[runs, chains]`.
@@ -81,6 +86,10 @@ pub struct PointData {
     /// `[runs, chains, walls]`: first time the whole chain was through (every bot on the far
     /// side of the wall's line), -1 never.
     pub chain_crossed: Vec<f64>,
+    /// `[runs, chains, walls]`: last recorded time the whole chain was through, -1 never.
+    pub chain_last_crossed: Vec<f64>,
+    /// Per chain: `(n, [runs, n, 2])`, every bot's position (cm) at the run's last valid frame.
+    pub final_pos: Vec<(usize, Vec<f64>)>,
     /// Full tracks of chain 0: `(full runs, n, [full, frames, n, 2])`, when present.
     pub full0: Option<(usize, usize, Vec<f64>)>,
     /// Walls of the scene in file order.
@@ -207,6 +216,7 @@ fn scene_geometry(doc: &Table) -> (Vec<Wall>, Vec<(String, f64)>) {
                         a,
                         b,
                         gap: num(t.get("gap")).unwrap_or(0.0),
+                        gap_at: num(t.get("gap_at")).unwrap_or(0.5),
                     });
                 }
             } else if let Some(Value::Table(arc)) = t.get("arc") {
@@ -305,17 +315,32 @@ pub fn load(path: &Path) -> Result<PointData, String> {
     }
     let (s, chain_crossed) = ev("events/chain_crossed_wall")?;
     expect("events/chain_crossed_wall", &s, &cw)?;
-    let (objects, object_track) = if r.has("objects/value") {
+    let (s, chain_last_crossed) = ev("events/chain_last_crossed_wall")?;
+    expect("events/chain_last_crossed_wall", &s, &cw)?;
+    let (objects, object_track, object_gap) = if r.has("objects/value") {
         let (os, ov) = f64s("objects/value")?;
         if os.len() != 4 || os[..2] != [runs, frames] || os[3] != 3 {
             return Err(bad(format!(
                 "dataset /objects/value has shape {os:?}, expected [{runs}, {frames}, objects, 3]"
             )));
         }
-        (os[2], ov)
+        let (gs, gv) = f64s("objects/gap")?;
+        expect("objects/gap", &gs, &os[..3])?;
+        (os[2], ov, gv)
     } else {
-        (0, Vec::new())
+        (0, Vec::new(), Vec::new())
     };
+    let mut final_pos = Vec::new();
+    for c in 0..chains {
+        let path = format!("final/linkbot{c}/position");
+        let (fs, fv) = f64s(&path)?;
+        if fs.len() != 3 || fs[0] != runs || fs[2] != 2 {
+            return Err(bad(format!(
+                "dataset /{path} has shape {fs:?}, expected [{runs}, n, 2]"
+            )));
+        }
+        final_pos.push((fs[1], fv));
+    }
     let full0 = if r.has("full/linkbot0/position") {
         let (fs, fv) = f64s("full/linkbot0/position")?;
         if fs.len() != 4 || fs[1] != frames || fs[3] != 2 {
@@ -369,11 +394,14 @@ pub fn load(path: &Path) -> Result<PointData, String> {
         status,
         centre,
         object_track,
+        object_gap,
         touched,
         left_surface,
         reached_boundary,
         centre_crossed,
         chain_crossed,
+        chain_last_crossed,
+        final_pos,
         full0,
         walls,
         object_shapes,

@@ -47,17 +47,26 @@ pub struct AnalyzeArgs {
     #[arg(long, default_value_t = 1.0)]
     min_amplitude: f64,
     /// Gaits: drift speed from which a run translates (cm/s).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 0.2)]
     translation_speed: f64,
-    /// Transport: distance beyond touching that counts as contact (cm).
+    /// Gaits: longest quiet stretch after the last reversal, in longest times between reversals.
+    #[arg(long, default_value_t = 2.0)]
+    persist_factor: f64,
+    /// Gaits: largest net drift of an oscillation, as a fraction of the distance travelled.
+    #[arg(long, default_value_t = 0.5)]
+    max_drift_fraction: f64,
+    /// Transport: gap between a bot's and the object's surfaces that counts as contact (cm).
     #[arg(long, default_value_t = 0.5)]
     contact_margin: f64,
-    /// Transport: object displacement that counts as push or pull (cm).
-    #[arg(long, default_value_t = 1.0)]
-    move_threshold: f64,
+    /// Transport: net object displacement from which it was carried, push or pull (cm).
+    #[arg(long, default_value_t = 7.5)]
+    carry_distance: f64,
     /// Transport: fraction of post-contact frames in contact for wrap / enclosure.
     #[arg(long, default_value_t = 0.8)]
     hold_fraction: f64,
+    /// Transport: path over net displacement above which a held disc went round in loops (wrap).
+    #[arg(long, default_value_t = 5.0)]
+    loop_ratio: f64,
 }
 
 /// Runs `linkbots analyze`.
@@ -85,10 +94,18 @@ pub fn run(a: AnalyzeArgs) -> Result<(), String> {
         ("reversal-speed", a.reversal_speed),
         ("min-amplitude", a.min_amplitude),
         ("translation-speed", a.translation_speed),
+        ("persist-factor", a.persist_factor),
         ("contact-margin", a.contact_margin),
-        ("move-threshold", a.move_threshold),
+        ("carry-distance", a.carry_distance),
+        ("loop-ratio", a.loop_ratio),
     ] {
         positive(n, v)?;
+    }
+    if !(0.0..=1.0).contains(&a.max_drift_fraction) {
+        return Err(format!(
+            "--max-drift-fraction {}: allowed [0, 1]",
+            a.max_drift_fraction
+        ));
     }
     if !(0.0..=1.0).contains(&a.hold_fraction) {
         return Err(format!(
@@ -113,9 +130,12 @@ pub fn run(a: AnalyzeArgs) -> Result<(), String> {
     o.gait.min_reversals = a.min_reversals;
     o.gait.min_amplitude = a.min_amplitude;
     o.gait.translation_speed = a.translation_speed;
+    o.gait.persist_factor = a.persist_factor;
+    o.gait.max_drift_fraction = a.max_drift_fraction;
     o.transport.contact_margin = a.contact_margin;
-    o.transport.move_threshold = a.move_threshold;
+    o.transport.carry_distance = a.carry_distance;
     o.transport.hold_fraction = a.hold_fraction;
+    o.transport.loop_ratio = a.loop_ratio;
     let out = a.out.clone().unwrap_or_else(|| a.dir.join("analysis"));
     let rep = analyze_dir(&a.dir, &out, &o)?;
     for n in &rep.notes {

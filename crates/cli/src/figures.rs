@@ -278,14 +278,6 @@ impl Tables {
             .fold(f64::INFINITY, f64::min)
             .max(0.0) as usize
     }
-
-    /// The row of the points table whose columns equal the given values.
-    fn point_where(&self, want: &[(&str, f64)]) -> Option<usize> {
-        (0..self.points.rows.len()).find(|&r| {
-            want.iter()
-                .all(|(k, v)| (self.points.num(r, k) - v).abs() < 1e-6)
-        })
-    }
 }
 
 /// One point file with the scene it ran (for walls, objects and chain parameters).
@@ -413,6 +405,59 @@ impl Point {
         }
         scene_draw::object_outline(&spec.shape, self.data.object_at(r, f, o))
     }
+}
+
+/// The runs-table row of (point, seed).
+fn run_row(t: &Tables, point: i64, seed: i64) -> Option<usize> {
+    (0..t.runs.rows.len()).find(|&r| {
+        t.runs.num(r, "point") == point as f64 && t.runs.num(r, "seed_index") == seed as f64
+    })
+}
+
+/// Runs of `sweep` that the labelled set (`data/labels/labels.csv`, labelled by eye, blind to
+/// the classifiers) puts in `class` and that the classifier, through the runs table, puts there
+/// too: `(point, seed, label id)`. A figure that shows an example of a class shows one of these.
+fn agreed_runs(
+    labels: &Path,
+    tables: &Tables,
+    sweep: &str,
+    class: &str,
+    machine: impl Fn(usize) -> bool,
+) -> Result<Vec<(i64, i64, String)>, String> {
+    let all = linkbots_analysis::labels::read_labels(labels)?;
+    Ok(all
+        .into_iter()
+        .filter(|l| l.sweep == sweep && l.label == class)
+        .filter_map(|l| {
+            let row = run_row(tables, l.point, l.seed)?;
+            machine(row).then_some((l.point, l.seed, l.id))
+        })
+        .collect())
+}
+
+/// Every bot of chain 0 of seed `seed` of a point file at the given times: recorded full
+/// tracks where the file has them, otherwise the run simulated again bit-identically
+/// (`linkbots_analysis::replay`).
+fn chain_snapshots(p: &Point, seed: i64, times: &[f64]) -> Result<Vec<ChainSnapshot>, String> {
+    let run = linkbots_analysis::replay::load_run(&p.data.path, seed as u64, false)?;
+    let n = p.scene.linkbots.first().map_or(0, |l| l.n);
+    Ok(times
+        .iter()
+        .filter_map(|&t| {
+            let f = p.frame_at(t);
+            let bots = run.bots.get(f)?;
+            let (x, y): (Vec<f64>, Vec<f64>) = bots[..n.min(bots.len())]
+                .iter()
+                .map(|q| (q[0], q[1]))
+                .unzip();
+            x.iter().all(|v| v.is_finite()).then(|| ChainSnapshot {
+                label: format!("t = {} s", fmt_num(p.data.time[f])),
+                x,
+                y,
+                diameter: p.d(),
+            })
+        })
+        .collect())
 }
 
 /// Bounding box of tracks and snapshots, padded by `pad` cm.
@@ -855,36 +900,40 @@ fn wall_velocity(p: &Point, r: usize) -> (Vec<f64>, Vec<f64>) {
     (t, v)
 }
 
-/// Inputs: `[tables/gaits-phase, runs/gaits-phase]`.
+/// Inputs: `[tables/gaits-phase, runs/gaits-phase, data/labels/labels.csv]`.
 fn gait_traces(c: &Ctx) -> Result<String, String> {
     let t = Tables::read(c.input(0)?)?;
     t.runs.need("gait")?;
+    t.runs.need("osc_period_s")?;
+    let duration = t.points.num(0, "duration_s");
     let mut panels = Vec::new();
     let mut picked = Vec::new();
     for g in GAITS {
-        // The point where the gait is most frequent, and its first run of that gait: the most
-        // typical example the ensemble has.
-        let best = (0..t.points.rows.len())
-            .max_by(|&a, &b| {
-                let pa = t.points.num(a, &format!("p_{g}"));
-                let pb = t.points.num(b, &format!("p_{g}"));
-                pa.partial_cmp(&pb).unwrap_or(std::cmp::Ordering::Equal)
-            })
-            .ok_or("gaits: empty points table")?;
-        let point = t.points.num(best, "point");
-        let Some(row) = (0..t.runs.rows.len())
-            .find(|&r| t.runs.num(r, "point") == point && t.runs.text(r, "gait") == g)
+        // A labelled run that the eye and the classifier both put in this gait, at the point
+        // where the gait is most frequent; an oscillation must show three periods in the run.
+        let p_of = |point: i64| {
+            (0..t.points.rows.len())
+                .find(|&r| t.points.num(r, "point") == point as f64)
+                .map_or(0.0, |r| t.points.num(r, &format!("p_{g}")))
+        };
+        let agreed = agreed_runs(c.input(2)?, &t, "gaits-phase", g, |r| {
+            t.runs.text(r, "gait") == g
+                && (g != "oscillation" || 3.0 * t.runs.num(r, "osc_period_s") <= duration)
+        })?;
+        let Some((point, seed, id)) = agreed
+            .iter()
+            .max_by(|a, b| p_of(a.0).total_cmp(&p_of(b.0)).then(b.1.cmp(&a.1)))
+            .cloned()
         else {
             continue;
         };
-        let seed = t.runs.num(row, "seed_index") as i64;
         let p = load_index(c.input(1)?, point as usize)?;
         let r = p
             .run_of_seed(seed)
             .ok_or_else(|| format!("{}: no seed {seed}", p.data.path.display()))?;
         let (tt, v) = wall_velocity(&p, r);
         let title = format!(
-            "{g}: θc = {}, αs = {}, seed {seed}",
+            "{g}: θc = {}, αs = {}, seed {seed} (labelled run {id})",
             deg(p.data.param("linkbot0.theta_c")),
             deg(p.data.param("linkbot0.alpha_s"))
         );
@@ -913,7 +962,8 @@ fn gait_traces(c: &Ctx) -> Result<String, String> {
     ))?;
     let missing = if n < 3 {
         format!(
-            " Only {n} of the three gaits occur in this ensemble ({} runs per point).",
+            " Only {n} of the three gaits have a labelled run the classifier agrees with in this \
+             ensemble ({} runs per point).",
             t.runs_per_point()
         )
     } else {
@@ -921,11 +971,13 @@ fn gait_traces(c: &Ctx) -> Result<String, String> {
     };
     Ok(format!(
         "Velocity of the centre bot along the wall (position smoothed over 0.5 s, then \
-         differentiated) for one representative run of each gait, picked by the gait \
-         classification of the runs table at the (θc, αs) where that gait is most frequent \
-         ({}). Translation: a steady drift; oscillation: reversals; stationary: the chain \
-         pushes into the wall and stays put.{missing}",
-        picked.join("; ")
+         differentiated) for one run of each gait ({}): a run of the labelled set \
+         (data/labels/labels.csv) that the eye and the classifier both put in that gait, at the \
+         (θc, αs) where the gait is most frequent; the oscillation example has a period of at \
+         most a third of the {} s run. Translation: a steady drift; oscillation: reversals; \
+         stationary: the chain pushes into the wall and stays put.{missing}",
+        picked.join("; "),
+        fmt_num(duration)
     ))
 }
 
@@ -1050,10 +1102,12 @@ fn gap_trajectories(c: &Ctx) -> Result<String, String> {
     let p = load_index(c.input(1)?, point)?;
     let t_max = 6.0;
     // Up to three runs that passed within t_max and three that did not, in seed order.
-    let passed_in = |r: usize| {
-        let x = crossed_time(&p, r, 0);
-        x >= 0.0 && x <= t_max
+    // Passage time from the runs table (the first time the whole chain was through).
+    let crossed = |r: usize| {
+        run_row(&t, point as i64, p.data.seed_index[r])
+            .map_or(f64::NAN, |row| t.runs.num(row, "passage_time_s"))
     };
+    let passed_in = |r: usize| crossed(r) <= t_max;
     let mut chosen: Vec<usize> = (0..p.data.runs).filter(|&r| passed_in(r)).take(3).collect();
     chosen.extend((0..p.data.runs).filter(|&r| !passed_in(r)).take(3));
     chosen.sort_unstable();
@@ -1064,7 +1118,7 @@ fn gap_trajectories(c: &Ctx) -> Result<String, String> {
         .map(|&r| {
             let what = if passed_in(r) {
                 passed += 1;
-                format!("passed at {} s", fmt_num(crossed_time(&p, r, 0)))
+                format!("passed at {} s", fmt_num(crossed(r)))
             } else {
                 "not through".to_string()
             };
@@ -1684,63 +1738,41 @@ fn transport(c: &Ctx) -> Result<String, String> {
 }
 
 /// Chain snapshots and object outlines of full-track run `r` at `times`.
-fn snapshots_with_object(
-    p: &Point,
-    r: usize,
-    times: &[f64],
-) -> (Vec<ChainSnapshot>, Vec<Vec<(f64, f64)>>) {
-    let mut snaps = Vec::new();
-    let mut objs = Vec::new();
-    for &t in times {
-        let f = p.frame_at(t);
-        if let Some(s) = p.snapshot(r, t, format!("t = {} s", fmt_num(p.data.time[f]))) {
-            snaps.push(s);
-        }
-        if let Some(o) = p.object_outline(r, f, 0) {
-            objs.push(o);
-        }
-    }
-    (snaps, objs)
-}
-
-/// Inputs: `[tables/transport, runs/transport]`.
+/// Inputs: `[tables/transport, runs/transport, data/labels/labels.csv]`.
 fn transport_snapshots(c: &Ctx) -> Result<String, String> {
     let t = Tables::read(c.input(0)?)?;
-    let row = t
-        .point_where(&[
-            ("linkbot0.n", 7.0),
-            ("linkbot.0.alpha_s", 30.0),
-            ("object.0.size", 4.0),
-        ])
-        .unwrap_or(0);
-    let point = t.points.num(row, "point") as usize;
-    let p = load_index(c.input(1)?, point)?;
-    // Of the full-track runs, the one the classifier calls "push" with the largest object
-    // displacement: the figure should show transport, not a miss.
-    let full = p.full_runs();
-    let run_row = |seed: i64| {
-        (0..t.runs.rows.len()).find(|&r| {
-            t.runs.num(r, "point") == point as f64 && t.runs.num(r, "seed_index") == seed as f64
-        })
-    };
-    let class_of = |seed: i64| {
-        run_row(seed)
-            .map(|r| t.runs.text(r, "transport").to_string())
-            .unwrap_or_default()
-    };
-    let shift = |seed: i64| {
-        run_row(seed).map_or(f64::NEG_INFINITY, |r| {
+    t.runs.need("transport")?;
+    // A labelled run that the eye and the classifier both call push; of those, the one with the
+    // largest displacement along the approach: the figure shows transport, not a miss.
+    let agreed = agreed_runs(c.input(2)?, &t, "transport", "push", |r| {
+        t.runs.text(r, "transport") == "push"
+    })?;
+    let shift = |point: i64, seed: i64| {
+        run_row(&t, point, seed).map_or(f64::NEG_INFINITY, |r| {
             t.runs.num(r, "object_displacement_cm")
         })
     };
-    let r = (0..full)
-        .filter(|&r| class_of(p.data.seed_index[r]) == "push")
-        .max_by(|&a, &b| shift(p.data.seed_index[a]).total_cmp(&shift(p.data.seed_index[b])))
-        .unwrap_or(0);
-    let class = class_of(p.data.seed_index[r]);
+    let (point, seed, id) = agreed
+        .iter()
+        .max_by(|a, b| shift(a.0, a.1).total_cmp(&shift(b.0, b.1)))
+        .cloned()
+        .ok_or(
+            "transport-snapshots: no labelled run that the eye and the classifier both call push",
+        )?;
+    let row = (0..t.points.rows.len())
+        .find(|&r| t.points.num(r, "point") == point as f64)
+        .ok_or_else(|| format!("transport-snapshots: no point {point} in the points table"))?;
+    let p = load_index(c.input(1)?, point as usize)?;
+    let r = p
+        .run_of_seed(seed)
+        .ok_or_else(|| format!("{}: no seed {seed}", p.data.path.display()))?;
     let t_end = 9.0;
     let times = [0.0, 3.0, 6.0, 9.0];
-    let (snapshots, objects) = snapshots_with_object(&p, r, &times);
+    let snapshots = chain_snapshots(&p, seed, &times)?;
+    let objects = times
+        .iter()
+        .filter_map(|&tt| p.object_outline(r, p.frame_at(tt), 0))
+        .collect();
     let n = p.frame_at(t_end) + 1;
     let (ox, oy) = (0..n)
         .map(|f| {
@@ -1754,11 +1786,10 @@ fn transport_snapshots(c: &Ctx) -> Result<String, String> {
     ];
     let fig = Trajectories {
         title: format!(
-            "Transport: N = {}, αs = {}, d_obj = {} cm (seed {}, {class})",
+            "Transport: N = {}, αs = {}, d_obj = {} cm (seed {seed}, push)",
             fmt_num(p.data.param("linkbot0.n")),
             deg(p.data.param("linkbot0.alpha_s")),
             fmt_num(t.points.num(row, "object.0.size")),
-            p.data.seed_index[r]
         ),
         x: cm("x"),
         y: cm("y"),
@@ -1777,15 +1808,17 @@ fn transport_snapshots(c: &Ctx) -> Result<String, String> {
     Ok(format!(
         "Snapshots every 3 s (light to dark) of a link-bot (N = {}, θc = {}, αs = {}) meeting a \
          mobile disc of diameter {} cm, with the disc outline at the same times and the tracks \
-         of the centre bot and the disc over {} s; classified as \"{class}\" (the full-track run \
-         of that class with the largest disc displacement, of the {full} full-chain tracks of \
-         the {}-run point).",
+         of the centre bot and the disc over {} s. The run is labelled push by the classifier \
+         (disc carried {:.1} cm along the approach) and by eye (labelled run {id}, \
+         data/labels/labels.csv): of the {} labelled runs both call push, the one carried \
+         farthest.",
         fmt_num(p.data.param("linkbot0.n")),
         deg(p.data.param("linkbot0.theta_c")),
         deg(p.data.param("linkbot0.alpha_s")),
         fmt_num(t.points.num(row, "object.0.size")),
         fmt_num(t_end),
-        p.data.runs
+        shift(point, seed),
+        agreed.len()
     ))
 }
 
@@ -1927,26 +1960,10 @@ fn enclosure_snapshots(c: &Ctx) -> Result<String, String> {
     ))
 }
 
-/// First time (s) the whole of chain `chain` of run `r` was through a wall's line, -1 when never. The events are
-/// per `[[wall]]` entry of the scene file, which is not the scene's wall count (a wall with a
-/// gap is two segments), so the count comes from the dataset's length.
-fn crossed_time(p: &Point, r: usize, chain: usize) -> f64 {
-    let per_run = (p.data.runs * p.data.chains).max(1);
-    let walls = p.data.chain_crossed.len() / per_run;
-    if chain >= p.data.chains {
-        return -1.0;
-    }
-    (0..walls)
-        .map(|k| p.data.chain_crossed[(r * p.data.chains + chain) * walls + k])
-        .filter(|t| *t >= 0.0)
-        .fold(-1.0, |a: f64, t| if a < 0.0 { t } else { a.min(t) })
-}
-
-/// Whether the whole of chain `chain` of run `r` got through a wall (every bot on the far side
-/// of its line at some recorded frame; the runner's `chain_crossed_wall` event). A chain that
-/// only pokes its centre bot into a gap has not passed.
-fn chain_crossed(p: &Point, r: usize, chain: usize) -> bool {
-    crossed_time(p, r, chain) >= 0.0
+/// The runs table's `two_chain_outcome` of (point, seed): which chains ended through the gap
+/// (`both`, `chain 0 only`, `chain 1 only`, `neither`; `docs/analysis.md`).
+fn two_outcome(t: &Tables, point: i64, seed: i64) -> Option<String> {
+    run_row(t, point, seed).map(|r| t.runs.text(r, "two_chain_outcome").to_string())
 }
 
 fn chain_label(p: &Point, chain: usize) -> String {
@@ -1958,6 +1975,8 @@ fn chain_label(p: &Point, chain: usize) -> String {
 /// (`[[point]] name = "cooperative"`), so the sweep file is the one place that says which is
 /// which.
 fn two_case(c: &Ctx, case: &str) -> Result<String, String> {
+    let t = Tables::read(c.input(0)?)?;
+    t.runs.need("two_chain_outcome")?;
     let dir = c.input(1)?;
     let p = load_all(dir)?
         .into_iter()
@@ -1965,9 +1984,10 @@ fn two_case(c: &Ctx, case: &str) -> Result<String, String> {
         .ok_or_else(|| format!("{}: no point named \"{case}\" in the sweep", dir.display()))?;
     let r = 0;
     let t_max = 15.0;
+    let outcome = two_outcome(&t, p.data.index, p.data.seed_index[r]).unwrap_or_default();
     let mut tracks = Vec::new();
     for chain in 0..p.data.chains.min(2) {
-        let passed = chain_crossed(&p, r, chain);
+        let passed = outcome == "both" || outcome == format!("chain {chain} only");
         tracks.push(p.centre_track(
             r,
             chain,
@@ -1976,9 +1996,9 @@ fn two_case(c: &Ctx, case: &str) -> Result<String, String> {
                 "{} centre ({})",
                 chain_label(&p, chain),
                 if passed {
-                    "got through the gap"
+                    "ends through the gap"
                 } else {
-                    "never through"
+                    "not through at the end"
                 }
             ),
         ));
@@ -2039,6 +2059,8 @@ fn two_cooperative(c: &Ctx) -> Result<String, String> {
 }
 
 fn two_outcomes(c: &Ctx) -> Result<String, String> {
+    let t = Tables::read(c.input(0)?)?;
+    t.runs.need("two_chain_outcome")?;
     let pts = load_all(c.input(1)?)?;
     let mut conditions = Vec::new();
     let mut outcomes = Vec::new();
@@ -2056,13 +2078,14 @@ fn two_outcomes(c: &Ctx) -> Result<String, String> {
             if p.data.status[r] != 0 {
                 continue;
             }
-            n += 1;
-            let i = match (chain_crossed(p, r, 0), chain_crossed(p, r, 1)) {
-                (true, true) => 0,
-                (true, false) => 1,
-                (false, true) => 2,
-                (false, false) => 3,
+            let outcome = two_outcome(&t, p.data.index, p.data.seed_index[r]);
+            let Some(i) = ["both", "chain 0 only", "chain 1 only", "neither"]
+                .iter()
+                .position(|o| outcome.as_deref() == Some(*o))
+            else {
+                continue;
             };
+            n += 1;
             cnt[i] += 1;
         }
         let w: Vec<(f64, f64, f64)> = cnt.iter().map(|&k| wilson(k, n)).collect();
@@ -2081,7 +2104,7 @@ fn two_outcomes(c: &Ctx) -> Result<String, String> {
     bottom_whiskers(&mut conditions);
     let runs = pts.iter().map(|p| p.data.runs).min().unwrap_or(0);
     let fig = StackedProbabilities {
-        title: format!("Two link-bots at a gap: who got through ({runs} runs each)"),
+        title: format!("Two link-bots at a gap: who ends through ({runs} runs each)"),
         x: Axis::dimensionless("case"),
         y: prob_axis(),
         outcomes,
@@ -2094,9 +2117,9 @@ fn two_outcomes(c: &Ctx) -> Result<String, String> {
         c.stem,
     ))?;
     Ok(format!(
-        "Which chains got wholly through the gap at some time (every bot past the wall's line; \
-         a chain may come back later, e.g. round the 200 cm wall's end), in the \
-         cases the sweep names (cooperative: the small chain from the other side; competitive: \
+        "Which chains ended wholly through the gap (every bot on the far side of the wall at the \
+         end of the run: the runs table's two_chain_outcome; a chain that got through and came \
+         back, e.g. round the 200 cm wall's end, is not through), in the cases the sweep names (cooperative: the small chain from the other side; competitive: \
          from the blocker's side); whiskers: Wilson 95 % interval of \"both through\". {}",
         size_note(runs, pts.len(), true)
     ))
@@ -2274,34 +2297,37 @@ fn channel_trajectories(c: &Ctx) -> Result<String, String> {
     ))
 }
 
+/// Inputs: `[runs/broken-walls, tables/broken-walls, data/labels/labels.csv]`.
 fn broken_walls_trajectories(c: &Ctx) -> Result<String, String> {
     let pts = load_all(c.input(0)?)?;
-    // A run that escapes past the upper wall (centre ends above y = 9 cm) and one that stays
-    // trapped below the lower wall's line, from whichever designs show them first.
-    let end_y = |p: &Point, r: usize| last_frame(p, r).map(|f| p.data.centre_at(r, f, 0)[1]);
-    let find = |want_pass: bool| {
-        pts.iter().enumerate().find_map(|(k, p)| {
-            (0..p.data.runs).find_map(|r| {
-                let y = end_y(p, r)?;
-                let ok = if want_pass { y > 9.0 } else { y < 0.0 };
-                ok.then_some((k, r))
-            })
-        })
-    };
+    let t = Tables::read(c.input(1)?)?;
+    t.runs.need("passage_time_s")?;
+    // A run that gets past both walls and one that stays trapped, each a labelled run that the
+    // eye and the passage classifier (`passage_time_s`) agree on; the earliest labelled seed.
     let mut tracks = Vec::new();
     let mut notes = Vec::new();
     let mut snapshots = Vec::new();
-    for (want, what) in [(true, "passes"), (false, "trapped")] {
-        let Some((k, r)) = find(want) else {
-            notes.push(format!("no run {what} in this ensemble"));
+    for (class, passed) in [("passed", true), ("trapped", false)] {
+        let agreed = agreed_runs(c.input(2)?, &t, "broken-walls", class, |r| {
+            t.runs.num(r, "passage_time_s").is_finite() == passed
+        })?;
+        let Some((point, seed, id)) = agreed.iter().min_by_key(|a| (a.1, a.0)).cloned() else {
+            notes.push(format!(
+                "no labelled run {class} that the classifier agrees with"
+            ));
             continue;
         };
-        let p = &pts[k];
+        let p = pts
+            .iter()
+            .find(|p| p.data.index == point)
+            .ok_or_else(|| format!("broken walls: no point file for point {point}"))?;
+        let r = p
+            .run_of_seed(seed)
+            .ok_or_else(|| format!("{}: no seed {seed}", p.data.path.display()))?;
         let label = format!(
-            "θc = {}, αs = {}, seed {}: {what}",
+            "θc = {}, αs = {}, seed {seed}: {class} (labelled run {id})",
             deg(p.data.param("linkbot0.theta_c")),
             deg(p.data.param("linkbot0.alpha_s")),
-            p.data.seed_index[r]
         );
         notes.push(label.clone());
         // The first 10 s: the escape round the walls, not the run away from them.
@@ -2331,10 +2357,11 @@ fn broken_walls_trajectories(c: &Ctx) -> Result<String, String> {
         c.stem,
     ))?;
     Ok(format!(
-        "Centre-bot tracks (first 10 s) of two link-bots meeting staggered walls z = 4d = 6 cm apart (paper \
-         Fig 3C): one that travels to the end of the lower wall, rounds it and escapes past the \
-         upper wall, and one that stays trapped at the lower wall ({}). Picked from the {} runs \
-         per design of the broken-walls ensemble; the probabilities are in the next figure.",
+        "Centre-bot tracks (first 10 s) of two link-bots meeting staggered walls z = 4d = 6 cm \
+         apart (paper Fig 3C): one that gets past both walls (a passage time in the runs table) \
+         and one that stays trapped, each a run of the labelled set (data/labels/labels.csv) \
+         that the eye and the classifier agree on ({}). The probabilities are in the next \
+         figure, from the {} runs per design.",
         notes.join("; "),
         first.data.runs
     ))

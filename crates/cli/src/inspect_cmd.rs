@@ -6,7 +6,8 @@
 //! track and chain snapshots at evenly spaced times, light to dark); on the right the signals the
 //! classifiers read, over time: the centre bots' x and y, each chain's lowest and highest bot,
 //! the centre bots' speed (0.5 s moving average, as the gait classifier smooths), the V angle
-//! and, with objects, the object's displacement and its distance from the centre bot. A seed
+//! and, with objects, the object's displacement, its distance from the centre bot and the
+//! surface gap to the nearest bot of any chain (the transport classifier's contact signal). A seed
 //! beyond the point's `full_tracks` is simulated again, bit-identically
 //! (`linkbots_analysis::replay`).
 
@@ -18,6 +19,7 @@ use linkbots_report::{
 use std::path::PathBuf;
 
 use crate::scene_draw::{clip_walls, object_outline, wall_polylines};
+use linkbots_sim::geometry::distance_to_object;
 
 /// Arguments of `linkbots inspect`.
 #[derive(clap::Args)]
@@ -298,6 +300,18 @@ fn sheet(run: &FullRun, a: &InspectArgs, shown: &str) -> ContactSheet {
                 ((o[0] - b[0]).powi(2) + (o[1] - b[1]).powi(2)).sqrt()
             })
             .collect();
+        // The transport classifier's contact signal: the surface gap to the nearest bot of
+        // any chain (the runner's `objects/gap`).
+        let radius = run.scene.physics.d / 2.0;
+        let shape = &run.scene.objects[0].shape;
+        let nearest = (0..=last)
+            .map(|f| {
+                run.bots[f]
+                    .iter()
+                    .map(|&q| distance_to_object(q, run.objects[f][0], shape) - radius)
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
         panels.push(Panel {
             title: "object 0".into(),
             y: Axis::new("length", "cm"),
@@ -305,6 +319,7 @@ fn sheet(run: &FullRun, a: &InspectArgs, shown: &str) -> ContactSheet {
                 Series::new("displacement x", t.clone(), dx),
                 Series::new("displacement y", t.clone(), dy),
                 Series::new("distance to centre bot", t.clone(), gap),
+                Series::new("surface gap to nearest bot", t.clone(), nearest),
             ],
             legend: Corner::Auto,
         });

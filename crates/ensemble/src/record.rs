@@ -7,7 +7,7 @@
 //! the time resolution is the record interval, which is also the resolution of the tracks.
 
 use crate::sweep::{EventSpec, Point};
-use linkbots_sim::geometry::nearest_on_wall;
+use linkbots_sim::geometry::{distance_to_object, nearest_on_wall};
 use linkbots_sim::{Batch, Plan};
 use toml::{Table, Value};
 
@@ -43,12 +43,19 @@ pub struct Records {
     pub centre: Vec<f64>,
     /// `[runs, frames, objects, 3]`: object x, y (cm), angle (rad).
     pub objects: Vec<f64>,
+    /// `[runs, frames, objects]`: the gap (cm) between the object's surface and the nearest bot
+    /// of any chain (surface to surface; <= 0 in contact). Transport is classified with it:
+    /// whether the chain holds the object is a whole-chain question, not the centre bot's.
+    pub object_gap: Vec<f64>,
     /// Seed indices that have full tracks (a prefix of the seeds).
     pub full_runs: usize,
     /// Per chain: `[full_runs, frames, n, 2]` positions (cm).
     pub full_pos: Vec<Vec<f64>>,
     /// Per chain: `[full_runs, frames, n]` headings (rad).
     pub full_heading: Vec<Vec<f64>>,
+    /// Per chain: `[runs, n, 2]` positions (cm) of every bot at the last valid frame, for
+    /// end-state classes of every run (through a gap at the end, blocked in it).
+    pub final_pos: Vec<Vec<f64>>,
     /// `[runs, chains]`: first time some bot of the chain touched a wall (s), or [`NEVER`].
     pub touched: Vec<f64>,
     /// `[runs, chains]`: first time after touching that every bot was clear of every wall.
@@ -62,6 +69,11 @@ pub struct Records {
     /// line of scene wall w (the side the centre bot did not start on): the whole chain is
     /// through. Passage is measured with this one.
     pub chain_crossed: Vec<f64>,
+    /// `[runs, chains, walls]`: the last recorded time at which every bot of the chain was on
+    /// the far side of the line of scene wall w, or [`NEVER`]. Equal to the time of the last
+    /// valid frame when the chain ended through; a chain that got through and came back has an
+    /// earlier time.
+    pub chain_last_crossed: Vec<f64>,
 }
 
 /// Sizes shared by every file of a point: what shapes a block or point file must have.
@@ -247,14 +259,21 @@ fn empty(job: &BlockJob, runs: usize) -> Records {
         valid_frames: vec![0; runs],
         centre: vec![nan; runs * d.frames * d.chains * 3],
         objects: vec![nan; runs * d.frames * d.objects * 3],
+        object_gap: vec![nan; runs * d.frames * d.objects],
         full_runs: 0,
         full_pos: d.chain_len.iter().map(|_| Vec::new()).collect(),
         full_heading: d.chain_len.iter().map(|_| Vec::new()).collect(),
+        final_pos: d
+            .chain_len
+            .iter()
+            .map(|&n| vec![nan; runs * n * 2])
+            .collect(),
         touched: vec![NEVER; runs * d.chains],
         left_surface: vec![NEVER; runs * d.chains],
         reached_boundary: vec![NEVER; runs * d.chains],
         centre_crossed: vec![NEVER; runs * d.chains * d.walls],
         chain_crossed: vec![NEVER; runs * d.chains * d.walls],
+        chain_last_crossed: vec![NEVER; runs * d.chains * d.walls],
     }
 }
 
@@ -279,6 +298,8 @@ fn interleave_init_failures(job: &BlockJob, ran: Records, seeds: &[u64]) -> Reco
         out.valid_frames[i] = ran.valid_frames[j];
         out.centre[i * fc..(i + 1) * fc].copy_from_slice(&ran.centre[j * fc..(j + 1) * fc]);
         out.objects[i * fo..(i + 1) * fo].copy_from_slice(&ran.objects[j * fo..(j + 1) * fo]);
+        let fg = d.frames * d.objects;
+        out.object_gap[i * fg..(i + 1) * fg].copy_from_slice(&ran.object_gap[j * fg..(j + 1) * fg]);
         let c = d.chains;
         out.touched[i * c..(i + 1) * c].copy_from_slice(&ran.touched[j * c..(j + 1) * c]);
         out.left_surface[i * c..(i + 1) * c].copy_from_slice(&ran.left_surface[j * c..(j + 1) * c]);
@@ -289,6 +310,12 @@ fn interleave_init_failures(job: &BlockJob, ran: Records, seeds: &[u64]) -> Reco
             .copy_from_slice(&ran.centre_crossed[j * cw..(j + 1) * cw]);
         out.chain_crossed[i * cw..(i + 1) * cw]
             .copy_from_slice(&ran.chain_crossed[j * cw..(j + 1) * cw]);
+        out.chain_last_crossed[i * cw..(i + 1) * cw]
+            .copy_from_slice(&ran.chain_last_crossed[j * cw..(j + 1) * cw]);
+        for (ci, &nb) in d.chain_len.iter().enumerate() {
+            out.final_pos[ci][i * nb * 2..(i + 1) * nb * 2]
+                .copy_from_slice(&ran.final_pos[ci][j * nb * 2..(j + 1) * nb * 2]);
+        }
         if j < ran.full_runs {
             full_rows[i] = Some(j);
         }
@@ -421,13 +448,14 @@ fn record(
                 if rec.centre_crossed[k] == NEVER && w.side(p) != side0 && w.spans(p) {
                     rec.centre_crossed[k] = t;
                 }
-                if rec.chain_crossed[k] == NEVER {
-                    let start = plan.topo.chain_start[ci];
-                    let through =
-                        (start..start + d.chain_len[ci]).all(|bot| w.side(b.pos(bot, l)) != side0);
-                    if through {
+                let start = plan.topo.chain_start[ci];
+                let through =
+                    (start..start + d.chain_len[ci]).all(|bot| w.side(b.pos(bot, l)) != side0);
+                if through {
+                    if rec.chain_crossed[k] == NEVER {
                         rec.chain_crossed[k] = t;
                     }
+                    rec.chain_last_crossed[k] = t;
                 }
             }
             // Surface contact: the nearest approach of any bot of the chain to any wall.
@@ -457,7 +485,19 @@ fn record(
         }
         for o in 0..d.objects {
             let i = ((l * d.frames + frame) * d.objects + o) * 3;
-            rec.objects[i..i + 3].copy_from_slice(&b.object(o, l));
+            let pose = b.object(o, l);
+            rec.objects[i..i + 3].copy_from_slice(&pose);
+            let shape = &plan.objects[o].spec.shape;
+            rec.object_gap[(l * d.frames + frame) * d.objects + o] = (0..b.bots())
+                .map(|bot| distance_to_object(b.pos(bot, l), pose, shape) - radius)
+                .fold(f64::INFINITY, f64::min);
+        }
+        for (ci, &nb) in d.chain_len.iter().enumerate() {
+            let start = plan.topo.chain_start[ci];
+            for k in 0..nb {
+                let q = b.pos(start + k, l);
+                rec.final_pos[ci][(l * nb + k) * 2..(l * nb + k) * 2 + 2].copy_from_slice(&q);
+            }
         }
         if l < rec.full_runs {
             for (ci, &nb) in d.chain_len.iter().enumerate() {

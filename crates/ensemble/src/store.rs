@@ -163,9 +163,17 @@ fn shapes(d: &Dims, runs: usize, full: usize) -> Vec<(String, Vec<usize>)> {
             "events/chain_crossed_wall".into(),
             vec![runs, d.chains, d.walls],
         ),
+        (
+            "events/chain_last_crossed_wall".into(),
+            vec![runs, d.chains, d.walls],
+        ),
     ];
     if d.objects > 0 {
         v.push(("objects/value".into(), vec![runs, d.frames, d.objects, 3]));
+        v.push(("objects/gap".into(), vec![runs, d.frames, d.objects]));
+    }
+    for (i, &n) in d.chain_len.iter().enumerate() {
+        v.push((format!("final/linkbot{i}/position"), vec![runs, n, 2]));
     }
     if full > 0 {
         for (i, &n) in d.chain_len.iter().enumerate() {
@@ -272,14 +280,18 @@ pub fn file_spec(
             "step" => (i64d(&steps), None),
             "centre/value" => (f64d(&r.centre), Some("cm, cm, rad")),
             "objects/value" => (f64d(&r.objects), Some("cm, cm, rad")),
+            "objects/gap" => (f64d(&r.object_gap), Some("cm")),
             "events/touched_surface" => (f64d(&r.touched), Some("s")),
             "events/left_surface" => (f64d(&r.left_surface), Some("s")),
             "events/reached_boundary" => (f64d(&r.reached_boundary), Some("s")),
             "events/centre_crossed_wall" => (f64d(&r.centre_crossed), Some("s")),
             "events/chain_crossed_wall" => (f64d(&r.chain_crossed), Some("s")),
+            "events/chain_last_crossed_wall" => (f64d(&r.chain_last_crossed), Some("s")),
             other => {
                 let (i, what) = full_key(other);
-                let v = if what == "position" {
+                let v = if other.starts_with("final/") {
+                    &r.final_pos[i]
+                } else if what == "position" {
                     &r.full_pos[i]
                 } else {
                     &r.full_heading[i]
@@ -337,14 +349,17 @@ pub fn read_records(
         valid_frames: Vec::new(),
         centre: Vec::new(),
         objects: Vec::new(),
+        object_gap: Vec::new(),
         full_runs: full,
         full_pos: vec![Vec::new(); chains],
         full_heading: vec![Vec::new(); chains],
+        final_pos: vec![Vec::new(); chains],
         touched: Vec::new(),
         left_surface: Vec::new(),
         reached_boundary: Vec::new(),
         centre_crossed: Vec::new(),
         chain_crossed: Vec::new(),
+        chain_last_crossed: Vec::new(),
     };
     for (p, want) in shapes(d, runs, full) {
         let wrong =
@@ -372,14 +387,18 @@ pub fn read_records(
                 "time" => {}
                 "centre/value" => rec.centre = v,
                 "objects/value" => rec.objects = v,
+                "objects/gap" => rec.object_gap = v,
                 "events/touched_surface" => rec.touched = v,
                 "events/left_surface" => rec.left_surface = v,
                 "events/reached_boundary" => rec.reached_boundary = v,
                 "events/centre_crossed_wall" => rec.centre_crossed = v,
                 "events/chain_crossed_wall" => rec.chain_crossed = v,
+                "events/chain_last_crossed_wall" => rec.chain_last_crossed = v,
                 other => {
                     let (i, what) = full_key(other);
-                    if let Some(slot) = if what == "position" {
+                    if let Some(slot) = if other.starts_with("final/") {
+                        rec.final_pos.get_mut(i)
+                    } else if what == "position" {
                         rec.full_pos.get_mut(i)
                     } else {
                         rec.full_heading.get_mut(i)
@@ -402,6 +421,7 @@ pub fn append(a: &mut Records, b: Records) {
     a.valid_frames.extend(b.valid_frames);
     a.centre.extend(b.centre);
     a.objects.extend(b.objects);
+    a.object_gap.extend(b.object_gap);
     a.full_runs += b.full_runs;
     for (x, y) in a.full_pos.iter_mut().zip(b.full_pos) {
         x.extend(y);
@@ -409,11 +429,15 @@ pub fn append(a: &mut Records, b: Records) {
     for (x, y) in a.full_heading.iter_mut().zip(b.full_heading) {
         x.extend(y);
     }
+    for (x, y) in a.final_pos.iter_mut().zip(b.final_pos) {
+        x.extend(y);
+    }
     a.touched.extend(b.touched);
     a.left_surface.extend(b.left_surface);
     a.reached_boundary.extend(b.reached_boundary);
     a.centre_crossed.extend(b.centre_crossed);
     a.chain_crossed.extend(b.chain_crossed);
+    a.chain_last_crossed.extend(b.chain_last_crossed);
 }
 
 /// The lock text: the fingerprint and a readable list of the resolved points.

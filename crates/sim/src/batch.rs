@@ -12,7 +12,7 @@
 
 use crate::contacts;
 use crate::dispatch;
-use crate::geometry::{dist2, nearest_on_wall, signed_distance};
+use crate::geometry::{dist2, distance_to_object, nearest_on_wall};
 use crate::kernels;
 use crate::plan::{Kernel, Plan};
 use crate::rng::{LANES, LaneRng};
@@ -235,11 +235,7 @@ fn overlap(plan: &Plan, init: &Initial) -> Option<String> {
             }
         }
         for (oi, o) in plan.objects.iter().enumerate() {
-            let [ox, oy, oa] = init.obj[oi];
-            let (sn, cs) = oa.sin_cos();
-            let rel = [init.pos[i][0] - ox, init.pos[i][1] - oy];
-            let body = [cs * rel[0] + sn * rel[1], -sn * rel[0] + cs * rel[1]];
-            let (sd, _) = signed_distance(body, &o.spec.shape);
+            let sd = distance_to_object(init.pos[i], init.obj[oi], &o.spec.shape);
             if sd < plan.radius - tol {
                 let (ci, bi) = chain_bot(i);
                 return Some(format!(

@@ -103,6 +103,15 @@ pub fn signed_distance(p: [f64; 2], shape: &ObjectShape) -> (f64, [f64; 2]) {
     }
 }
 
+/// Signed distance (cm, negative inside) from world point `p` to the boundary of an object of
+/// `shape` at `pose` (x, y, angle in rad): [`signed_distance`] in the object's body frame.
+pub fn distance_to_object(p: [f64; 2], pose: [f64; 3], shape: &ObjectShape) -> f64 {
+    let (sn, cs) = pose[2].sin_cos();
+    let rel = [p[0] - pose[0], p[1] - pose[1]];
+    let body = [cs * rel[0] + sn * rel[1], -sn * rel[0] + cs * rel[1]];
+    signed_distance(body, shape).0
+}
+
 /// Radius of the smallest origin-centred disc containing the shape.
 pub fn bounding_radius(shape: &ObjectShape) -> f64 {
     match shape {
