@@ -131,9 +131,12 @@ def round3(tables):
 
 def main():
     if "--round" in sys.argv:
-        if sys.argv[sys.argv.index("--round") + 1] == "3":
-            return round3(sys.argv[sys.argv.index("--round") + 2])
-        return round2()
+        args = sys.argv[sys.argv.index("--round") + 1:]
+        if args[:1] == ["2"]:
+            return round2()
+        if args[:1] == ["3"] and len(args) == 2:
+            return round3(args[1])
+        sys.exit("usage: label-sample.py [--round 2 | --round 3 TABLES]")
     rng = random.Random(20261216)
     out = []
     for sweep, (per_point, col, extra) in PLAN.items():

@@ -147,6 +147,8 @@ struct Geometry {
     segments: Vec<(usize, [f64; 2], [f64; 2])>,
     channel: bool,
     barrier: bool,
+    /// Some wall has a gap.
+    gap: bool,
     /// Arc the chain starts outside of: centre and radius.
     obstacle: Option<([f64; 2], f64)>,
 }
@@ -203,6 +205,7 @@ fn geometry(p: &PointData) -> Geometry {
         segments,
         channel,
         barrier,
+        gap: has_gap,
         obstacle,
     }
 }
@@ -314,6 +317,7 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
                 i("point", p.index),
                 i("seed_index", p.seed_index.get(r).copied().unwrap_or(-1)),
                 i("status", p.status.get(r).copied().unwrap_or(-1)),
+                f("v_angle_end_deg", end_v_angle(p, r)),
             ]
         })
         .collect();
@@ -434,6 +438,9 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
 
     if wants(Analysis::Escape) {
         escape(p, o, &g, &mut runs, &mut out);
+        if g.barrier && !g.gap {
+            barrier_outcomes(&mut runs);
+        }
     }
 
     if wants(Analysis::Transport) {
@@ -795,6 +802,36 @@ fn end_states(p: &PointData, g: &Geometry, nw: usize, ends: &[f64], runs: &mut [
     }
 }
 
+/// V angle of chain 0 at run `r`'s last valid frame (deg; NaN for chains of fewer than three
+/// bots), from the runner's final positions.
+fn end_v_angle(p: &PointData, r: usize) -> f64 {
+    let Some((n, pos)) = p.final_pos.first() else {
+        return f64::NAN;
+    };
+    let bots: Vec<[f64; 2]> = (0..*n)
+        .map(|k| [pos[(r * n + k) * 2], pos[(r * n + k) * 2 + 1]])
+        .collect();
+    crate::series::v_angle_deg(&bots)
+}
+
+/// `barrier_outcome` at walls without a gap (broken walls, Fig 3C): `passed` (a passage time),
+/// `trapped` (no passage and a stationary gait: pushing into a wall), `moving` (no passage, but
+/// translating or oscillating along a wall when the run ended), `unclassified` (no gait, e.g. a
+/// failed run). Read from the row's own `passage_time_s` and `gait`.
+fn barrier_outcomes(runs: &mut [Row]) {
+    for row in runs.iter_mut() {
+        let cell = |name: &str| row.iter().find(|(k, _)| k == name).map(|(_, v)| v);
+        let passed = matches!(cell("passage_time_s"), Some(V::F(t)) if t.is_finite());
+        let outcome = match (passed, cell("gait")) {
+            (true, _) => "passed",
+            (false, Some(V::S(g))) if g == "stationary" => "trapped",
+            (false, Some(V::S(g))) if g == "translation" || g == "oscillation" => "moving",
+            _ => "unclassified",
+        };
+        row.push(s("barrier_outcome", outcome));
+    }
+}
+
 fn transport(p: &PointData, o: &Options, ok: &[bool], runs: &mut [Row], out: &mut PointOut) {
     let (shape, _) = p
         .object_shapes
@@ -852,4 +889,43 @@ fn transport(p: &PointData, o: &Options, ok: &[bool], runs: &mut [Row], out: &mu
         wilson_cols(&mut out.point, name, counts[k], n);
     }
     mean_cols(&mut out.point, "object_displacement_cm", &disp);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::point::testing::point_with_centre;
+
+    #[test]
+    fn barrier_outcome_from_passage_and_gait() {
+        let row = |t: f64, g: &str| vec![f("passage_time_s", t), s("gait", g)];
+        let mut runs = vec![
+            row(3.0, "stationary"),
+            row(f64::NAN, "stationary"),
+            row(f64::NAN, "oscillation"),
+            row(f64::NAN, "translation"),
+            row(f64::NAN, "unclassified"),
+        ];
+        barrier_outcomes(&mut runs);
+        let got: Vec<&str> = runs
+            .iter()
+            .map(|r| match r.last() {
+                Some((_, V::S(t))) => t.as_str(),
+                _ => "",
+            })
+            .collect();
+        assert_eq!(
+            got,
+            ["passed", "trapped", "moving", "moving", "unclassified"]
+        );
+    }
+
+    #[test]
+    fn end_v_angle_reads_the_final_positions() {
+        let mut p = point_with_centre(0.1, &[[0.0, 0.0]; 3]);
+        p.final_pos = vec![(3, vec![-1.0, -1.0, 0.0, 0.0, 1.0, -1.0])];
+        assert!((end_v_angle(&p, 0) - 90.0).abs() < 1e-12);
+        p.final_pos = vec![(1, vec![0.0, 0.0])];
+        assert!(end_v_angle(&p, 0).is_nan());
+    }
 }

@@ -16,6 +16,7 @@ pub mod labels;
 pub mod msd;
 pub mod point;
 pub mod replay;
+pub mod series;
 pub mod shape;
 pub mod solid;
 pub mod stats;

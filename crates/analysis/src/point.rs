@@ -441,3 +441,47 @@ pub fn point_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
     }
     Ok(files)
 }
+
+/// Point data built in memory for unit tests of per-run measurements.
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::*;
+
+    /// One run of one chain whose centre bot follows `track` (heading 0), frames `dt` apart,
+    /// along a wall from (-100, 0) to (100, 0).
+    pub(crate) fn point_with_centre(dt: f64, track: &[[f64; 2]]) -> PointData {
+        let frames = track.len();
+        PointData {
+            path: PathBuf::from("test.h5"),
+            index: 0,
+            name: String::new(),
+            swept: Vec::new(),
+            params: Vec::new(),
+            time: (0..frames).map(|f| f as f64 * dt).collect(),
+            runs: 1,
+            frames,
+            chains: 1,
+            objects: 0,
+            seed_index: vec![0],
+            status: vec![0],
+            centre: track.iter().flat_map(|q| [q[0], q[1], 0.0]).collect(),
+            object_track: Vec::new(),
+            object_gap: Vec::new(),
+            touched: vec![-1.0],
+            left_surface: vec![-1.0],
+            reached_boundary: vec![-1.0],
+            centre_crossed: Vec::new(),
+            chain_crossed: Vec::new(),
+            chain_last_crossed: Vec::new(),
+            final_pos: vec![(1, track.last().map_or(Vec::new(), |q| q.to_vec()))],
+            full0: None,
+            walls: vec![Wall::Segment {
+                a: [-100.0, 0.0],
+                b: [100.0, 0.0],
+                gap: 0.0,
+                gap_at: 0.5,
+            }],
+            object_shapes: Vec::new(),
+        }
+    }
+}

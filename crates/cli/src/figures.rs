@@ -12,7 +12,9 @@
 //! than through polars: the figures need a handful of columns, and the CSV is the documented,
 //! human-readable form of every table (`docs/analysis.md`).
 
+use linkbots_analysis::labels::{Label, read_labels};
 use linkbots_analysis::point::{PointData, load, point_files};
+use linkbots_analysis::series::{v_angle_deg, wall_velocity, windowed_speed};
 use linkbots_analysis::stats::wilson;
 use linkbots_h5::{Attr, H5Reader};
 use linkbots_report::{
@@ -327,16 +329,6 @@ impl Point {
         self.data.seed_index.iter().position(|&s| s == seed)
     }
 
-    /// Valid frames of run `r` (those before the first NaN of chain 0's centre).
-    fn valid_frames(&self, r: usize) -> usize {
-        (0..self.data.frames)
-            .take_while(|&f| {
-                let c = self.data.centre_at(r, f, 0);
-                c[0].is_finite() && c[1].is_finite()
-            })
-            .count()
-    }
-
     /// Frame index of time t (clamped).
     fn frame_at(&self, t: f64) -> usize {
         let dt = self.data.frame_dt();
@@ -418,21 +410,20 @@ fn run_row(t: &Tables, point: i64, seed: i64) -> Option<usize> {
 /// the classifiers) puts in `class` and that the classifier, through the runs table, puts there
 /// too: `(point, seed, label id)`. A figure that shows an example of a class shows one of these.
 fn agreed_runs(
-    labels: &Path,
+    labels: &[Label],
     tables: &Tables,
     sweep: &str,
     class: &str,
     machine: impl Fn(usize) -> bool,
-) -> Result<Vec<(i64, i64, String)>, String> {
-    let all = linkbots_analysis::labels::read_labels(labels)?;
-    Ok(all
-        .into_iter()
+) -> Vec<(i64, i64, String)> {
+    labels
+        .iter()
         .filter(|l| l.sweep == sweep && l.label == class)
         .filter_map(|l| {
             let row = run_row(tables, l.point, l.seed)?;
-            machine(row).then_some((l.point, l.seed, l.id))
+            machine(row).then(|| (l.point, l.seed, l.id.clone()))
         })
-        .collect())
+        .collect()
 }
 
 /// Every bot of chain 0 of seed `seed` of a point file at the given times: recorded full
@@ -559,21 +550,6 @@ fn free_bot_trajectory(c: &Ctx) -> Result<String, String> {
     ))
 }
 
-/// Speed over a window of `w` frames of run `r` (cm/s), at the window's centre time.
-fn speed_series(p: &Point, r: usize, w: usize) -> (Vec<f64>, Vec<f64>) {
-    let n = p.valid_frames(r);
-    let dt = p.data.frame_dt();
-    let mut t = Vec::new();
-    let mut v = Vec::new();
-    for f in 0..n.saturating_sub(w) {
-        let a = p.data.centre_at(r, f, 0);
-        let b = p.data.centre_at(r, f + w, 0);
-        t.push(p.data.time[f] + 0.5 * w as f64 * dt);
-        v.push(((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt() / (w as f64 * dt));
-    }
-    (t, v)
-}
-
 fn free_bot_speed(c: &Ctx) -> Result<String, String> {
     let p = load_index(c.input(1)?, 0)?;
     let dt = p.data.frame_dt();
@@ -582,16 +558,16 @@ fn free_bot_speed(c: &Ctx) -> Result<String, String> {
     let w = ((0.1 / dt).round() as usize).max(1);
     let mut lines = Vec::new();
     for r in 0..p.data.runs.min(2) {
-        let (t, v) = speed_series(&p, r, w);
+        let (t, v) = windowed_speed(&p.data, r, 0, w);
         lines.push(Series::new(format!("seed {}", p.data.seed_index[r]), t, v));
     }
     let ok: Vec<usize> = (0..p.data.runs)
         .filter(|&r| p.data.status[r] == 0)
         .collect();
-    let (t0, _) = speed_series(&p, 0, w);
+    let (t0, _) = windowed_speed(&p.data, 0, 0, w);
     let mut mean = vec![0.0; t0.len()];
     for &r in &ok {
-        let (_, v) = speed_series(&p, r, w);
+        let (_, v) = windowed_speed(&p.data, r, 0, w);
         for (m, x) in mean.iter_mut().zip(v) {
             *m += x / ok.len() as f64;
         }
@@ -731,16 +707,9 @@ fn body_frame(p: &Point, r: usize, f: usize) -> Option<(Vec<f64>, Vec<f64>)> {
     )
 }
 
-/// V angle at the centre bot (deg): the angle between the bars to its two neighbours.
-fn v_angle(x: &[f64], y: &[f64]) -> f64 {
-    let k = x.len() / 2;
-    if k == 0 {
-        return f64::NAN;
-    }
-    let a = (x[k - 1] - x[k], y[k - 1] - y[k]);
-    let b = (x[k + 1] - x[k], y[k + 1] - y[k]);
-    let cos = (a.0 * b.0 + a.1 * b.1) / ((a.0.hypot(a.1)) * (b.0.hypot(b.1)));
-    cos.clamp(-1.0, 1.0).acos().to_degrees()
+/// Bot positions as points, from their coordinate columns.
+fn xy(x: &[f64], y: &[f64]) -> Vec<[f64; 2]> {
+    x.iter().zip(y).map(|(&a, &b)| [a, b]).collect()
 }
 
 /// Inputs: `[runs/relaxation]`.
@@ -757,7 +726,7 @@ fn relaxation_snapshots(c: &Ctx) -> Result<String, String> {
     let v = 2.0 * p.alpha_c;
     let dev = |r: usize| {
         p.chain_at(r, 0)
-            .map_or(0.0, |(x, y)| (v_angle(&x, &y) - v).abs())
+            .map_or(0.0, |(x, y)| (v_angle_deg(&xy(&x, &y)) - v).abs())
     };
     let run = (0..p.full_runs())
         .max_by(|&a, &b| dev(a).total_cmp(&dev(b)))
@@ -830,7 +799,7 @@ fn relaxation_angle(c: &Ctx) -> Result<String, String> {
         let (t, a): (Vec<f64>, Vec<f64>) = (0..=last)
             .filter_map(|f| {
                 let (x, y) = p.chain_at(r, f)?;
-                Some((p.data.time[f], v_angle(&x, &y)))
+                Some((p.data.time[f], v_angle_deg(&xy(&x, &y))))
             })
             .unzip();
         lines.push(Series::new(format!("seed {}", p.data.seed_index[r]), t, a));
@@ -866,46 +835,13 @@ fn relaxation_angle(c: &Ctx) -> Result<String, String> {
 
 const GAITS: [&str; 3] = ["translation", "oscillation", "stationary"];
 
-/// Velocity along wall 0 of the centre bot of run `r`: position along the wall smoothed over
-/// 0.5 s (the gait classifier's window), then differentiated.
-fn wall_velocity(p: &Point, r: usize) -> (Vec<f64>, Vec<f64>) {
-    let (ux, uy) = match p.scene.walls.first() {
-        Some(Wall::Segment { a, b }) => {
-            let l = (b[0] - a[0]).hypot(b[1] - a[1]);
-            ((b[0] - a[0]) / l, (b[1] - a[1]) / l)
-        }
-        _ => (1.0, 0.0),
-    };
-    let n = p.valid_frames(r);
-    let s: Vec<f64> = (0..n)
-        .map(|f| {
-            let c = p.data.centre_at(r, f, 0);
-            c[0] * ux + c[1] * uy
-        })
-        .collect();
-    let dt = p.data.frame_dt();
-    let h = ((0.25 / dt).round() as usize).max(1);
-    let smooth: Vec<f64> = (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(h), (i + h).min(n.saturating_sub(1)));
-            s[a..=b].iter().sum::<f64>() / (b - a + 1) as f64
-        })
-        .collect();
-    let mut t = Vec::new();
-    let mut v = Vec::new();
-    for i in 1..n.saturating_sub(1) {
-        t.push(p.data.time[i]);
-        v.push((smooth[i + 1] - smooth[i - 1]) / (2.0 * dt));
-    }
-    (t, v)
-}
-
 /// Inputs: `[tables/gaits-phase, runs/gaits-phase, data/labels/labels.csv]`.
 fn gait_traces(c: &Ctx) -> Result<String, String> {
     let t = Tables::read(c.input(0)?)?;
     t.runs.need("gait")?;
     t.runs.need("osc_period_s")?;
     let duration = t.points.num(0, "duration_s");
+    let labels = read_labels(c.input(2)?)?;
     let mut panels = Vec::new();
     let mut picked = Vec::new();
     for g in GAITS {
@@ -916,10 +852,10 @@ fn gait_traces(c: &Ctx) -> Result<String, String> {
                 .find(|&r| t.points.num(r, "point") == point as f64)
                 .map_or(0.0, |r| t.points.num(r, &format!("p_{g}")))
         };
-        let agreed = agreed_runs(c.input(2)?, &t, "gaits-phase", g, |r| {
+        let agreed = agreed_runs(&labels, &t, "gaits-phase", g, |r| {
             t.runs.text(r, "gait") == g
                 && (g != "oscillation" || 3.0 * t.runs.num(r, "osc_period_s") <= duration)
-        })?;
+        });
         let Some((point, seed, id)) = agreed
             .iter()
             .max_by(|a, b| p_of(a.0).total_cmp(&p_of(b.0)).then(b.1.cmp(&a.1)))
@@ -931,7 +867,7 @@ fn gait_traces(c: &Ctx) -> Result<String, String> {
         let r = p
             .run_of_seed(seed)
             .ok_or_else(|| format!("{}: no seed {seed}", p.data.path.display()))?;
-        let (tt, v) = wall_velocity(&p, r);
+        let (tt, v) = wall_velocity(&p.data, r, 0.5);
         let title = format!(
             "{g}: θc = {}, αs = {}, seed {seed} (labelled run {id})",
             deg(p.data.param("linkbot0.theta_c")),
@@ -1391,7 +1327,7 @@ fn channel_speed(c: &Ctx) -> Result<String, String> {
 /// Inputs: `[tables/broken-walls]`.
 fn broken_walls(c: &Ctx) -> Result<String, String> {
     let t = Tables::read(c.input(0)?)?;
-    t.runs.need("passage_time_s")?;
+    t.runs.need("barrier_outcome")?;
     let outcomes = ["passed", "trapped (stationary)", "moving, not passed"];
     let mut conditions = Vec::new();
     let mut order: Vec<usize> = (0..t.points.rows.len()).collect();
@@ -1414,12 +1350,12 @@ fn broken_walls(c: &Ctx) -> Result<String, String> {
                 continue;
             }
             n += 1;
-            let i = if t.runs.num(r, "passage_time_s").is_finite() {
-                0
-            } else if t.runs.text(r, "gait") == "stationary" {
-                1
-            } else {
-                2
+            // The runs table's `barrier_outcome`; a run without a gait counts as not passed
+            // and not trapped.
+            let i = match t.runs.text(r, "barrier_outcome") {
+                "passed" => 0,
+                "trapped" => 1,
+                _ => 2,
             };
             k[i] += 1;
         }
@@ -1744,9 +1680,10 @@ fn transport_snapshots(c: &Ctx) -> Result<String, String> {
     t.runs.need("transport")?;
     // A labelled run that the eye and the classifier both call push; of those, the one with the
     // largest displacement along the approach: the figure shows transport, not a miss.
-    let agreed = agreed_runs(c.input(2)?, &t, "transport", "push", |r| {
+    let labels = read_labels(c.input(2)?)?;
+    let agreed = agreed_runs(&labels, &t, "transport", "push", |r| {
         t.runs.text(r, "transport") == "push"
-    })?;
+    });
     let shift = |point: i64, seed: i64| {
         run_row(&t, point, seed).map_or(f64::NEG_INFINITY, |r| {
             t.runs.num(r, "object_displacement_cm")
@@ -2302,15 +2239,16 @@ fn broken_walls_trajectories(c: &Ctx) -> Result<String, String> {
     let pts = load_all(c.input(0)?)?;
     let t = Tables::read(c.input(1)?)?;
     t.runs.need("passage_time_s")?;
+    let labels = read_labels(c.input(2)?)?;
     // A run that gets past both walls and one that stays trapped, each a labelled run that the
     // eye and the passage classifier (`passage_time_s`) agree on; the earliest labelled seed.
     let mut tracks = Vec::new();
     let mut notes = Vec::new();
     let mut snapshots = Vec::new();
     for (class, passed) in [("passed", true), ("trapped", false)] {
-        let agreed = agreed_runs(c.input(2)?, &t, "broken-walls", class, |r| {
+        let agreed = agreed_runs(&labels, &t, "broken-walls", class, |r| {
             t.runs.num(r, "passage_time_s").is_finite() == passed
-        })?;
+        });
         let Some((point, seed, id)) = agreed.iter().min_by_key(|a| (a.1, a.0)).cloned() else {
             notes.push(format!(
                 "no labelled run {class} that the classifier agrees with"

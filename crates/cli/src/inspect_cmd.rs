@@ -19,7 +19,7 @@ use linkbots_report::{
 use std::path::PathBuf;
 
 use crate::scene_draw::{clip_walls, object_outline, wall_polylines};
-use linkbots_sim::geometry::distance_to_object;
+use linkbots_sim::geometry::object_gap;
 
 /// Arguments of `linkbots inspect`.
 #[derive(clap::Args)]
@@ -306,10 +306,12 @@ fn sheet(run: &FullRun, a: &InspectArgs, shown: &str) -> ContactSheet {
         let shape = &run.scene.objects[0].shape;
         let nearest = (0..=last)
             .map(|f| {
-                run.bots[f]
-                    .iter()
-                    .map(|&q| distance_to_object(q, run.objects[f][0], shape) - radius)
-                    .fold(f64::INFINITY, f64::min)
+                object_gap(
+                    run.bots[f].iter().copied(),
+                    run.objects[f][0],
+                    shape,
+                    radius,
+                )
             })
             .collect();
         panels.push(Panel {

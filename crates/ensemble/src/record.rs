@@ -7,7 +7,7 @@
 //! the time resolution is the record interval, which is also the resolution of the tracks.
 
 use crate::sweep::{EventSpec, Point};
-use linkbots_sim::geometry::{distance_to_object, nearest_on_wall};
+use linkbots_sim::geometry::{nearest_on_wall, object_gap};
 use linkbots_sim::{Batch, Plan};
 use toml::{Table, Value};
 
@@ -488,10 +488,11 @@ fn record(
             let pose = b.object(o, l);
             rec.objects[i..i + 3].copy_from_slice(&pose);
             let shape = &plan.objects[o].spec.shape;
-            rec.object_gap[(l * d.frames + frame) * d.objects + o] = (0..b.bots())
-                .map(|bot| distance_to_object(b.pos(bot, l), pose, shape) - radius)
-                .fold(f64::INFINITY, f64::min);
+            rec.object_gap[(l * d.frames + frame) * d.objects + o] =
+                object_gap((0..b.bots()).map(|bot| b.pos(bot, l)), pose, shape, radius);
         }
+        // Overwritten at every frame of a running lane, so it holds the last valid frame when
+        // the run ends or fails (a failed lane is not recorded again).
         for (ci, &nb) in d.chain_len.iter().enumerate() {
             let start = plan.topo.chain_start[ci];
             for k in 0..nb {

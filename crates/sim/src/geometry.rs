@@ -112,6 +112,21 @@ pub fn distance_to_object(p: [f64; 2], pose: [f64; 3], shape: &ObjectShape) -> f
     signed_distance(body, shape).0
 }
 
+/// Surface-to-surface gap (cm, <= 0 in contact) between an object of `shape` at `pose` and the
+/// nearest of discs of `radius` centred at `centres`: the transport classifier's contact signal,
+/// recorded by the ensemble runner and drawn by `linkbots inspect`.
+pub fn object_gap(
+    centres: impl IntoIterator<Item = [f64; 2]>,
+    pose: [f64; 3],
+    shape: &ObjectShape,
+    radius: f64,
+) -> f64 {
+    centres
+        .into_iter()
+        .map(|q| distance_to_object(q, pose, shape) - radius)
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// Radius of the smallest origin-centred disc containing the shape.
 pub fn bounding_radius(shape: &ObjectShape) -> f64 {
     match shape {
