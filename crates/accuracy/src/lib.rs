@@ -149,6 +149,8 @@ pub struct Outcome {
     pub reference_wall_s: f64,
     /// Rows.
     pub rows: Vec<Row>,
+    /// Replicas behind every mean (the reference's and each setting's).
+    pub replicas: u64,
 }
 
 fn mean_se(v: &[f64]) -> (f64, f64) {
@@ -313,6 +315,7 @@ pub fn run(study: &Study) -> Result<Outcome, String> {
         reference: reference_means,
         reference_wall_s,
         rows,
+        replicas: study.replicas,
     })
 }
 
@@ -325,12 +328,12 @@ impl Outcome {
     /// CSV: one line per (setting, statistic).
     pub fn csv(&self) -> String {
         let mut out = String::from(
-            "method,dt,substeps,wall_s,statistic,value,se,reference,error,error_se,failed\n",
+            "method,dt,substeps,wall_s,statistic,value,se,reference,error,error_se,failed,replicas\n",
         );
         for r in &self.rows {
             for (k, c) in r.cells.iter().enumerate() {
                 out.push_str(&format!(
-                    "{},{},{},{:.6},{},{:.8e},{:.3e},{:.8e},{:.4e},{:.3e},{}\n",
+                    "{},{},{},{:.6},{},{:.8e},{:.3e},{:.8e},{:.4e},{:.3e},{},{}\n",
                     r.setting.method(),
                     r.setting.dt,
                     r.setting.substeps,
@@ -341,7 +344,8 @@ impl Outcome {
                     self.reference[k].0,
                     c.error,
                     c.error_se,
-                    r.failed
+                    r.failed,
+                    self.replicas
                 ));
             }
         }

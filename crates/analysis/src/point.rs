@@ -1,11 +1,10 @@
-//! Loading one ensemble point file (`DIR/point-NNNN.h5`) into plain arrays.
-//!
-//! Read through [`linkbots_h5::H5Reader`] rather than `linkbots_ensemble::store::read_records`
-//! because that reader needs the sweep's fingerprint and dimensions up front (it exists to
-//! validate resume files); analysis only has the directory, so it reads the shapes from the file
-//! and checks them against each other instead. Every error names the file and the dataset.
+//! One ensemble point file (`DIR/point-NNNN.h5`) as the analysis sees it: plain arrays and the
+//! parsed scene, read through the ensemble's point-file reader
+//! (`linkbots_ensemble::pointfile::read_point`), the one place that knows the file's datasets.
 
-use linkbots_h5::{Attr, H5Reader};
+use linkbots_ensemble::pointfile::{PointFile, read_point};
+use linkbots_h5::Attr;
+use linkbots_sim::scene::Scene;
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
 
@@ -96,6 +95,10 @@ pub struct PointData {
     pub walls: Vec<Wall>,
     /// Object shape names and sizes (cm), in file order.
     pub object_shapes: Vec<(String, f64)>,
+    /// Centre spread alpha_c of chain 0 (deg): the neutral V is 2 alpha_c.
+    pub alpha_c: f64,
+    /// The point's scene, parsed and validated once.
+    pub scene: Scene,
 }
 
 impl PointData {
@@ -241,131 +244,27 @@ fn scene_geometry(doc: &Table) -> (Vec<Wall>, Vec<(String, f64)>) {
     (walls, objects)
 }
 
-/// Reads one point file. Errors are one line naming the file and the problem.
+/// Reads one point file through the ensemble's point-file reader (which checks every dataset
+/// of the schema against the sizes in the file) and parses its scene once. Errors are one line
+/// naming the file and the problem.
 pub fn load(path: &Path) -> Result<PointData, String> {
     let shown = path.display().to_string();
     let bad = |m: String| format!("{shown}: {m}");
-    let r = H5Reader::open(path).map_err(|e| bad(format!("cannot read as HDF5 ({e})")))?;
-    let text = |name: &str| -> Result<String, String> {
-        match r.attr("", name) {
-            Ok(Attr::Str(s)) => Ok(s),
-            _ => Err(bad(format!(
-                "no `{name}` attribute: not an ensemble point file (written by `linkbots ensemble`)"
-            ))),
-        }
-    };
-    let kind = text("kind")?;
-    if kind != "point" {
-        return Err(bad(format!(
-            "kind = {kind:?}: expected a merged point file (\"point\")"
-        )));
-    }
-    let sweep_text = text("sweep_text")?;
-    let scene_text = text("scene_text")?;
-    let name = match r.attr("", "point_name") {
-        Ok(Attr::Str(s)) => s,
-        _ => String::new(),
-    };
-    let index = match r.attr("", "point") {
-        Ok(Attr::I64(i)) => i,
-        Ok(Attr::F64(f)) => f as i64,
-        _ => -1,
-    };
-    let f64s = |p: &str| r.f64s(p).map_err(|e| bad(format!("dataset /{p}: {e}")));
-    let i64s = |p: &str| r.i64s(p).map_err(|e| bad(format!("dataset /{p}: {e}")));
-    let (ts, time) = f64s("time")?;
-    let (cs, centre) = f64s("centre/value")?;
-    if cs.len() != 4 || cs[3] != 3 || ts != [cs[1]] {
-        return Err(bad(format!(
-            "dataset /centre/value has shape {cs:?} with {} frames in /time; expected [runs, frames, chains, 3]",
-            ts.first().copied().unwrap_or(0)
-        )));
-    }
-    let (runs, frames, chains) = (cs[0], cs[1], cs[2]);
-    if chains == 0 {
-        return Err(bad(
-            "dataset /centre/value has no chains: nothing to analyse".into(),
-        ));
-    }
-    let expect = |p: &str, got: &[usize], want: &[usize]| -> Result<(), String> {
-        if got == want {
-            Ok(())
-        } else {
-            Err(bad(format!(
-                "dataset /{p} has shape {got:?}, expected {want:?} (truncated or inconsistent file)"
-            )))
-        }
-    };
-    let (ss, status) = i64s("runs/status")?;
-    expect("runs/status", &ss, &[runs])?;
-    let (si, seed_index) = i64s("runs/seed_index")?;
-    expect("runs/seed_index", &si, &[runs])?;
-    let ev = |p: &str| -> Result<(Vec<usize>, Vec<f64>), String> { f64s(p) };
-    let (s, touched) = ev("events/touched_surface")?;
-    expect("events/touched_surface", &s, &[runs, chains])?;
-    let (s, left_surface) = ev("events/left_surface")?;
-    expect("events/left_surface", &s, &[runs, chains])?;
-    let (s, reached_boundary) = ev("events/reached_boundary")?;
-    expect("events/reached_boundary", &s, &[runs, chains])?;
-    let (cw, centre_crossed) = ev("events/centre_crossed_wall")?;
-    if cw.len() != 3 || cw[..2] != [runs, chains] {
-        return Err(bad(format!(
-            "dataset /events/centre_crossed_wall has shape {cw:?}, expected [{runs}, {chains}, walls]"
-        )));
-    }
-    let (s, chain_crossed) = ev("events/chain_crossed_wall")?;
-    expect("events/chain_crossed_wall", &s, &cw)?;
-    let (s, chain_last_crossed) = ev("events/chain_last_crossed_wall")?;
-    expect("events/chain_last_crossed_wall", &s, &cw)?;
-    let (objects, object_track, object_gap) = if r.has("objects/value") {
-        let (os, ov) = f64s("objects/value")?;
-        if os.len() != 4 || os[..2] != [runs, frames] || os[3] != 3 {
-            return Err(bad(format!(
-                "dataset /objects/value has shape {os:?}, expected [{runs}, {frames}, objects, 3]"
-            )));
-        }
-        let (gs, gv) = f64s("objects/gap")?;
-        expect("objects/gap", &gs, &os[..3])?;
-        (os[2], ov, gv)
-    } else {
-        (0, Vec::new(), Vec::new())
-    };
-    let mut final_pos = Vec::new();
-    for c in 0..chains {
-        let path = format!("final/linkbot{c}/position");
-        let (fs, fv) = f64s(&path)?;
-        if fs.len() != 3 || fs[0] != runs || fs[2] != 2 {
-            return Err(bad(format!(
-                "dataset /{path} has shape {fs:?}, expected [{runs}, n, 2]"
-            )));
-        }
-        final_pos.push((fs[1], fv));
-    }
-    let full0 = if r.has("full/linkbot0/position") {
-        let (fs, fv) = f64s("full/linkbot0/position")?;
-        if fs.len() != 4 || fs[1] != frames || fs[3] != 2 {
-            return Err(bad(format!(
-                "dataset /full/linkbot0/position has shape {fs:?}, expected [full, {frames}, n, 2]"
-            )));
-        }
-        Some((fs[0], fs[2], fv))
-    } else {
-        None
-    };
-    let attr_f64 = |group: &str, key: &str| match r.attr(group, key) {
-        Ok(Attr::F64(v)) => v,
-        Ok(Attr::I64(v)) => v as f64,
+    let pf = read_point(path).map_err(|e| e.to_string())?;
+    let attr_f64 = |group: &str, key: &str| match pf.attr(group, key) {
+        Some(Attr::F64(v)) => v,
+        Some(Attr::I64(v)) => v as f64,
         _ => f64::NAN,
     };
     // Numbers as numbers; strings and lists (an object's shape, an inverted link, a position)
     // as their text; a key this point does not set is left out (a null cell).
-    let swept = swept_keys(&sweep_text)
+    let swept = swept_keys(&pf.sweep_text)
         .into_iter()
         .filter_map(|k| {
-            let v = match r.attr("point", &k) {
-                Ok(Attr::F64(v)) => Swept::Num(v),
-                Ok(Attr::I64(v)) => Swept::Num(v as f64),
-                Ok(Attr::Str(t)) => Swept::Text(t),
+            let v = match pf.attr("point", &k)? {
+                Attr::F64(v) => Swept::Num(v),
+                Attr::I64(v) => Swept::Num(v as f64),
+                Attr::Str(t) => Swept::Text(t),
                 _ => return None,
             };
             Some((k, v))
@@ -375,36 +274,57 @@ pub fn load(path: &Path) -> Result<PointData, String> {
         .iter()
         .map(|k| (k.to_string(), attr_f64("parameters", k)))
         .collect();
-    let doc: Table = scene_text
+    let alpha_c = attr_f64("parameters", "linkbot0.alpha_c");
+    let doc: Table = pf
+        .scene_text
         .parse()
         .map_err(|e| bad(format!("attribute scene_text is not a TOML scene ({e})")))?;
     let (walls, object_shapes) = scene_geometry(&doc);
+    let scene = linkbots_scene::parse(&pf.scene_text, &shown, "point")
+        .map_err(|e| bad(format!("attribute scene_text: {e}")))?;
+    let PointFile {
+        index,
+        name,
+        time,
+        dims,
+        runs,
+        records: rec,
+        ..
+    } = pf;
+    let full0 = (rec.full_runs > 0).then(|| {
+        let n = dims.chain_len.first().copied().unwrap_or(0);
+        let mut pos = rec.full_pos;
+        (rec.full_runs, n, std::mem::take(&mut pos[0]))
+    });
+    let final_pos = dims.chain_len.iter().copied().zip(rec.final_pos).collect();
     Ok(PointData {
         path: path.to_path_buf(),
         index,
         name,
         swept,
         params,
+        alpha_c,
         time,
         runs,
-        frames,
-        chains,
-        objects,
-        seed_index,
-        status,
-        centre,
-        object_track,
-        object_gap,
-        touched,
-        left_surface,
-        reached_boundary,
-        centre_crossed,
-        chain_crossed,
-        chain_last_crossed,
+        frames: dims.frames,
+        chains: dims.chains,
+        objects: dims.objects,
+        seed_index: rec.seed_index,
+        status: rec.status,
+        centre: rec.centre,
+        object_track: rec.objects,
+        object_gap: rec.object_gap,
+        touched: rec.touched,
+        left_surface: rec.left_surface,
+        reached_boundary: rec.reached_boundary,
+        centre_crossed: rec.centre_crossed,
+        chain_crossed: rec.chain_crossed,
+        chain_last_crossed: rec.chain_last_crossed,
         final_pos,
         full0,
         walls,
         object_shapes,
+        scene,
     })
 }
 
@@ -482,6 +402,8 @@ pub(crate) mod testing {
                 gap_at: 0.5,
             }],
             object_shapes: Vec::new(),
+            alpha_c: f64::NAN,
+            scene: Scene::empty("test"),
         }
     }
 }

@@ -233,7 +233,7 @@ pub fn run_loaded(
             .iter()
             .map(|(k, v)| format!("{k} = {v}"))
             .collect();
-        let what = if f.status == linkbots_ensemble::record::STATUS_INIT_FAILED {
+        let what = if f.status == linkbots_ensemble::pointfile::STATUS_INIT_FAILED {
             "no non-overlapping initial condition".to_string()
         } else {
             format!("non-finite at step {}, first bot {}", f.step, f.bot)

@@ -18,7 +18,7 @@ use linkbots_report::{
 };
 use std::path::PathBuf;
 
-use crate::scene_draw::{clip_walls, object_outline, wall_polylines};
+use linkbots_figures::scene_draw::{clip_walls, object_outline, wall_polylines};
 use linkbots_sim::geometry::object_gap;
 
 /// Arguments of `linkbots inspect`.
@@ -85,8 +85,13 @@ pub fn run(a: InspectArgs) -> Result<(), String> {
         println!("{}", path.display());
     }
     let sheet = sheet(&run, &a, &file.display().to_string());
-    let written = linkbots_report::contact_sheet(&sheet, &Style::default(), &dir, &stem)
-        .map_err(|e| e.to_string())?;
+    let written = linkbots_report::render(
+        &linkbots_report::Plot::ContactSheet(sheet),
+        &Style::default(),
+        &dir,
+        &stem,
+    )
+    .map_err(|e| e.to_string())?;
     for w in written {
         println!("{}", w.display());
     }

@@ -11,7 +11,6 @@ mod inspect_cmd;
 mod labels_cmd;
 mod output;
 mod reproduce_cmd;
-mod scene_draw;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use linkbots_scene::{Overrides, load, with_overrides};
@@ -97,6 +96,21 @@ enum Command {
         /// Print the stage graph and what would run; run nothing.
         #[arg(long)]
         dry_run: bool,
+    },
+    /// Build one figure of the registry from input paths: write its PNG, SVG and caption, or
+    /// print its value as text (`--digest`, what the figure snapshot tests compare).
+    Figure {
+        /// Figure name (one of the `figure = "..."` names of pipelines/paper.toml).
+        name: String,
+        /// Input paths, in the order the figure's stage declares them.
+        #[arg(long = "input", required = true)]
+        inputs: Vec<PathBuf>,
+        /// Output directory of STEM.png / STEM.svg / STEM.md (the stem is the figure name).
+        #[arg(long, required_unless_present = "digest")]
+        out: Option<PathBuf>,
+        /// Print the figure's value as text instead of drawing it.
+        #[arg(long)]
+        digest: bool,
     },
     /// Work-precision: every integrator and dt against a fine reference, with error bars and
     /// wall time; writes accuracy.csv and accuracy.md.
@@ -227,6 +241,24 @@ fn run(cli: Cli) -> Result<(), String> {
             );
             Ok(())
         }
+        Command::Figure {
+            name,
+            inputs,
+            out,
+            digest,
+        } => match out {
+            Some(dir) if !digest => {
+                let outs: Vec<PathBuf> = ["png", "svg", "md"]
+                    .iter()
+                    .map(|e| dir.join(format!("{name}.{e}")))
+                    .collect();
+                figures::make(&name, &inputs, &outs, "none")
+            }
+            _ => {
+                print!("{}", figures::build(&name, &inputs)?.digest());
+                Ok(())
+            }
+        },
         Command::Validate { scene } => {
             let loaded = load(&scene).map_err(|e| e.to_string())?;
             let plan = Plan::compile(&loaded.scene);

@@ -19,11 +19,12 @@ fn code_version(kind: &str) -> String {
             env!("LINKBOTS_CODE_ACCURACY"),
         ],
         "analyze" => &[env!("LINKBOTS_CODE_ANALYSIS"), env!("LINKBOTS_CODE_H5")],
-        // The figure code itself lives in this binary (figures.rs), so its own hash is part of
-        // the version: editing a caption or a figure reruns the figures, not the ensembles.
+        // The figure registry lives in this binary (figures.rs), so its own hash is part of the
+        // version: editing a caption or a figure reruns the figures, not the ensembles.
         "figure" => &[
             env!("LINKBOTS_CODE_REPORT"),
             env!("LINKBOTS_CODE_ANALYSIS"),
+            env!("LINKBOTS_CODE_FIGURES"),
             FIGURES_CODE,
         ],
         "index" => &[FIGURES_CODE],
@@ -32,7 +33,7 @@ fn code_version(kind: &str) -> String {
     parts.join("-")
 }
 
-/// Hash of the binary's figure wiring (`figures.rs`), embedded at compile time.
+/// Hash of the binary's figure registry (`figures.rs`), embedded at compile time.
 const FIGURES_CODE: &str = {
     const SRC: &[u8] = include_bytes!("figures.rs");
     const H: u64 = fnv1a_const(SRC);

@@ -5,10 +5,10 @@
 //! not blurred by different noise). Block b of a point holds seed indices `8b..8b+8`; blocks
 //! are the unit of parallelism (rayon), of sharding and of kill-safety.
 
-use crate::record::{BlockJob, CrossLine, Dims, STATUS_OK, plan_point, run_block};
+use crate::pointfile::{Dims, Records, STATUS_OK, file_spec, read_records};
+use crate::record::{BlockJob, CrossLine, plan_point, run_block};
 use crate::store::{
-    LOCK, append, block_path, claim, file_spec, parts_dir, point_path, read_records,
-    remove_lock_partials, remove_partial,
+    LOCK, block_path, claim, parts_dir, point_path, remove_lock_partials, remove_partial,
 };
 use crate::sweep::Sweep;
 use crate::{Error, sweep};
@@ -87,7 +87,7 @@ fn jobs(sweep: &Sweep) -> Vec<PointJob> {
         .iter()
         .map(|p| {
             let (plan, lines) = plan_point(p);
-            let dims = Dims::of(&plan, &lines);
+            let dims = Dims::of(&plan, lines.len());
             PointJob { plan, lines, dims }
         })
         .collect()
@@ -275,7 +275,7 @@ fn merge_point(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<Pa
             missing.join(", ")
         )));
     }
-    let mut all: Option<crate::record::Records> = None;
+    let mut all: Option<Records> = None;
     for b in 0..nb {
         let seeds = sweep.block_seeds(b);
         let rec = read_records(
@@ -292,7 +292,7 @@ fn merge_point(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<Pa
         })?;
         match &mut all {
             None => all = Some(rec),
-            Some(a) => append(a, rec),
+            Some(a) => a.append(rec),
         }
     }
     let Some(rec) = all else {

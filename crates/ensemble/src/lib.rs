@@ -5,7 +5,8 @@
 //!   its resolution into validated scenes, one per point.
 //! - [`record`]: running one block of seeds of a point and recording centre tracks, object
 //!   tracks, full tracks of the first seeds, run status and events.
-//! - [`store`]: the file layout (block files, point files, the lock).
+//! - [`pointfile`]: the schema of block and point files, their writer and their readers.
+//! - [`store`]: where files live in an ensemble directory, and the lock.
 //! - [`exec`]: the work list, threads, shards, resume and merge.
 //! - [`slurm`]: the job-array script.
 //!
@@ -13,6 +14,7 @@
 //! message naming the file, the field and what is allowed.
 
 pub mod exec;
+pub mod pointfile;
 pub mod record;
 pub mod slurm;
 pub mod store;

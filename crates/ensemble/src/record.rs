@@ -6,113 +6,13 @@
 //! cost is a few distance computations per chain per frame, negligible next to the step, and
 //! the time resolution is the record interval, which is also the resolution of the tracks.
 
+use crate::pointfile::{
+    Dims, NEVER, Records, STATUS_INIT_FAILED, STATUS_LINK_BROKEN, STATUS_NONFINITE, STATUS_OK,
+};
 use crate::sweep::{EventSpec, Point};
 use linkbots_sim::geometry::{nearest_on_wall, object_gap};
 use linkbots_sim::{Batch, Plan};
 use toml::{Table, Value};
-
-/// Run status codes in `runs/status`.
-pub const STATUS_OK: i64 = 0;
-/// The run went non-finite; frames stop at the last finite one.
-pub const STATUS_NONFINITE: i64 = 1;
-/// No non-overlapping initial condition could be drawn for this seed.
-pub const STATUS_INIT_FAILED: i64 = 2;
-/// A link stretched past twice its rest length (an unstable step); frames stop there.
-pub const STATUS_LINK_BROKEN: i64 = 3;
-
-/// "Never happened" in the event datasets (times are >= 0).
-pub const NEVER: f64 = -1.0;
-
-/// The recorded output of a set of runs of one point (a block, or a whole point after a merge).
-/// Every array is runs-major, so concatenating blocks in order is concatenating arrays.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Records {
-    /// Seed index of each run.
-    pub seed_index: Vec<i64>,
-    /// [`STATUS_OK`], [`STATUS_NONFINITE`], [`STATUS_INIT_FAILED`] or [`STATUS_LINK_BROKEN`]
-    /// per run.
-    pub status: Vec<i64>,
-    /// Step of the first non-finite value (-1 when ok).
-    pub failure_step: Vec<i64>,
-    /// First non-finite bot, global index (-1 when ok or init failed).
-    pub failure_bot: Vec<i64>,
-    /// Frames recorded before a failure (all frames when ok).
-    pub valid_frames: Vec<i64>,
-    /// `[runs, frames, chains, 3]`: centre bot x, y (cm), heading (rad, unwrapped). NaN after a
-    /// failure.
-    pub centre: Vec<f64>,
-    /// `[runs, frames, objects, 3]`: object x, y (cm), angle (rad).
-    pub objects: Vec<f64>,
-    /// `[runs, frames, objects]`: the gap (cm) between the object's surface and the nearest bot
-    /// of any chain (surface to surface; <= 0 in contact). Transport is classified with it:
-    /// whether the chain holds the object is a whole-chain question, not the centre bot's.
-    pub object_gap: Vec<f64>,
-    /// Seed indices that have full tracks (a prefix of the seeds).
-    pub full_runs: usize,
-    /// Per chain: `[full_runs, frames, n, 2]` positions (cm).
-    pub full_pos: Vec<Vec<f64>>,
-    /// Per chain: `[full_runs, frames, n]` headings (rad).
-    pub full_heading: Vec<Vec<f64>>,
-    /// Per chain: `[runs, n, 2]` positions (cm) of every bot at the last valid frame, for
-    /// end-state classes of every run (through a gap at the end, blocked in it).
-    pub final_pos: Vec<Vec<f64>>,
-    /// `[runs, chains]`: first time some bot of the chain touched a wall (s), or [`NEVER`].
-    pub touched: Vec<f64>,
-    /// `[runs, chains]`: first time after touching that every bot was clear of every wall.
-    pub left_surface: Vec<f64>,
-    /// `[runs, chains]`: first time the centre bot was beyond the boundary.
-    pub reached_boundary: Vec<f64>,
-    /// `[runs, chains, walls]`: first time the centre bot crossed the line of scene wall w
-    /// (within the wall's span).
-    pub centre_crossed: Vec<f64>,
-    /// `[runs, chains, walls]`: first time every bot of the chain was on the far side of the
-    /// line of scene wall w (the side the centre bot did not start on): the whole chain is
-    /// through. Passage is measured with this one.
-    pub chain_crossed: Vec<f64>,
-    /// `[runs, chains, walls]`: the last recorded time at which every bot of the chain was on
-    /// the far side of the line of scene wall w, or [`NEVER`]. Equal to the time of the last
-    /// valid frame when the chain ended through; a chain that got through and came back has an
-    /// earlier time.
-    pub chain_last_crossed: Vec<f64>,
-}
-
-/// Sizes shared by every file of a point: what shapes a block or point file must have.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Dims {
-    /// Recorded frames per run.
-    pub frames: usize,
-    /// Chains (link-bots and free bots).
-    pub chains: usize,
-    /// Bots per chain.
-    pub chain_len: Vec<usize>,
-    /// Objects.
-    pub objects: usize,
-    /// `[[wall]]` entries of the scene document (crossing lines).
-    pub walls: usize,
-    /// Steps per run.
-    pub steps: u64,
-    /// Record interval (steps).
-    pub every: u64,
-    /// Time step (s).
-    pub dt: f64,
-}
-
-impl Dims {
-    /// The sizes of a point.
-    pub fn of(plan: &Plan, lines: &[CrossLine]) -> Dims {
-        let every = plan.scene.integrator.record_every.max(1);
-        Dims {
-            frames: (plan.steps / every) as usize + 1,
-            chains: plan.scene.linkbots.len(),
-            chain_len: plan.scene.linkbots.iter().map(|c| c.n).collect(),
-            objects: plan.objects.len(),
-            walls: lines.len(),
-            steps: plan.steps,
-            every,
-            dt: plan.dt,
-        }
-    }
-}
 
 /// The line a scene `[[wall]]` entry lies on, for the crossing event. A wall with a gap is one
 /// entry in the scene file (the engine splits it in two), so "crossed wall w" for a gap wall
@@ -539,7 +439,7 @@ mod tests {
         let doc: Table = text.parse().unwrap();
         let mut plan = Plan::compile(&scene);
         let lines = cross_lines(&doc);
-        let dims = Dims::of(&plan, &lines);
+        let dims = Dims::of(&plan, lines.len());
         let ev = EventSpec::default();
         let (clean, _) = run_block(
             &BlockJob {

@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::Fail;
-use crate::render::{Plot, titled};
+use crate::render::{Draw, titled};
 use crate::style::{Metrics, Style};
 use crate::time_series::TimeSeries;
 use crate::trajectories::Trajectories;
@@ -22,7 +22,7 @@ pub struct ContactSheet {
     pub signals: TimeSeries,
 }
 
-impl Plot for ContactSheet {
+impl Draw for ContactSheet {
     fn check(&self) -> Result<(), Fail> {
         self.plane.check()?;
         self.signals.check()

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use crate::data::{Axis, Corner, ErrorSeries, IntervalStyle};
 use crate::error::Fail;
 use crate::render::{
-    self, Extent, Plot, chart_builder, finite, line_glyph, pick_corner, runs, same_len, style_mesh,
+    self, Draw, Extent, chart_builder, finite, line_glyph, pick_corner, runs, same_len, style_mesh,
     titled,
 };
 use crate::style::Metrics;
@@ -157,7 +157,7 @@ where
     Ok(labelled)
 }
 
-impl Plot for SeriesWithErrors {
+impl Draw for SeriesWithErrors {
     fn check(&self) -> Result<(), Fail> {
         if check_series(&self.series, finite)? == 0 {
             return Err(Fail::Empty("no finite (x, y) point in any series".into()));

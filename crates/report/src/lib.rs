@@ -1,7 +1,7 @@
 //! Figures for the link-bot reports, on plotters, independent of the rest of linkbots.
 //!
-//! Callers pass plain data (columns as `Vec<f64>`, labels, axis titles with units); each figure
-//! function writes `NAME.png` and `NAME.svg` into a directory and returns their paths. The crate
+//! Callers pass plain data (columns as `Vec<f64>`, labels, axis titles with units); [`render`]
+//! writes `NAME.png` and `NAME.svg` into a directory and returns their paths. The crate
 //! knows nothing of scenes, ensembles or analysis tables, so it can be wired to any of them and
 //! tested with synthetic data.
 //!
@@ -14,7 +14,7 @@
 //!   input is an [`ErrorKind::EmptyData`] error naming the output file.
 //!
 //! ```no_run
-//! use linkbots_report::{Axis, ErrorSeries, SeriesWithErrors, Style, series_with_errors};
+//! use linkbots_report::{Axis, ErrorSeries, Plot, SeriesWithErrors, Style, render};
 //! let fig = SeriesWithErrors {
 //!     title: "Channel speed".into(),
 //!     x: Axis::new("spring angle α_s", "deg"),
@@ -22,7 +22,7 @@
 //!     series: vec![ErrorSeries::symmetric("N = 7", vec![10.0, 20.0], vec![1.2, 1.9], &[0.1, 0.2])],
 //!     ..Default::default()
 //! };
-//! let files = series_with_errors(&fig, &Style::default(), "reports/fig3b".as_ref(), "speed")?;
+//! let files = render(&Plot::SeriesWithErrors(fig), &Style::default(), "reports/fig3b".as_ref(), "speed")?;
 //! # Ok::<(), linkbots_report::ReportError>(())
 //! ```
 
@@ -56,83 +56,60 @@ pub use time_series::{Panel, TimeSeries};
 pub use trajectories::{ChainSnapshot, Trajectories, arc_polyline};
 pub use work_precision::{ErrorFloor, WorkCurve, WorkPrecision};
 
-/// 2-D tracks at equal aspect with walls, objects and chain snapshots (paper Fig 2A, 2B, 3).
-pub fn trajectories(
-    fig: &Trajectories,
-    style: &Style,
-    dir: &Path,
-    name: &str,
-) -> Result<Vec<PathBuf>, ReportError> {
-    render::write_figure(fig, style, dir, name)
+/// Every kind of figure this crate draws, as data. A caller builds one of these and hands it to
+/// [`render`]; tests compare the value instead of pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Plot {
+    /// 2-D tracks at equal aspect with walls, objects and chain snapshots (paper Fig 2A, 2B, 3).
+    Trajectories(Trajectories),
+    /// One run's contact sheet: the plane beside the signals a classifier reads.
+    ContactSheet(ContactSheet),
+    /// y(t) lines in one or several stacked panels sharing the time axis (Fig 2A speed, 2C ii).
+    TimeSeries(TimeSeries),
+    /// MSD against lag on log-log axes with error bars, guides and an optional analytic curve.
+    LogLogMsd(LogLogMsd),
+    /// y against x with error bars or interval bands, several series (Fig 3A, 3B).
+    SeriesWithErrors(SeriesWithErrors),
+    /// Class probabilities over a 2-parameter grid, one stacked bar per cell (Fig 2C iii).
+    PhaseDiagram(PhaseDiagram),
+    /// Error against wall time (log-log) per method, points labelled by dt, Monte Carlo floor.
+    WorkPrecision(WorkPrecision),
+    /// Outcome probabilities per condition as stacked bars with interval whiskers (Fig 3C, 4A).
+    StackedProbabilities(StackedProbabilities),
 }
 
-/// One run's contact sheet: the plane beside the signals a classifier reads (`linkbots inspect`).
-pub fn contact_sheet(
-    fig: &ContactSheet,
-    style: &Style,
-    dir: &Path,
-    name: &str,
-) -> Result<Vec<PathBuf>, ReportError> {
-    render::write_figure(fig, style, dir, name)
+impl Plot {
+    /// The figure's title.
+    pub fn title(&self) -> &str {
+        match self {
+            Plot::Trajectories(f) => &f.title,
+            Plot::ContactSheet(f) => &f.title,
+            Plot::TimeSeries(f) => &f.title,
+            Plot::LogLogMsd(f) => &f.title,
+            Plot::SeriesWithErrors(f) => &f.title,
+            Plot::PhaseDiagram(f) => &f.title,
+            Plot::WorkPrecision(f) => &f.title,
+            Plot::StackedProbabilities(f) => &f.title,
+        }
+    }
 }
 
-/// y(t) lines in one or several stacked panels sharing the time axis (Fig 2A speed, Fig 2C ii).
-pub fn time_series(
-    fig: &TimeSeries,
+/// Writes `dir/name.png` and `dir/name.svg` of any figure and returns their paths: the one entry
+/// point, so every figure goes through the same checks, font setup and atomic writes.
+pub fn render(
+    plot: &Plot,
     style: &Style,
     dir: &Path,
     name: &str,
 ) -> Result<Vec<PathBuf>, ReportError> {
-    render::write_figure(fig, style, dir, name)
-}
-
-/// MSD against lag on log-log axes with error bars, slope-1 and slope-2 guides and an optional
-/// analytic curve (Fig 2A).
-pub fn loglog_msd(
-    fig: &LogLogMsd,
-    style: &Style,
-    dir: &Path,
-    name: &str,
-) -> Result<Vec<PathBuf>, ReportError> {
-    render::write_figure(fig, style, dir, name)
-}
-
-/// y against x with error bars or interval bands, several series (Fig 3A, 3B).
-pub fn series_with_errors(
-    fig: &SeriesWithErrors,
-    style: &Style,
-    dir: &Path,
-    name: &str,
-) -> Result<Vec<PathBuf>, ReportError> {
-    render::write_figure(fig, style, dir, name)
-}
-
-/// Class probabilities over a 2-parameter grid, one stacked bar per cell (Fig 2C iii).
-pub fn phase_diagram(
-    fig: &PhaseDiagram,
-    style: &Style,
-    dir: &Path,
-    name: &str,
-) -> Result<Vec<PathBuf>, ReportError> {
-    render::write_figure(fig, style, dir, name)
-}
-
-/// Error against wall time (log-log) per method, points labelled by dt, Monte Carlo floor band.
-pub fn work_precision(
-    fig: &WorkPrecision,
-    style: &Style,
-    dir: &Path,
-    name: &str,
-) -> Result<Vec<PathBuf>, ReportError> {
-    render::write_figure(fig, style, dir, name)
-}
-
-/// Outcome probabilities per condition as stacked bars with interval whiskers (Fig 3C, 4A).
-pub fn stacked_probabilities(
-    fig: &StackedProbabilities,
-    style: &Style,
-    dir: &Path,
-    name: &str,
-) -> Result<Vec<PathBuf>, ReportError> {
-    render::write_figure(fig, style, dir, name)
+    match plot {
+        Plot::Trajectories(f) => render::write_figure(f, style, dir, name),
+        Plot::ContactSheet(f) => render::write_figure(f, style, dir, name),
+        Plot::TimeSeries(f) => render::write_figure(f, style, dir, name),
+        Plot::LogLogMsd(f) => render::write_figure(f, style, dir, name),
+        Plot::SeriesWithErrors(f) => render::write_figure(f, style, dir, name),
+        Plot::PhaseDiagram(f) => render::write_figure(f, style, dir, name),
+        Plot::WorkPrecision(f) => render::write_figure(f, style, dir, name),
+        Plot::StackedProbabilities(f) => render::write_figure(f, style, dir, name),
+    }
 }

@@ -10,7 +10,7 @@ use crate::data::{Axis, Corner, ErrorSeries, Series};
 use crate::error::Fail;
 use crate::errors::{check_series, draw_error_series, extend};
 use crate::render::{
-    self, Extent, Plot, chart_builder, font, line_glyph, pick_corner, positive, runs, same_len,
+    self, Draw, Extent, chart_builder, font, line_glyph, pick_corner, positive, runs, same_len,
     style_mesh, titled,
 };
 use crate::style::Metrics;
@@ -106,7 +106,7 @@ impl LogLogMsd {
     }
 }
 
-impl Plot for LogLogMsd {
+impl Draw for LogLogMsd {
     fn check(&self) -> Result<(), Fail> {
         let n = check_series(&self.series, positive)?;
         if let Some(a) = &self.analytic {

@@ -8,7 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::Axis;
 use crate::error::Fail;
-use crate::render::{self, Plot, chart_builder, font, style_mesh, titled};
+use crate::render::{self, Draw, chart_builder, font, style_mesh, titled};
 use crate::style::Metrics;
 
 /// One grid cell: its coordinates and the probability of each class.
@@ -107,7 +107,7 @@ pub(crate) fn legend_width(classes: &[String], note: &[&str], m: &Metrics) -> u3
     names.max(notes).max(m.px(90.0)).round() as u32
 }
 
-impl Plot for PhaseDiagram {
+impl Draw for PhaseDiagram {
     fn check(&self) -> Result<(), Fail> {
         if self.classes.is_empty() {
             return Err(Fail::Invalid("no class names".into()));

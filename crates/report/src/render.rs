@@ -15,7 +15,7 @@ use crate::style::{FONT_FAMILY, Metrics, Style};
 
 /// A figure that can draw itself on any plotters backend. Private so plotters stays out of the
 /// public API: callers only see the data structs and the `fn figure(&data, &style, dir, name)`.
-pub(crate) trait Plot {
+pub(crate) trait Draw {
     /// Rejects empty or inconsistent input before any file is touched.
     fn check(&self) -> Result<(), Fail>;
     /// Draws on `root`, already filled with the background.
@@ -75,7 +75,7 @@ fn check_name(dir: &Path, name: &str) -> Result<(), ReportError> {
 }
 
 /// Renders into an RGB buffer (3 bytes per pixel, row-major) at the PNG size.
-pub(crate) fn render_rgb<P: Plot>(plot: &P, style: &Style) -> Result<(Vec<u8>, (u32, u32)), Fail> {
+pub(crate) fn render_rgb<P: Draw>(plot: &P, style: &Style) -> Result<(Vec<u8>, (u32, u32)), Fail> {
     ensure_font().map_err(Fail::Draw)?;
     plot.check()?;
     let style = plot.style(style);
@@ -91,7 +91,7 @@ pub(crate) fn render_rgb<P: Plot>(plot: &P, style: &Style) -> Result<(Vec<u8>, (
 }
 
 /// Renders the SVG text.
-fn render_svg<P: Plot>(plot: &P, style: &Style) -> Result<String, Fail> {
+fn render_svg<P: Draw>(plot: &P, style: &Style) -> Result<String, Fail> {
     let style = plot.style(style);
     let size = style.svg_size;
     let mut svg = String::new();
@@ -112,7 +112,7 @@ fn render_svg<P: Plot>(plot: &P, style: &Style) -> Result<String, Fail> {
 /// Writes `dir/name.png` and `dir/name.svg`, each first to a `.partial` file and then renamed, so
 /// a reader (or an interrupted pipeline) never sees a half-written figure. The PNG's temporary file
 /// is `name.partial.png` because plotters' encoder picks the format from the extension.
-pub(crate) fn write_figure<P: Plot>(
+pub(crate) fn write_figure<P: Draw>(
     plot: &P,
     style: &Style,
     dir: &Path,

@@ -10,7 +10,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::data::Axis;
 use crate::error::Fail;
 use crate::phase::{draw_class_legend, legend_width};
-use crate::render::{self, Plot, chart_builder, font, style_mesh, titled};
+use crate::render::{self, Draw, chart_builder, font, style_mesh, titled};
 use crate::style::Metrics;
 
 /// One bar: a condition and its outcome probabilities with intervals.
@@ -43,7 +43,7 @@ pub struct StackedProbabilities {
     pub conditions: Vec<Condition>,
 }
 
-impl Plot for StackedProbabilities {
+impl Draw for StackedProbabilities {
     fn check(&self) -> Result<(), Fail> {
         if self.outcomes.is_empty() {
             return Err(Fail::Invalid("no outcome names".into()));

@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::render::{Plot, render_rgb, write_figure};
+use crate::render::{Draw, render_rgb, write_figure};
 use crate::*;
 
 /// A small deterministic generator (xorshift64*), so tests need no rand dependency.
@@ -35,7 +35,7 @@ fn out_dir(test: &str) -> PathBuf {
 }
 
 /// Fraction of pixels that differ from the background.
-fn ink<P: Plot>(fig: &P) -> f64 {
+fn ink<P: Draw>(fig: &P) -> f64 {
     let style = Style::default();
     let (buf, (w, h)) = match render_rgb(fig, &style) {
         Ok(r) => r,
@@ -50,12 +50,12 @@ fn ink<P: Plot>(fig: &P) -> f64 {
 }
 
 /// Writes the figure and checks both files and their content.
-fn check_written<P: Plot>(fig: &P, name: &str, texts: &[&str]) -> Vec<PathBuf> {
+fn check_written<P: Draw>(fig: &P, name: &str, texts: &[&str]) -> Vec<PathBuf> {
     check_written_ink(fig, name, texts, 0.02)
 }
 
 /// As [`check_written`] with a given minimum ink fraction (sparse degenerate figures).
-fn check_written_ink<P: Plot>(fig: &P, name: &str, texts: &[&str], min_ink: f64) -> Vec<PathBuf> {
+fn check_written_ink<P: Draw>(fig: &P, name: &str, texts: &[&str], min_ink: f64) -> Vec<PathBuf> {
     let dir = out_dir(name);
     let files = match write_figure(fig, &Style::default(), &dir, name) {
         Ok(f) => f,
@@ -92,7 +92,7 @@ fn check_written_ink<P: Plot>(fig: &P, name: &str, texts: &[&str], min_ink: f64)
 }
 
 /// Empty input: an EmptyData error naming NAME.png, and no file written.
-fn check_empty<P: Plot>(fig: &P, name: &str) {
+fn check_empty<P: Draw>(fig: &P, name: &str) {
     let dir = out_dir("empty").join(name);
     match write_figure(fig, &Style::default(), &dir, name) {
         Ok(_) => panic!("{name}: empty input accepted"),
@@ -615,20 +615,37 @@ fn inconsistent_input_is_an_error_naming_the_file() {
         series: vec![ErrorSeries::plain("short", vec![1.0, 2.0], vec![1.0])],
         ..Default::default()
     };
-    let e = series_with_errors(&fig, &Style::default(), &dir, "bad_lengths").expect_err("accepted");
+    let e = crate::render(
+        &Plot::SeriesWithErrors(fig.clone()),
+        &Style::default(),
+        &dir,
+        "bad_lengths",
+    )
+    .expect_err("accepted");
     assert!(matches!(e.kind, ErrorKind::InvalidInput(_)));
     assert!(e.to_string().contains("bad_lengths.png"), "{e}");
 
     let mut ph = sample_phase();
     ph.cells[3].probabilities.pop();
-    let e = phase_diagram(&ph, &Style::default(), &dir, "bad_phase").expect_err("accepted");
+    let e = crate::render(
+        &Plot::PhaseDiagram(ph),
+        &Style::default(),
+        &dir,
+        "bad_phase",
+    )
+    .expect_err("accepted");
     assert!(
         e.to_string().contains("bad_phase.png") && e.to_string().contains("probabilities"),
         "{e}"
     );
 
-    let e = trajectories(&sample_trajectories(), &Style::default(), &dir, "../escape")
-        .expect_err("accepted");
+    let e = crate::render(
+        &Plot::Trajectories(sample_trajectories()),
+        &Style::default(),
+        &dir,
+        "../escape",
+    )
+    .expect_err("accepted");
     assert!(matches!(e.kind, ErrorKind::InvalidInput(_)), "{e}");
 }
 
@@ -655,8 +672,20 @@ fn constant_and_single_point_data_render() {
 fn files_are_replaced_atomically() {
     let dir = out_dir("rewrite");
     let fig = sample_series_with_errors();
-    let a = series_with_errors(&fig, &Style::default(), &dir, "twice").expect("first write");
-    let b = series_with_errors(&fig, &Style::default(), &dir, "twice").expect("second write");
+    let a = crate::render(
+        &Plot::SeriesWithErrors(fig.clone()),
+        &Style::default(),
+        &dir,
+        "twice",
+    )
+    .expect("first write");
+    let b = crate::render(
+        &Plot::SeriesWithErrors(fig.clone()),
+        &Style::default(),
+        &dir,
+        "twice",
+    )
+    .expect("second write");
     assert_eq!(a, b);
     let names: Vec<String> = std::fs::read_dir(&dir)
         .expect("dir")

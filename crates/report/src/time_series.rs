@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use crate::data::{Axis, Corner, Series};
 use crate::error::Fail;
 use crate::render::{
-    self, Extent, Plot, chart_builder, finite, font, line_glyph, pick_corner, runs, same_len,
+    self, Draw, Extent, chart_builder, finite, font, line_glyph, pick_corner, runs, same_len,
     style_mesh, titled,
 };
 use crate::style::{Metrics, Style};
@@ -38,7 +38,7 @@ pub struct TimeSeries {
     pub panels: Vec<Panel>,
 }
 
-impl Plot for TimeSeries {
+impl Draw for TimeSeries {
     fn check(&self) -> Result<(), Fail> {
         if self.panels.is_empty() {
             return Err(Fail::Empty("no panel".into()));

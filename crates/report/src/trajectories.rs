@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use crate::data::{Axis, Corner, Series};
 use crate::error::Fail;
 use crate::render::{
-    self, Extent, Plot, chart_builder, finite, line_glyph, pick_corner, runs, same_len, style_mesh,
+    self, Draw, Extent, chart_builder, finite, line_glyph, pick_corner, runs, same_len, style_mesh,
     titled,
 };
 use crate::style::Metrics;
@@ -106,7 +106,7 @@ impl Trajectories {
     }
 }
 
-impl Plot for Trajectories {
+impl Draw for Trajectories {
     fn check(&self) -> Result<(), Fail> {
         for t in &self.tracks {
             same_len(&format!("track {:?}", t.label), t.x.len(), t.y.len())?;

@@ -9,7 +9,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::data::{Axis, Corner};
 use crate::error::Fail;
 use crate::render::{
-    self, Extent, Plot, chart_builder, font, line_glyph, pick_corner, positive, runs, same_len,
+    self, Draw, Extent, chart_builder, font, line_glyph, pick_corner, positive, runs, same_len,
     style_mesh, titled,
 };
 use crate::style::Metrics;
@@ -55,7 +55,7 @@ pub struct WorkPrecision {
     pub legend: Corner,
 }
 
-impl Plot for WorkPrecision {
+impl Draw for WorkPrecision {
     fn check(&self) -> Result<(), Fail> {
         let mut n = 0;
         for c in &self.curves {

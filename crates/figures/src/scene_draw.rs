@@ -5,7 +5,7 @@ use linkbots_report::arc_polyline;
 use linkbots_sim::scene::{ObjectShape, Scene, Wall};
 
 /// Walls as polylines (degrees for the arc helper: the scene holds radians).
-pub(crate) fn wall_polylines(scene: &Scene) -> Vec<Vec<(f64, f64)>> {
+pub fn wall_polylines(scene: &Scene) -> Vec<Vec<(f64, f64)>> {
     scene
         .walls
         .iter()
@@ -29,7 +29,7 @@ pub(crate) fn wall_polylines(scene: &Scene) -> Vec<Vec<(f64, f64)>> {
 
 /// Outline of an object's body shape moved to `pose` (x, y in cm, angle in rad); `None` for a
 /// non-finite pose.
-pub(crate) fn object_outline(shape: &ObjectShape, pose: [f64; 3]) -> Option<Vec<(f64, f64)>> {
+pub fn object_outline(shape: &ObjectShape, pose: [f64; 3]) -> Option<Vec<(f64, f64)>> {
     let [x, y, a] = pose;
     if !(x.is_finite() && y.is_finite() && a.is_finite()) {
         return None;
@@ -48,10 +48,7 @@ pub(crate) fn object_outline(shape: &ObjectShape, pose: [f64; 3]) -> Option<Vec<
 
 /// Clips every wall polyline to a box, so a 200 cm wall does not shrink a 20 cm picture to a
 /// line (Liang-Barsky on each segment).
-pub(crate) fn clip_walls(
-    walls: Vec<Vec<(f64, f64)>>,
-    bx: (f64, f64, f64, f64),
-) -> Vec<Vec<(f64, f64)>> {
+pub fn clip_walls(walls: Vec<Vec<(f64, f64)>>, bx: (f64, f64, f64, f64)) -> Vec<Vec<(f64, f64)>> {
     let (x0, x1, y0, y1) = bx;
     let mut out = Vec::new();
     for w in walls {
@@ -99,4 +96,23 @@ pub(crate) fn clip_walls(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn walls_are_clipped_to_the_box() {
+        let w = clip_walls(
+            vec![vec![(-100.0, 0.0), (100.0, 0.0)]],
+            (-5.0, 5.0, -1.0, 1.0),
+        );
+        assert_eq!(w, vec![vec![(-5.0, 0.0), (5.0, 0.0)]]);
+        let none = clip_walls(
+            vec![vec![(-100.0, 3.0), (100.0, 3.0)]],
+            (-5.0, 5.0, -1.0, 1.0),
+        );
+        assert!(none.is_empty());
+    }
 }

@@ -1,0 +1,185 @@
+//! Fig 3D: the curved obstacle that sorts designs.
+
+use crate::caption::*;
+use crate::error::Error;
+use crate::inputs::*;
+use crate::parts::*;
+use crate::{Figure, Inputs};
+use linkbots_report::{Axis, Corner, ErrorSeries, Plot, Trajectories};
+use linkbots_sim::scene::Wall;
+
+/// A design label from a curved-obstacle point's chain.
+fn design(p: &Point) -> String {
+    let lb = p.data.scene.linkbots.first();
+    let inv = lb.is_some_and(|l| !l.inverted.is_empty());
+    format!(
+        "{}θc = {}, αs = {}",
+        if inv { "inverted end, " } else { "" },
+        deg(p.data.param("linkbot0.theta_c")),
+        deg(p.data.param("linkbot0.alpha_s"))
+    )
+}
+
+/// The distinct arc radii of a point's walls, in wall order (cm).
+fn arc_radii(p: &Point) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::new();
+    for w in &p.data.scene.walls {
+        if let Wall::Arc { radius, .. } = w
+            && !out.iter().any(|r| (r - radius).abs() < 1e-9)
+        {
+            out.push(*radius);
+        }
+    }
+    out
+}
+
+fn arc_radius(p: &Point) -> f64 {
+    p.data
+        .scene
+        .walls
+        .iter()
+        .find_map(|w| match w {
+            Wall::Arc { radius, .. } => Some(*radius),
+            Wall::Segment { .. } => None,
+        })
+        .unwrap_or(f64::NAN)
+}
+
+/// Inputs: `[tables/curved-r3.5, tables/curved-r2.8, tables/curved-r2, runs/curved-r3.5, ...]`:
+/// the trajectories use the first ensemble given after the tables (any input without a
+/// points.csv).
+pub fn curved_trajectories(c: &Inputs) -> Result<Figure, Error> {
+    let dir = c
+        .paths
+        .iter()
+        .find(|p| !p.join("points.csv").exists())
+        .ok_or_else(|| {
+            Error::Data("curved obstacles: no ensemble directory among the inputs".into())
+        })?;
+    let pts = load_all(dir)?;
+    let t_max = 8.0;
+    let mut tracks = Vec::new();
+    let mut labels = Vec::new();
+    for p in &pts {
+        // Seed 0 of every design: the same noise (common random numbers), so the tracks differ
+        // by the design only.
+        let label = design(p);
+        let left = p.data.left_surface[0];
+        let what = if left >= 0.0 {
+            format!("left at {} s", fmt_num(left))
+        } else {
+            "stays".into()
+        };
+        tracks.push(p.centre_track(0, 0, t_max, format!("{label} ({what})")));
+        labels.push(label);
+    }
+    let first = pts
+        .first()
+        .ok_or_else(|| Error::Data("curved obstacles: no points".into()))?;
+    let radii = arc_radii(first);
+    let rd: Vec<String> = radii.iter().map(|r| fmt_num(r / first.d())).collect();
+    let (title_what, caption_what) = if radii.len() == 1 {
+        (
+            format!("Curved obstacle r/d = {}", rd[0]),
+            format!(
+                "a circular obstacle of radius {} cm (r/d = {})",
+                fmt_num(radii[0]),
+                rd[0]
+            ),
+        )
+    } else {
+        (
+            format!(
+                "Obstacle of {} curvatures r/d = {}",
+                radii.len(),
+                rd.join(", ")
+            ),
+            format!(
+                "one convex obstacle made of arcs of {} radii joined smoothly (r/d = {})",
+                radii.len(),
+                rd.join(", ")
+            ),
+        )
+    };
+    let fig = Trajectories {
+        title: format!("{title_what}: three designs, seed 0"),
+        x: cm("x"),
+        y: cm("y"),
+        tracks,
+        walls: first.walls(),
+        legend: Corner::Auto,
+        ..Default::default()
+    };
+    let plot = Plot::Trajectories(fig);
+    Ok(Figure::new(
+        plot,
+        format!(
+            "Centre-bot tracks (first {} s, seed 0) of three link-bot designs meeting {}: {}. \
+         Designs that stay on the surface follow it round, the others leave: the obstacle sorts \
+         designs. One run of the {} per design.",
+            fmt_num(t_max),
+            caption_what,
+            labels.join("; "),
+            first.data.runs
+        ),
+    ))
+}
+
+/// Probability of leaving the obstacle against its radius, per design. Inputs: one tables
+/// directory and one ensemble directory per radius.
+pub fn curved_leaving(c: &Inputs) -> Result<Figure, Error> {
+    let mut tables = Vec::new();
+    let mut ens = Vec::new();
+    for p in c.paths {
+        if p.join("points.csv").exists() {
+            tables.push(Tables::read(p)?);
+        } else {
+            ens.push(load_all(p)?);
+        }
+    }
+    if tables.len() != ens.len() || tables.is_empty() {
+        return Err(Error::Data(format!(
+            "curved obstacles: give one tables dir and one ensemble dir per radius (got {} and {})",
+            tables.len(),
+            ens.len()
+        )));
+    }
+    let designs = ens[0].len();
+    let mut series = Vec::new();
+    for k in 0..designs {
+        let mut x = Vec::new();
+        let mut y = Vec::new();
+        let mut lo = Vec::new();
+        let mut hi = Vec::new();
+        for (t, e) in tables.iter().zip(&ens) {
+            let Some(p) = e.get(k) else { continue };
+            x.push(arc_radius(p) / p.d());
+            y.push(t.points.num(k, "leave_surface_prob"));
+            lo.push(t.points.num(k, "leave_surface_prob_lo"));
+            hi.push(t.points.num(k, "leave_surface_prob_hi"));
+        }
+        series.push(ErrorSeries::new(design(&ens[0][k]), x, y, lo, hi));
+    }
+    dodge(&mut series);
+    let runs = tables.iter().map(Tables::runs_per_point).min().unwrap_or(0);
+    let fig = linkbots_report::SeriesWithErrors {
+        title: format!("Leaving a curved obstacle ({runs} runs per point)"),
+        x: Axis::dimensionless("obstacle radius r / d"),
+        y: Axis::dimensionless("probability of leaving the surface"),
+        series,
+        y_range: Some((0.0, 1.05)),
+        legend: Corner::Auto,
+        x_whole: false,
+    };
+    let plot = Plot::SeriesWithErrors(fig);
+    Ok(Figure::new(
+        plot,
+        format!(
+            "Probability that a link-bot that touched a circular obstacle leaves its surface within \
+                  the run (Kaplan-Meier from first touch, 95 % intervals; series shifted slightly along x \
+         so the whiskers do not overlap), against the obstacle radius in bot diameters, for the \
+         three designs. {}",
+            size_note(runs, designs * tables.len(), true)
+        ),
+    ))
+}

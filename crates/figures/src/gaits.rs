@@ -1,0 +1,191 @@
+//! Fig 2C: the three gaits at a wall (example traces) and their probabilities over the design
+//! parameters.
+
+use crate::caption::*;
+use crate::error::Error;
+use crate::inputs::*;
+use crate::{Figure, Inputs};
+use linkbots_analysis::labels::read_labels;
+use linkbots_analysis::series::wall_velocity;
+use linkbots_report::{Axis, Corner, Panel, PhaseCell, PhaseDiagram, Plot, Series, TimeSeries};
+
+const GAITS: [&str; 3] = ["translation", "oscillation", "stationary"];
+
+/// Inputs: `[tables/gaits-phase, runs/gaits-phase, data/labels/labels.csv]`.
+pub fn gait_traces(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    t.runs.need("gait")?;
+    t.runs.need("osc_period_s")?;
+    let duration = t.points.num(0, "duration_s");
+    let labels = read_labels(c.input(2)?).map_err(Error::Analysis)?;
+    let mut panels = Vec::new();
+    let mut picked = Vec::new();
+    for g in GAITS {
+        // A labelled run that the eye and the classifier both put in this gait, at the point
+        // where the gait is most frequent; an oscillation must show three periods in the run.
+        let p_of = |point: i64| {
+            (0..t.points.rows.len())
+                .find(|&r| t.points.num(r, "point") == point as f64)
+                .map_or(0.0, |r| t.points.num(r, &format!("p_{g}")))
+        };
+        let agreed = agreed_runs(&labels, &t, "gaits-phase", g, |r| {
+            t.runs.text(r, "gait") == g
+                && (g != "oscillation" || 3.0 * t.runs.num(r, "osc_period_s") <= duration)
+        });
+        let Some((point, seed, id)) = agreed
+            .iter()
+            .max_by(|a, b| p_of(a.0).total_cmp(&p_of(b.0)).then(b.1.cmp(&a.1)))
+            .cloned()
+        else {
+            continue;
+        };
+        let p = load_index(c.input(1)?, point as usize)?;
+        let r = p
+            .run_of_seed(seed)
+            .ok_or_else(|| Error::Data(format!("{}: no seed {seed}", p.data.path.display())))?;
+        let (tt, v) = wall_velocity(&p.data, r, 0.5);
+        let title = format!(
+            "{g}: θc = {}, αs = {}, seed {seed} (labelled run {id})",
+            deg(p.data.param("linkbot0.theta_c")),
+            deg(p.data.param("linkbot0.alpha_s"))
+        );
+        picked.push(title.clone());
+        panels.push(Panel {
+            title,
+            y: Axis::new("v along wall", "cm/s"),
+            lines: vec![Series::new("", tt, v)],
+            legend: Corner::Auto,
+        });
+    }
+    if panels.is_empty() {
+        return Err(Error::Data(
+            "gaits: no classified run in the runs table".into(),
+        ));
+    }
+    let n = panels.len();
+    let fig = TimeSeries {
+        title: "Three gaits at a wall: centre-bot velocity along the wall".into(),
+        x: Axis::new("time t", "s"),
+        panels,
+    };
+    let plot = Plot::TimeSeries(fig);
+    let missing = if n < 3 {
+        format!(
+            " Only {n} of the three gaits have a labelled run the classifier agrees with in this \
+             ensemble ({} runs per point).",
+            t.runs_per_point()
+        )
+    } else {
+        String::new()
+    };
+    Ok(Figure::new(
+        plot,
+        format!(
+            "Velocity of the centre bot along the wall (position smoothed over 0.5 s, then \
+         differentiated) for one run of each gait ({}): a run of the labelled set \
+         (data/labels/labels.csv) that the eye and the classifier both put in that gait, at the \
+         (θc, αs) where the gait is most frequent; the oscillation example has a period of at \
+         most a third of the {} s run. Translation: a steady drift; oscillation: reversals; \
+         stationary: the chain pushes into the wall and stays put.{missing}",
+            picked.join("; "),
+            fmt_num(duration)
+        ),
+    ))
+}
+
+/// A gait phase diagram: one stacked bar of the three gait probabilities per cell.
+fn phase_plot(title: String, x: Axis, y: Axis, cells: Vec<PhaseCell>) -> Plot {
+    Plot::PhaseDiagram(PhaseDiagram {
+        title,
+        x,
+        y,
+        classes: GAITS.iter().map(|s| s.to_string()).collect(),
+        cells,
+    })
+}
+
+/// Gait probabilities over (theta_c, alpha_s). Inputs: `[tables/gaits-phase]`.
+pub fn gait_phase(c: &Inputs) -> Result<Figure, Error> {
+    let dir = c.input(0)?;
+    let ph = Csv::read(&dir.join("phase.csv"))?;
+    let t = Tables::read(dir)?;
+    ph.need("linkbot0.theta_c")?;
+    let cells: Vec<PhaseCell> = (0..ph.rows.len())
+        .map(|r| PhaseCell {
+            x: ph.num(r, "linkbot0.theta_c"),
+            y: ph.num(r, "linkbot0.alpha_s"),
+            probabilities: GAITS.iter().map(|g| ph.num(r, &format!("p_{g}"))).collect(),
+        })
+        .collect();
+    let runs = (0..ph.rows.len())
+        .map(|r| ph.num(r, "runs"))
+        .fold(f64::INFINITY, f64::min) as usize;
+    let (n, ts) = (
+        t.points.num(0, "linkbot0.n"),
+        t.points.num(0, "linkbot0.theta_s"),
+    );
+    let plot = phase_plot(
+        format!(
+            "Gait probabilities, N = {}, θs = {} ({runs} runs per cell)",
+            fmt_num(n),
+            deg(ts)
+        ),
+        Axis::new("centre notch angle θc", "deg"),
+        Axis::new("side spread αs", "deg"),
+        cells,
+    );
+    Ok(Figure::new(
+        plot,
+        format!(
+            "Phase diagram of the gaits at a wall over (θc, αs) at θs = {}, N = {}: each cell is a \
+         stacked bar of the probabilities of translation, oscillation and stationary (classified \
+         runs only), not only the dominant gait. {}",
+            deg(ts),
+            fmt_num(n),
+            size_note(runs, ph.rows.len(), true)
+        ),
+    ))
+}
+
+/// Inputs: `[tables/gaits-n-l]`.
+pub fn gait_n_l(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    t.points.need("linkbot0.n")?;
+    t.points.need("linkbot0.l")?;
+    let cells: Vec<PhaseCell> = (0..t.points.rows.len())
+        .map(|r| PhaseCell {
+            x: t.points.num(r, "linkbot0.n"),
+            y: t.points.num(r, "linkbot0.l"),
+            probabilities: GAITS
+                .iter()
+                .map(|g| t.points.num(r, &format!("p_{g}")))
+                .collect(),
+        })
+        .collect();
+    let runs = t.runs_per_point();
+    let (tc, a) = (
+        t.points.num(0, "linkbot0.theta_c"),
+        t.points.num(0, "linkbot0.alpha_s"),
+    );
+    let plot = phase_plot(
+        format!(
+            "Gait probabilities vs N and L, θc = {}, αs = {} ({runs} runs per cell)",
+            deg(tc),
+            deg(a)
+        ),
+        Axis::dimensionless("bots per chain N"),
+        Axis::new("link length L", "cm"),
+        cells,
+    );
+    Ok(Figure::new(
+        plot,
+        format!(
+            "Gait probabilities at a wall over the chain length N and the link length L (θc = {}, \
+         θs = {}, αs = {}). {}",
+            deg(tc),
+            deg(t.points.num(0, "linkbot0.theta_s")),
+            deg(a),
+            size_note(runs, t.points.rows.len(), true)
+        ),
+    ))
+}

@@ -1,0 +1,300 @@
+//! Fig 4A: transporting a mobile object, and enclosing it.
+
+use crate::caption::*;
+use crate::error::Error;
+use crate::inputs::*;
+use crate::parts::*;
+use crate::{Figure, Inputs};
+use linkbots_analysis::labels::read_labels;
+use linkbots_report::{
+    Axis, ChainSnapshot, Corner, Plot, Series, StackedProbabilities, Trajectories,
+};
+
+/// Inputs: `[tables/transport]`.
+pub fn transport(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    t.points.need("p_push")?;
+    let classes = ["push", "pull", "pass", "wrap", "none"];
+    let d = t.points.num(0, "physics.d");
+    let mut conds = class_conditions(&t, &classes, |r| {
+        format!(
+            "N{} α{} d{}",
+            fmt_num(t.points.num(r, "linkbot0.n")),
+            fmt_num(t.points.num(r, "linkbot0.alpha_s")),
+            fmt_num(t.points.num(r, "object.0.size") / d)
+        )
+    });
+    // Order by N, then alpha_s, then object size, so neighbouring bars differ in one parameter.
+    let mut idx: Vec<usize> = (0..conds.len()).collect();
+    let key = |r: usize| {
+        [
+            t.points.num(r, "linkbot0.n"),
+            t.points.num(r, "linkbot0.alpha_s"),
+            t.points.num(r, "object.0.size"),
+        ]
+    };
+    idx.sort_by(|&a, &b| {
+        let (ka, kb) = (key(a), key(b));
+        ka[0]
+            .total_cmp(&kb[0])
+            .then(ka[1].total_cmp(&kb[1]))
+            .then(ka[2].total_cmp(&kb[2]))
+    });
+    let mut sorted = Vec::new();
+    for i in idx {
+        // 27 bars: the ensemble size goes in the title, not above every bar.
+        let mut c = std::mem::take(&mut conds[i]);
+        c.n = None;
+        sorted.push(c);
+    }
+    bottom_whiskers(&mut sorted);
+    let runs = t.runs_per_point();
+    let fig = StackedProbabilities {
+        title: format!("Transport of a disc ({runs} runs per condition)"),
+        x: Axis::dimensionless("chain N, side spread αs (deg), disc diameter d_obj / d"),
+        y: prob_axis(),
+        outcomes: classes.iter().map(|s| s.to_string()).collect(),
+        conditions: sorted,
+    };
+    let plot = Plot::StackedProbabilities(fig);
+    Ok(Figure::new(
+        plot,
+        format!(
+            "Transport class of a mobile disc (push, pull, pass, wrap, or no contact) over the chain \
+         length N, the side spread αs and the disc diameter d_obj (in bot diameters d = {} cm), \
+                  θc = {}; whiskers: Wilson 95 % interval of push. Classes use the centre bot only \
+         (`docs/analysis.md`, Transport). {}",
+            fmt_num(d),
+            deg(t.points.num(0, "linkbot0.theta_c")),
+            size_note(runs, t.points.rows.len(), true)
+        ),
+    ))
+}
+
+/// Chain snapshots and object outlines of full-track run `r` at `times`.
+/// Inputs: `[tables/transport, runs/transport, data/labels/labels.csv]`.
+pub fn transport_snapshots(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    t.runs.need("transport")?;
+    // A labelled run that the eye and the classifier both call push; of those, the one with the
+    // largest displacement along the approach: the figure shows transport, not a miss.
+    let labels = read_labels(c.input(2)?).map_err(Error::Analysis)?;
+    let agreed = agreed_runs(&labels, &t, "transport", "push", |r| {
+        t.runs.text(r, "transport") == "push"
+    });
+    let shift = |point: i64, seed: i64| {
+        run_row(&t, point, seed).map_or(f64::NEG_INFINITY, |r| {
+            t.runs.num(r, "object_displacement_cm")
+        })
+    };
+    let (point, seed, id) = agreed
+        .iter()
+        .max_by(|a, b| shift(a.0, a.1).total_cmp(&shift(b.0, b.1)))
+        .cloned()
+        .ok_or_else(|| {
+            Error::Data(
+                "transport-snapshots: no labelled run that the eye and the classifier both call push"
+                    .into(),
+            )
+        })?;
+    let row = (0..t.points.rows.len())
+        .find(|&r| t.points.num(r, "point") == point as f64)
+        .ok_or_else(|| {
+            Error::Data(format!(
+                "transport-snapshots: no point {point} in the points table"
+            ))
+        })?;
+    let p = load_index(c.input(1)?, point as usize)?;
+    let r = p
+        .run_of_seed(seed)
+        .ok_or_else(|| Error::Data(format!("{}: no seed {seed}", p.data.path.display())))?;
+    let t_end = 9.0;
+    let times = [0.0, 3.0, 6.0, 9.0];
+    let snapshots = chain_snapshots(&p, seed, &times)?;
+    let objects = times
+        .iter()
+        .filter_map(|&tt| p.object_outline(r, p.frame_at(tt), 0))
+        .collect();
+    let n = p.frame_at(t_end) + 1;
+    let (ox, oy) = (0..n)
+        .map(|f| {
+            let o = p.data.object_at(r, f, 0);
+            (o[0], o[1])
+        })
+        .unzip();
+    let tracks = vec![
+        p.centre_track(r, 0, t_end, "centre bot".into()),
+        Series::new("disc centre", ox, oy),
+    ];
+    let fig = Trajectories {
+        title: format!(
+            "Transport: N = {}, αs = {}, d_obj = {} cm (seed {seed}, push)",
+            fmt_num(p.data.param("linkbot0.n")),
+            deg(p.data.param("linkbot0.alpha_s")),
+            fmt_num(t.points.num(row, "object.0.size")),
+        ),
+        x: cm("x"),
+        y: cm("y"),
+        tracks,
+        objects,
+        snapshots,
+        legend: Corner::Auto,
+        ..Default::default()
+    };
+    let plot = Plot::Trajectories(fig);
+    Ok(Figure::new(
+        plot,
+        format!(
+            "Snapshots every 3 s (light to dark) of a link-bot (N = {}, θc = {}, αs = {}) meeting a \
+         mobile disc of diameter {} cm, with the disc outline at the same times and the tracks \
+         of the centre bot and the disc over {} s. The run is labelled push by the classifier \
+         (disc carried {:.1} cm along the approach) and by eye (labelled run {id}, \
+         data/labels/labels.csv): of the {} labelled runs both call push, the one carried \
+         farthest.",
+            fmt_num(p.data.param("linkbot0.n")),
+            deg(p.data.param("linkbot0.theta_c")),
+            deg(p.data.param("linkbot0.alpha_s")),
+            fmt_num(t.points.num(row, "object.0.size")),
+            fmt_num(t_end),
+            shift(point, seed),
+            agreed.len()
+        ),
+    ))
+}
+
+/// Inputs: `[tables/enclosure]`.
+pub fn enclosure(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    t.points.need("object_shape")?;
+    let classes = ["enclosure", "push", "pull", "pass", "none"];
+    let mut conds = class_conditions(&t, &classes, |r| {
+        t.points.text(r, "object_shape").to_string()
+    });
+    bottom_whiskers(&mut conds);
+    let runs = t.runs_per_point();
+    let fig = StackedProbabilities {
+        title: format!(
+            "Enclosure of shapes, N = {}, αs = {} ({runs} runs each)",
+            fmt_num(t.points.num(0, "linkbot0.n")),
+            deg(t.points.num(0, "linkbot0.alpha_s"))
+        ),
+        x: Axis::dimensionless("object shape"),
+        y: prob_axis(),
+        outcomes: classes.iter().map(|s| s.to_string()).collect(),
+        conditions: conds,
+    };
+    let plot = Plot::StackedProbabilities(fig);
+    Ok(Figure::new(
+        plot,
+        format!(
+            "Outcome when a long link-bot (N = {}, θc = {}, αs = {}) meets a mobile ellipse, square, \
+         triangle, L or cross: enclosure (held between the arms for at least 80 % of the frames \
+                  after contact), push, pull, pass or no contact; whiskers: Wilson 95 % interval of \
+         enclosure. {}",
+            fmt_num(t.points.num(0, "linkbot0.n")),
+            deg(t.points.num(0, "linkbot0.theta_c")),
+            deg(t.points.num(0, "linkbot0.alpha_s")),
+            size_note(runs, t.points.rows.len(), true)
+        ),
+    ))
+}
+
+/// Inputs: `[tables/enclosure, runs/enclosure]`.
+pub fn enclosure_snapshots(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    let pts = load_all(c.input(1)?)?;
+    let mut snapshots = Vec::new();
+    let mut objects = Vec::new();
+    let mut what = Vec::new();
+    // A 3-column grid fits the 4:3 canvas at equal aspect far better than one row of five.
+    let spacing = 16.0;
+    for (k, p) in pts.iter().enumerate() {
+        let shape = p
+            .data
+            .scene
+            .objects
+            .first()
+            .map_or("object".to_string(), |o| o.kind.clone());
+        // Prefer a full-track run classified as enclosure, so the picture shows the outcome.
+        let point = p.data.index as f64;
+        let class_of = |seed: i64| {
+            (0..t.runs.rows.len())
+                .find(|&r| {
+                    t.runs.num(r, "point") == point && t.runs.num(r, "seed_index") == seed as f64
+                })
+                .map(|r| t.runs.text(r, "transport").to_string())
+                .unwrap_or_default()
+        };
+        let r = (0..p.full_runs())
+            .find(|&r| class_of(p.data.seed_index[r]) == "enclosure")
+            .unwrap_or(0);
+        // The frame (after the 2 s approach) where the chain is closest around the object:
+        // mean distance of its bots from the object's centroid.
+        let closeness = |f: usize| {
+            let o = p.data.object_at(r, f, 0);
+            p.chain_at(r, f).map_or(f64::INFINITY, |(x, y)| {
+                x.iter()
+                    .zip(&y)
+                    .map(|(a, b)| (a - o[0]).hypot(b - o[1]))
+                    .sum::<f64>()
+                    / x.len().max(1) as f64
+            })
+        };
+        let from = p.frame_at(2.0);
+        let f = (from..p.data.frames)
+            .min_by(|&a, &b| closeness(a).total_cmp(&closeness(b)))
+            .unwrap_or(from);
+        let Some((x, y)) = p.chain_at(r, f) else {
+            continue;
+        };
+        let Some(outline) = p.object_outline(r, f, 0) else {
+            continue;
+        };
+        let o = p.data.object_at(r, f, 0);
+        let (col, line) = ((k % 3) as f64, (k / 3) as f64);
+        let (dx, dy) = (col * spacing - o[0], -line * spacing - o[1]);
+        snapshots.push(ChainSnapshot {
+            label: shape.clone(),
+            x: x.iter().map(|v| v + dx).collect(),
+            y: y.iter().map(|v| v + dy).collect(),
+            diameter: p.d(),
+        });
+        objects.push(outline.iter().map(|(a, b)| (a + dx, b + dy)).collect());
+        what.push(format!(
+            "{shape}: seed {} ({}) at t = {} s",
+            p.data.seed_index[r],
+            class_of(p.data.seed_index[r]),
+            fmt_num(p.data.time[f])
+        ));
+    }
+    if snapshots.is_empty() {
+        return Err(Error::Data(
+            "enclosure: no full-chain tracks to draw".into(),
+        ));
+    }
+    let first = &pts[0];
+    let fig = Trajectories {
+        title: "Enclosure: the chain closest around each shape".into(),
+        x: cm("x (shapes side by side)"),
+        y: cm("y (shapes side by side)"),
+        objects,
+        snapshots,
+        legend: Corner::LowerRight,
+        ..Default::default()
+    };
+    let plot = Plot::Trajectories(fig);
+    Ok(Figure::new(
+        plot,
+        format!(
+            "The link-bot (N = {}, αs = {}) and each object at the frame after 2 s where the chain's \
+         bots are on average closest to the object's centroid, each panel centred on its object \
+         and laid out on a grid ({spacing} cm apart); a full-track run classified as enclosure \
+         where there is one: {}. Full-chain tracks: {} of the {} runs per shape.",
+            fmt_num(first.data.param("linkbot0.n")),
+            deg(first.data.param("linkbot0.alpha_s")),
+            what.join("; "),
+            first.full_runs(),
+            first.data.runs
+        ),
+    ))
+}
