@@ -1,14 +1,8 @@
 //! Code versions for `linkbots reproduce`: a hash of the sources of every crate, so a stage
 //! reruns when the code it depends on changed (and only then).
 
+use linkbots_fingerprint::Hasher;
 use std::path::Path;
-
-fn fnv(h: &mut u64, bytes: &[u8]) {
-    for &b in bytes {
-        *h ^= u64::from(b);
-        *h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-}
 
 fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
     let Ok(rd) = std::fs::read_dir(dir) else {
@@ -38,16 +32,17 @@ fn main() {
         walk(&dir.join("src"), &mut files);
         files.push(dir.join("Cargo.toml"));
         files.sort();
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut h = Hasher::new();
         for f in files {
-            fnv(&mut h, f.to_string_lossy().as_bytes());
+            h.write(f.to_string_lossy().as_bytes());
             if let Ok(b) = std::fs::read(&f) {
-                fnv(&mut h, &b);
+                h.write(&b);
             }
         }
         println!(
-            "cargo::rustc-env=LINKBOTS_CODE_{}={h:016x}",
-            krate.to_uppercase()
+            "cargo::rustc-env=LINKBOTS_CODE_{}={}",
+            krate.to_uppercase(),
+            h.hex()
         );
     }
 }

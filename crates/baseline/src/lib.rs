@@ -31,17 +31,8 @@ pub mod store;
 
 pub use check::{CheckOptions, CheckReport, UpdateOptions, run_check, run_update};
 
-/// FNV-1a, 64 bit, as hex: the same stable hash the ensemble crate uses for sweep fingerprints
-/// (std's hasher is not stable across Rust versions).
-pub fn fnv_hex(parts: &[&[u8]]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for p in parts {
-        for &b in *p {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-        h ^= 0xff;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+/// Fingerprint of `parts` as hex: the workspace's one stable hash (the one sweep fingerprints
+/// use), every part followed by a 0xff byte, as stored in existing baselines.
+pub(crate) fn fnv_hex(parts: &[&[u8]]) -> String {
+    linkbots_fingerprint::hex(linkbots_fingerprint::hash_parts(parts, 0xff))
 }

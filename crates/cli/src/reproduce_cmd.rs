@@ -35,35 +35,12 @@ fn code_version(kind: &str) -> String {
 /// Hash of the binary's figure wiring (`figures.rs`), embedded at compile time.
 const FIGURES_CODE: &str = {
     const SRC: &[u8] = include_bytes!("figures.rs");
-    const H: u64 = fnv1a_const(SRC);
-    const HEX: [u8; 16] = hex16(H);
+    const HEX: [u8; 16] = linkbots_fingerprint::hex_digits(linkbots_fingerprint::fnv1a(SRC));
     match std::str::from_utf8(&HEX) {
         Ok(s) => s,
         Err(_) => "figures",
     }
 };
-
-const fn fnv1a_const(b: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut i = 0;
-    while i < b.len() {
-        h ^= b[i] as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        i += 1;
-    }
-    h
-}
-
-const fn hex16(h: u64) -> [u8; 16] {
-    let digits = b"0123456789abcdef";
-    let mut out = [0u8; 16];
-    let mut i = 0;
-    while i < 16 {
-        out[i] = digits[((h >> (60 - 4 * i)) & 0xf) as usize];
-        i += 1;
-    }
-    out
-}
 
 /// A stage parameter for the active profile: `key = {quick = 16, paper = 1000}` picks by
 /// profile, a plain value applies to every profile, and the profile table is the fallback.

@@ -123,30 +123,16 @@ impl Sweep {
     /// count (which `--seeds` can override) and every resolved scene. Stored in `sweep.lock` and
     /// in every file, so results of two different sweeps are never mixed.
     pub fn fingerprint(&self) -> String {
-        let mut h = Fnv::new();
-        h.feed(self.text.as_bytes());
-        h.feed(format!("\0seeds={}\0base_seed={}\0", self.seeds, self.base_seed).as_bytes());
+        // The workspace's one hash: stable across Rust versions and platforms (std's hasher is
+        // not), and "same sweep or not" needs no cryptographic strength.
+        let mut h = linkbots_fingerprint::Hasher::new();
+        h.write(self.text.as_bytes());
+        h.write(format!("\0seeds={}\0base_seed={}\0", self.seeds, self.base_seed).as_bytes());
         for p in &self.points {
-            h.feed(p.scene_text.as_bytes());
-            h.feed(b"\0");
+            h.write(p.scene_text.as_bytes());
+            h.write(b"\0");
         }
-        format!("{:016x}", h.0)
-    }
-}
-
-/// FNV-1a, 64 bit: stable across Rust versions and platforms (std's hasher is not), and a
-/// fingerprint for "same sweep or not" needs no cryptographic strength.
-struct Fnv(u64);
-
-impl Fnv {
-    fn new() -> Self {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-    fn feed(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 ^= u64::from(b);
-            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
-        }
+        h.hex()
     }
 }
 

@@ -1,26 +1,9 @@
-//! Content hashes of files and directory trees (FNV-1a, 64 bit): cheap, dependency-free, and
-//! stable across platforms. Not cryptographic: it detects changes, not tampering.
+//! Content hashes of files and directory trees, with the workspace's one hash
+//! ([`linkbots_fingerprint`], FNV-1a 64 bit): cheap and stable across platforms. Not
+//! cryptographic: it detects changes, not tampering.
 
+use linkbots_fingerprint::Hasher;
 use std::path::Path;
-
-/// FNV-1a of a byte string.
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
-fn fold(h: u64, bytes: &[u8]) -> u64 {
-    let mut h = h;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
 
 /// Hash of a file's bytes, or of a directory's files (sorted relative paths and contents);
 /// `None` if the path does not exist. Files ending in `.partial` (unfinished writes) and the
@@ -29,7 +12,7 @@ pub fn hash_path(path: &Path) -> Result<Option<String>, String> {
     if !path.exists() {
         return Ok(None);
     }
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = Hasher::new();
     let mut files = Vec::new();
     collect(path, path, &mut files)?;
     files.sort();
@@ -41,11 +24,11 @@ pub fn hash_path(path: &Path) -> Result<Option<String>, String> {
         };
         let bytes =
             std::fs::read(&full).map_err(|e| format!("cannot read {}: {e}", full.display()))?;
-        h = fold(h, rel.as_bytes());
-        h = fold(h, &[0]);
-        h = fold(h, &bytes);
+        h.write(rel.as_bytes());
+        h.write(&[0]);
+        h.write(&bytes);
     }
-    Ok(Some(format!("{h:016x}")))
+    Ok(Some(h.hex()))
 }
 
 fn collect(root: &Path, p: &Path, out: &mut Vec<String>) -> Result<(), String> {

@@ -12,9 +12,10 @@
 mod hash;
 mod manifest;
 
-pub use hash::{fnv1a, hash_path};
+pub use hash::hash_path;
 pub use manifest::{Manifest, Stage, load, parse};
 
+use linkbots_fingerprint::{fnv1a, hex};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -102,7 +103,7 @@ fn outputs_hash(outs: &[PathBuf]) -> Option<String> {
         h.push_str(&hash_path(o).ok()??);
         h.push(';');
     }
-    Some(format!("{:016x}", fnv1a(h.as_bytes())))
+    Some(hex(fnv1a(h.as_bytes())))
 }
 
 /// Runs every stale stage of `manifest` in dependency order and returns what happened, in
@@ -154,7 +155,7 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
             };
             deps.push_str(&format!("in {inp}={h}\n"));
         }
-        let deps_hash = format!("{:016x}", fnv1a(deps.as_bytes()));
+        let deps_hash = hex(fnv1a(deps.as_bytes()));
         let recorded = lock
             .lock()
             .map_err(|_| "lock poisoned")?
