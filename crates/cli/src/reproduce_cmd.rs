@@ -183,10 +183,10 @@ fn run_stage(
 
 /// Runs (or, with `dry_run`, lists) the stale stages of a manifest.
 pub fn run(manifest: &Path, profile: &str, jobs: usize, dry_run: bool) -> Result<(), String> {
-    let m = linkbots_pipeline::load(manifest)?;
+    let m = linkbots_pipeline::load(manifest).map_err(|e| e.to_string())?;
     if dry_run {
         println!("stage graph of {} (profile {profile}):", manifest.display());
-        for i in m.order()? {
+        for i in m.order().map_err(|e| e.to_string())? {
             let st = &m.stages[i];
             let up: Vec<&str> = m
                 .upstream(i)
@@ -215,7 +215,7 @@ pub fn run(manifest: &Path, profile: &str, jobs: usize, dry_run: bool) -> Result
     };
     let exec =
         |st: &Stage, prof: &toml::Table, outs: &[PathBuf]| run_stage(&m, profile, st, prof, outs);
-    let reports = linkbots_pipeline::reproduce(&m, &opts, &exec)?;
+    let reports = linkbots_pipeline::reproduce(&m, &opts, &exec).map_err(|e| e.to_string())?;
     let mut ran = 0;
     for r in &reports {
         match &r.action {

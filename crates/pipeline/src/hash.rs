@@ -2,13 +2,14 @@
 //! ([`linkbots_fingerprint`], FNV-1a 64 bit): cheap and stable across platforms. Not
 //! cryptographic: it detects changes, not tampering.
 
+use crate::Error;
 use linkbots_fingerprint::Hasher;
 use std::path::Path;
 
 /// Hash of a file's bytes, or of a directory's files (sorted relative paths and contents);
 /// `None` if the path does not exist. Files ending in `.partial` (unfinished writes) and the
 /// lock file are ignored.
-pub fn hash_path(path: &Path) -> Result<Option<String>, String> {
+pub fn hash_path(path: &Path) -> Result<Option<String>, Error> {
     if !path.exists() {
         return Ok(None);
     }
@@ -22,8 +23,10 @@ pub fn hash_path(path: &Path) -> Result<Option<String>, String> {
         } else {
             path.join(&rel)
         };
-        let bytes =
-            std::fs::read(&full).map_err(|e| format!("cannot read {}: {e}", full.display()))?;
+        let bytes = std::fs::read(&full).map_err(|source| Error::ReadFile {
+            path: full.clone(),
+            source,
+        })?;
         h.write(rel.as_bytes());
         h.write(&[0]);
         h.write(&bytes);
@@ -31,7 +34,7 @@ pub fn hash_path(path: &Path) -> Result<Option<String>, String> {
     Ok(Some(h.hex()))
 }
 
-fn collect(root: &Path, p: &Path, out: &mut Vec<String>) -> Result<(), String> {
+fn collect(root: &Path, p: &Path, out: &mut Vec<String>) -> Result<(), Error> {
     if p.is_file() {
         let rel = p
             .strip_prefix(root)
@@ -42,9 +45,12 @@ fn collect(root: &Path, p: &Path, out: &mut Vec<String>) -> Result<(), String> {
         }
         return Ok(());
     }
-    let rd = std::fs::read_dir(p).map_err(|e| format!("cannot list {}: {e}", p.display()))?;
-    for e in rd {
-        let e = e.map_err(|e| format!("cannot list {}: {e}", p.display()))?;
+    let list_error = |source| Error::ListDir {
+        path: p.to_path_buf(),
+        source,
+    };
+    for e in std::fs::read_dir(p).map_err(list_error)? {
+        let e = e.map_err(list_error)?;
         collect(root, &e.path(), out)?;
     }
     Ok(())

@@ -9,9 +9,11 @@
 //! `dvc.lock`). What a kind does is not known here: the caller passes an executor, which keeps
 //! this crate free of the engine, the analysis and the plots.
 
+mod error;
 mod hash;
 mod manifest;
 
+pub use error::Error;
 pub use hash::hash_path;
 pub use manifest::{Manifest, Stage, load, parse};
 
@@ -48,17 +50,20 @@ struct Lock {
 }
 
 impl Lock {
-    fn read(path: &Path) -> Result<Lock, String> {
+    fn read(path: &Path) -> Result<Lock, Error> {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Lock::default()),
-            Err(e) => return Err(format!("{}: cannot read lock file: {e}", path.display())),
+            Err(source) => {
+                return Err(Error::ReadLock {
+                    path: path.to_path_buf(),
+                    source,
+                });
+            }
         };
-        let table: toml::Table = text.parse().map_err(|e| {
-            format!(
-                "{}: corrupt lock file ({e}); delete it to rerun everything",
-                path.display()
-            )
+        let table: toml::Table = text.parse().map_err(|source| Error::CorruptLock {
+            path: path.to_path_buf(),
+            source,
         })?;
         let mut entries = BTreeMap::new();
         for (name, v) in table {
@@ -71,7 +76,7 @@ impl Lock {
         Ok(Lock { entries })
     }
 
-    fn write(&self, path: &Path) -> Result<(), String> {
+    fn write(&self, path: &Path) -> Result<(), Error> {
         let mut text = String::from(
             "# Written by `linkbots reproduce`: hashes of what each stage last ran with.\n",
         );
@@ -81,7 +86,10 @@ impl Lock {
         let tmp = path.with_extension("lock.partial");
         std::fs::write(&tmp, text)
             .and_then(|()| std::fs::rename(&tmp, path))
-            .map_err(|e| format!("{}: cannot write lock file: {e}", path.display()))
+            .map_err(|source| Error::WriteLock {
+                path: path.to_path_buf(),
+                source,
+            })
     }
 }
 
@@ -109,27 +117,27 @@ fn outputs_hash(outs: &[PathBuf]) -> Option<String> {
 /// Runs every stale stage of `manifest` in dependency order and returns what happened, in
 /// topological order. Upstream outputs are hashed after they are (re)made, so a downstream stage
 /// reruns exactly when something it reads changed.
-pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Report>, String> {
-    let profile = m.profiles.get(opts.profile).ok_or_else(|| {
-        let names: Vec<&String> = m.profiles.keys().collect();
-        format!(
-            "{}: unknown profile \"{}\"; the manifest defines: {names:?}",
-            m.path.display(),
-            opts.profile
-        )
-    })?;
+pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Report>, Error> {
+    let profile = m
+        .profiles
+        .get(opts.profile)
+        .ok_or_else(|| Error::UnknownProfile {
+            path: m.path.clone(),
+            profile: opts.profile.to_string(),
+            defined: m.profiles.keys().cloned().collect(),
+        })?;
     let order = m.order()?;
     let lock_path = m.lock_path();
     let lock = Mutex::new(Lock::read(&lock_path)?);
     let reports: Mutex<HashMap<usize, Report>> = Mutex::new(HashMap::new());
     let done: Mutex<Vec<bool>> = Mutex::new(vec![false; m.stages.len()]);
-    let failed: Mutex<Option<String>> = Mutex::new(None);
+    let failed: Mutex<Option<Error>> = Mutex::new(None);
     let deps_of: Vec<Vec<usize>> = (0..m.stages.len()).map(|i| m.upstream(i)).collect();
     let claimed: Mutex<Vec<bool>> = Mutex::new(vec![false; m.stages.len()]);
     let profile_text = toml::Value::Table(profile.clone()).to_string();
 
     // One stage: hash what it depends on, compare with the lock, run if stale.
-    let process = |i: usize| -> Result<(), String> {
+    let process = |i: usize| -> Result<(), Error> {
         let st = &m.stages[i];
         let outs: Vec<PathBuf> = st.outputs.iter().map(|o| m.resolve(o)).collect();
         let mut deps = format!(
@@ -145,20 +153,24 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
                 Ok(Some(h)) => h,
                 Ok(None) if opts.dry_run => "(not yet made)".into(),
                 Ok(None) => {
-                    return Err(format!(
-                        "stage \"{}\": input {} does not exist",
-                        st.name,
-                        p.display()
-                    ));
+                    return Err(Error::MissingInput {
+                        stage: st.name.clone(),
+                        input: p,
+                    });
                 }
-                Err(e) => return Err(format!("stage \"{}\": {e}", st.name)),
+                Err(e) => {
+                    return Err(Error::HashInput {
+                        stage: st.name.clone(),
+                        source: Box::new(e),
+                    });
+                }
             };
             deps.push_str(&format!("in {inp}={h}\n"));
         }
         let deps_hash = hex(fnv1a(deps.as_bytes()));
         let recorded = lock
             .lock()
-            .map_err(|_| "lock poisoned")?
+            .map_err(|_| Error::Poisoned("lock poisoned"))?
             .entries
             .get(&st.name)
             .cloned();
@@ -177,37 +189,40 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
                 if !opts.dry_run {
                     for o in &outs {
                         if let Some(parent) = o.parent() {
-                            std::fs::create_dir_all(parent).map_err(|e| {
-                                format!(
-                                    "stage \"{}\": cannot create {}: {e}",
-                                    st.name,
-                                    parent.display()
-                                )
+                            std::fs::create_dir_all(parent).map_err(|source| Error::CreateDir {
+                                stage: st.name.clone(),
+                                dir: parent.to_path_buf(),
+                                source,
                             })?;
                         }
                     }
-                    exec(st, profile, &outs)
-                        .map_err(|e| format!("stage \"{}\" failed: {e}", st.name))?;
+                    exec(st, profile, &outs).map_err(|message| Error::StageFailed {
+                        stage: st.name.clone(),
+                        message,
+                    })?;
                     let Some(oh) = outputs_hash(&outs) else {
-                        return Err(format!(
-                            "stage \"{}\" finished but did not write all of its outputs {:?}",
-                            st.name, st.outputs
-                        ));
+                        return Err(Error::OutputsNotWritten {
+                            stage: st.name.clone(),
+                            outputs: st.outputs.clone(),
+                        });
                     };
-                    let mut l = lock.lock().map_err(|_| "lock poisoned")?;
+                    let mut l = lock.lock().map_err(|_| Error::Poisoned("lock poisoned"))?;
                     l.entries.insert(st.name.clone(), (deps_hash, oh));
                     l.write(&lock_path)?;
                 }
                 Action::Run(why)
             }
         };
-        reports.lock().map_err(|_| "poisoned")?.insert(
-            i,
-            Report {
-                stage: st.name.clone(),
-                action,
-            },
-        );
+        reports
+            .lock()
+            .map_err(|_| Error::Poisoned("poisoned"))?
+            .insert(
+                i,
+                Report {
+                    stage: st.name.clone(),
+                    action,
+                },
+            );
         Ok(())
     };
 
@@ -257,10 +272,15 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
             });
         }
     });
-    if let Some(e) = failed.into_inner().map_err(|_| "poisoned")? {
+    if let Some(e) = failed
+        .into_inner()
+        .map_err(|_| Error::Poisoned("poisoned"))?
+    {
         return Err(e);
     }
-    let mut reports = reports.into_inner().map_err(|_| "poisoned")?;
+    let mut reports = reports
+        .into_inner()
+        .map_err(|_| Error::Poisoned("poisoned"))?;
     Ok(order.iter().filter_map(|i| reports.remove(i)).collect())
 }
 

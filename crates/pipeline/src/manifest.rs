@@ -1,5 +1,6 @@
 //! The manifest: profiles and stages, validated into a graph.
 
+use crate::Error;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
@@ -35,51 +36,45 @@ pub struct Manifest {
     lock: PathBuf,
 }
 
-fn err(path: &Path, msg: String) -> String {
-    format!("{}: {msg}", path.display())
-}
-
-fn strings(v: Option<&Value>, path: &Path, stage: &str, key: &str) -> Result<Vec<String>, String> {
+fn strings(v: Option<&Value>, path: &Path, stage: &str, key: &str) -> Result<Vec<String>, Error> {
+    let not_list = |item_not_string| Error::NotPathList {
+        path: path.to_path_buf(),
+        stage: stage.to_string(),
+        key: key.to_string(),
+        item_not_string,
+    };
     match v {
         None => Ok(Vec::new()),
         Some(Value::Array(a)) => a
             .iter()
-            .map(|x| {
-                x.as_str().map(str::to_string).ok_or_else(|| {
-                    err(
-                        path,
-                        format!("stage \"{stage}\": {key} must be a list of paths (strings)"),
-                    )
-                })
-            })
+            .map(|x| x.as_str().map(str::to_string).ok_or_else(|| not_list(true)))
             .collect(),
-        Some(_) => Err(err(
-            path,
-            format!("stage \"{stage}\": {key} must be a list of paths"),
-        )),
+        Some(_) => Err(not_list(false)),
     }
 }
 
 /// Reads and validates a manifest file.
-pub fn load(path: &Path) -> Result<Manifest, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| err(path, format!("cannot read manifest: {e}")))?;
+pub fn load(path: &Path) -> Result<Manifest, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::ReadManifest {
+        path: path.to_path_buf(),
+        source,
+    })?;
     parse(&text, path)
 }
 
 /// Parses and validates manifest text (`path` locates relative paths and names errors).
-pub fn parse(text: &str, path: &Path) -> Result<Manifest, String> {
-    let t: Table = text
-        .parse()
-        .map_err(|e| err(path, format!("not valid TOML: {e}")))?;
+pub fn parse(text: &str, path: &Path) -> Result<Manifest, Error> {
+    let file = || path.to_path_buf();
+    let t: Table = text.parse().map_err(|source| Error::Syntax {
+        path: file(),
+        source,
+    })?;
     for k in t.keys() {
         if !["root", "lock", "profile", "stage", "description"].contains(&k.as_str()) {
-            return Err(err(
-                path,
-                format!(
-                    "unknown top-level key `{k}`; allowed: root, lock, description, [profile.NAME], [[stage]]"
-                ),
-            ));
+            return Err(Error::UnknownKey {
+                path: file(),
+                key: k.clone(),
+            });
         }
     }
     let dir = path.parent().unwrap_or(Path::new("."));
@@ -97,43 +92,55 @@ pub fn parse(text: &str, path: &Path) -> Result<Manifest, String> {
     let mut profiles = BTreeMap::new();
     if let Some(p) = t.get("profile") {
         let Value::Table(p) = p else {
-            return Err(err(path, "[profile.NAME] must be tables".into()));
+            return Err(Error::ProfilesNotTables { path: file() });
         };
         for (name, v) in p {
             let Value::Table(vals) = v else {
-                return Err(err(path, format!("profile \"{name}\" must be a table")));
+                return Err(Error::ProfileNotTable {
+                    path: file(),
+                    profile: name.clone(),
+                });
             };
             profiles.insert(name.clone(), vals.clone());
         }
     }
     if profiles.is_empty() {
-        return Err(err(
-            path,
-            "no [profile.NAME] table: define at least one profile".into(),
-        ));
+        return Err(Error::NoProfile { path: file() });
     }
     let Some(Value::Array(raw)) = t.get("stage") else {
-        return Err(err(path, "no [[stage]] tables".into()));
+        return Err(Error::NoStages { path: file() });
     };
     let mut stages = Vec::new();
     for (i, s) in raw.iter().enumerate() {
         let Value::Table(s) = s else {
-            return Err(err(path, format!("stage {i} is not a table")));
+            return Err(Error::StageNotTable {
+                path: file(),
+                index: i,
+            });
         };
         let name = s
             .get("name")
             .and_then(Value::as_str)
-            .ok_or_else(|| err(path, format!("stage {i} has no name")))?
+            .ok_or_else(|| Error::StageWithoutName {
+                path: file(),
+                index: i,
+            })?
             .to_string();
         let kind = s
             .get("kind")
             .and_then(Value::as_str)
-            .ok_or_else(|| err(path, format!("stage \"{name}\" has no kind")))?
+            .ok_or_else(|| Error::StageWithoutKind {
+                path: file(),
+                stage: name.clone(),
+            })?
             .to_string();
         let inputs = strings(s.get("inputs"), path, &name, "inputs")?;
         let outputs = strings(s.get("outputs"), path, &name, "outputs")?;
         if outputs.is_empty() {
-            return Err(err(path, format!("stage \"{name}\" declares no outputs")));
+            return Err(Error::NoOutputs {
+                path: file(),
+                stage: name,
+            });
         }
         let mut params = s.clone();
         for k in ["name", "kind", "inputs", "outputs"] {
@@ -190,36 +197,36 @@ impl Manifest {
         v
     }
 
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), Error> {
         let mut names = BTreeMap::new();
         let mut outs: BTreeMap<&str, &str> = BTreeMap::new();
         for s in &self.stages {
             if names.insert(s.name.as_str(), ()).is_some() {
-                return Err(err(
-                    &self.path,
-                    format!("two stages are named \"{}\"", s.name),
-                ));
+                return Err(Error::DuplicateStage {
+                    path: self.path.clone(),
+                    stage: s.name.clone(),
+                });
             }
             for o in &s.outputs {
                 if let Some(other) = outs.insert(o.as_str(), s.name.as_str()) {
-                    return Err(err(
-                        &self.path,
-                        format!("stages \"{other}\" and \"{}\" both write {o}", s.name),
-                    ));
+                    return Err(Error::DuplicateOutput {
+                        path: self.path.clone(),
+                        first: other.to_string(),
+                        second: s.name.clone(),
+                        output: o.clone(),
+                    });
                 }
             }
         }
         for s in &self.stages {
             for inp in &s.inputs {
                 if self.producer(inp).is_none() && !self.resolve(inp).exists() {
-                    return Err(err(
-                        &self.path,
-                        format!(
-                            "stage \"{}\": input {inp} is produced by no stage and does not exist ({})",
-                            s.name,
-                            self.resolve(inp).display()
-                        ),
-                    ));
+                    return Err(Error::UnmadeInput {
+                        path: self.path.clone(),
+                        stage: s.name.clone(),
+                        input: inp.clone(),
+                        resolved: self.resolve(inp),
+                    });
                 }
             }
         }
@@ -228,7 +235,7 @@ impl Manifest {
 
     /// Stages in an order where every stage comes after the stages it reads from; an error
     /// naming a stage on a cycle otherwise.
-    pub fn order(&self) -> Result<Vec<usize>, String> {
+    pub fn order(&self) -> Result<Vec<usize>, Error> {
         let n = self.stages.len();
         // 0 = new, 1 = on the stack, 2 = done.
         let mut state = vec![0u8; n];
@@ -238,17 +245,14 @@ impl Manifest {
             i: usize,
             state: &mut [u8],
             out: &mut Vec<usize>,
-        ) -> Result<(), String> {
+        ) -> Result<(), Error> {
             match state[i] {
                 2 => return Ok(()),
                 1 => {
-                    return Err(err(
-                        &m.path,
-                        format!(
-                            "stage \"{}\" is on a cycle (it depends on its own outputs)",
-                            m.stages[i].name
-                        ),
-                    ));
+                    return Err(Error::Cycle {
+                        path: m.path.clone(),
+                        stage: m.stages[i].name.clone(),
+                    });
                 }
                 _ => {}
             }

@@ -156,7 +156,11 @@ fn interrupted_run_resumes_where_it_stopped() {
         &fake(&m, &n, Some("analyze")),
     )
     .unwrap_err();
-    assert!(e.contains("stage \"analyze\" failed"), "{e}");
+    assert!(
+        matches!(&e, Error::StageFailed { stage, .. } if stage == "analyze"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("stage \"analyze\" failed"), "{e}");
     let r = reproduce(&m, &opts("quick"), &fake(&m, &n, None)).unwrap();
     let again = ran(&r);
     assert!(again.contains(&"analyze".to_string()) && again.contains(&"fig".to_string()));
@@ -196,12 +200,15 @@ fn bad_manifests_name_the_stage() {
         "inputs = [\"figures/a.txt\"]",
     );
     let e = parse(&cycle, &p).unwrap_err();
+    assert!(matches!(e, Error::Cycle { .. }), "{e}");
+    let e = e.to_string();
     assert!(e.contains("cycle") && e.contains("stage \""), "{e}");
     let e = parse(
         &MANIFEST.replace("sweeps/b.toml", "sweeps/missing.toml"),
         &p,
     )
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(
         e.contains("stage \"ens-b\"") && e.contains("produced by no stage"),
         "{e}"
@@ -210,7 +217,8 @@ fn bad_manifests_name_the_stage() {
         &MANIFEST.replace("outputs = [\"runs/b\"]", "outputs = [\"runs/a\"]"),
         &p,
     )
-    .unwrap_err();
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("both write runs/a"), "{e}");
     let m = parse(MANIFEST, &p).unwrap();
     let n = AtomicUsize::new(0);
@@ -223,5 +231,86 @@ fn bad_manifests_name_the_stage() {
         &fake(&m, &n, None),
     )
     .unwrap_err();
+    assert!(
+        matches!(&e, Error::UnknownProfile { defined, .. } if !defined.is_empty()),
+        "{e}"
+    );
+    let e = e.to_string();
     assert!(e.contains("unknown profile \"huge\""), "{e}");
+}
+
+/// The messages are the same text the crate gave before its errors were typed (the expected
+/// strings were checked against the earlier String errors).
+#[test]
+fn manifest_messages_keep_their_text() {
+    let p = Path::new("/x/pipelines/m.toml");
+    let msg = |text: &str| parse(text, p).unwrap_err().to_string();
+    let f = "/x/pipelines/m.toml";
+    let stage = "[profile.q]\n[[stage]]\n";
+    let cases = [
+        (
+            "foo = 1".to_string(),
+            format!(
+                "{f}: unknown top-level key `foo`; allowed: root, lock, description, [profile.NAME], [[stage]]"
+            ),
+        ),
+        (
+            String::new(),
+            format!("{f}: no [profile.NAME] table: define at least one profile"),
+        ),
+        (
+            "profile = 1".into(),
+            format!("{f}: [profile.NAME] must be tables"),
+        ),
+        (
+            "[profile]\nq = 1".into(),
+            format!("{f}: profile \"q\" must be a table"),
+        ),
+        ("[profile.q]\n".into(), format!("{f}: no [[stage]] tables")),
+        (
+            "stage = [1]\n[profile.q]\n".into(),
+            format!("{f}: stage 0 is not a table"),
+        ),
+        (
+            format!("{stage}kind = \"k\""),
+            format!("{f}: stage 0 has no name"),
+        ),
+        (
+            format!("{stage}name = \"a\""),
+            format!("{f}: stage \"a\" has no kind"),
+        ),
+        (
+            format!("{stage}name = \"a\"\nkind = \"k\"\noutputs = \"o\""),
+            format!("{f}: stage \"a\": outputs must be a list of paths"),
+        ),
+        (
+            format!("{stage}name = \"a\"\nkind = \"k\"\noutputs = [1]"),
+            format!("{f}: stage \"a\": outputs must be a list of paths (strings)"),
+        ),
+        (
+            format!("{stage}name = \"a\"\nkind = \"k\""),
+            format!("{f}: stage \"a\" declares no outputs"),
+        ),
+        (
+            format!(
+                "{stage}name = \"a\"\nkind = \"k\"\noutputs = [\"o\"]\n[[stage]]\nname = \"a\"\nkind = \"k\"\noutputs = [\"p\"]"
+            ),
+            format!("{f}: two stages are named \"a\""),
+        ),
+        (
+            format!("{stage}name = \"a\"\nkind = \"k\"\ninputs = [\"o\"]\noutputs = [\"o\"]"),
+            format!("{f}: stage \"a\" is on a cycle (it depends on its own outputs)"),
+        ),
+    ];
+    for (text, want) in cases {
+        assert_eq!(msg(&text), want, "for:\n{text}");
+    }
+    assert!(msg("[").starts_with(&format!("{f}: not valid TOML: ")));
+    let e = load(Path::new("/nonexistent/m.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("/nonexistent/m.toml: cannot read manifest: "),
+        "{e}"
+    );
 }
