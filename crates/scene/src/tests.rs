@@ -1,6 +1,7 @@
 //! Bad input: every rejected case names the file, the line, the field and the allowed range.
 
 use super::*;
+use linkbots_sim::scene::Wall;
 
 const GOOD: &str = r#"
 [integrator]
@@ -171,4 +172,26 @@ fn explicit_positions() {
     assert_eq!((s.linkbots[0].x, s.linkbots[0].y), (0.0, -5.0));
     let e = err_of(&GOOD.replace("position = [0, -5]", "positions = [[0, 0], [2, 0]]"));
     assert!(e.to_string().contains("2 points given, but n = 7"), "{e}");
+}
+
+#[test]
+fn overlapping_bots_name_the_table_of_the_first_chain() {
+    let e = err_of(&format!(
+        "{GOOD}\n[[bot]]\nposition = [50, 50]\n\n[[bot]]\nposition = [50, 50.5]\n"
+    ));
+    assert_eq!(e.field, "bot[0].position", "{e}");
+    assert!(
+        e.message
+            .starts_with("initial bots overlap: bot 0 of linkbot 1 and bot 0 of linkbot 2 overlap"),
+        "{e}"
+    );
+    let e = err_of(&format!(
+        "{GOOD}\n[[linkbot]]\nn = 3\nposition = [0, -5.5]\n"
+    ));
+    assert_eq!(e.field, "linkbot[0].position", "{e}");
+    let e = err_of(&format!(
+        "{GOOD}\n[[linkbot]]\nn = 3\nposition = [30, 0]\n\n[[wall]]\nsegment = [[25, 0], [35, 0]]\n"
+    ));
+    assert_eq!(e.field, "linkbot[1].position", "{e}");
+    assert!(e.message.contains("of linkbot 1 "), "{e}");
 }

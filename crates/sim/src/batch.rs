@@ -58,6 +58,9 @@ pub struct Failure {
 pub struct InitError {
     /// What overlapped.
     pub message: String,
+    /// The chain (linkbot index in the plan's chain order) of the first overlapping bot or link,
+    /// so a caller can point at the scene table it came from without parsing `message`.
+    pub chain: usize,
 }
 
 impl std::fmt::Display for InitError {
@@ -202,10 +205,11 @@ fn draw_initial(plan: &Plan, mut uniform: impl FnMut() -> f64) -> Initial {
     Initial { pos, phi, obj }
 }
 
-/// The first overlap in an initial configuration, as a message; `None` if it is clean.
+/// The first overlap in an initial configuration, as the chain of the first bot or link named
+/// and a message; `None` if it is clean.
 ///
 /// Bots may touch but not overlap by more than 1e-9 cm; bots must not sit inside walls or objects.
-fn overlap(plan: &Plan, init: &Initial) -> Option<String> {
+fn overlap(plan: &Plan, init: &Initial) -> Option<(usize, String)> {
     let d = plan.d;
     let tol = 1e-9;
     let n = init.pos.len();
@@ -219,8 +223,11 @@ fn overlap(plan: &Plan, init: &Initial) -> Option<String> {
             if r < d - tol {
                 let (ci, bi) = chain_bot(i);
                 let (cj, bj) = chain_bot(j);
-                return Some(format!(
-                    "bot {bi} of linkbot {ci} and bot {bj} of linkbot {cj} overlap: centres {r:.4} cm apart, less than d = {d} cm"
+                return Some((
+                    ci,
+                    format!(
+                        "bot {bi} of linkbot {ci} and bot {bj} of linkbot {cj} overlap: centres {r:.4} cm apart, less than d = {d} cm"
+                    ),
                 ));
             }
         }
@@ -229,8 +236,11 @@ fn overlap(plan: &Plan, init: &Initial) -> Option<String> {
             let r = dist2(init.pos[i], q).sqrt();
             if r < plan.radius - tol {
                 let (ci, bi) = chain_bot(i);
-                return Some(format!(
-                    "bot {bi} of linkbot {ci} overlaps wall {wi}: centre {r:.4} cm from it, less than d/2"
+                return Some((
+                    ci,
+                    format!(
+                        "bot {bi} of linkbot {ci} overlaps wall {wi}: centre {r:.4} cm from it, less than d/2"
+                    ),
                 ));
             }
         }
@@ -238,9 +248,12 @@ fn overlap(plan: &Plan, init: &Initial) -> Option<String> {
             let sd = distance_to_object(init.pos[i], init.obj[oi], &o.spec.shape);
             if sd < plan.radius - tol {
                 let (ci, bi) = chain_bot(i);
-                return Some(format!(
-                    "bot {bi} of linkbot {ci} overlaps object {oi} ({}): {sd:.4} cm from its surface",
-                    o.spec.kind
+                return Some((
+                    ci,
+                    format!(
+                        "bot {bi} of linkbot {ci} overlaps object {oi} ({}): {sd:.4} cm from its surface",
+                        o.spec.kind
+                    ),
                 ));
             }
         }
@@ -253,17 +266,21 @@ fn overlap(plan: &Plan, init: &Initial) -> Option<String> {
             if let crate::scene::Wall::Segment { a, b } = *w
                 && segments_cross(p, q, a, b)
             {
-                return Some(format!(
-                    "the link at bot {bi} of linkbot {ci} crosses wall {wi}"
+                return Some((
+                    ci,
+                    format!("the link at bot {bi} of linkbot {ci} crosses wall {wi}"),
                 ));
             }
         }
         for e in &plan.wall_points {
             let n = crate::geometry::nearest_on_segment(*e, p, q);
             if dist2(*e, n) < plan.bar_radius * plan.bar_radius {
-                return Some(format!(
-                    "the link at bot {bi} of linkbot {ci} lies on a wall end point ({:.3}, {:.3})",
-                    e[0], e[1]
+                return Some((
+                    ci,
+                    format!(
+                        "the link at bot {bi} of linkbot {ci} lies on a wall end point ({:.3}, {:.3})",
+                        e[0], e[1]
+                    ),
                 ));
             }
         }
@@ -290,7 +307,7 @@ pub fn check_initial_overlap(plan: &Plan) -> Result<(), InitError> {
     }
     let init = draw_initial(&unjittered, || 0.0);
     match overlap(&unjittered, &init) {
-        Some(message) => Err(InitError { message }),
+        Some((chain, message)) => Err(InitError { message, chain }),
         None => Ok(()),
     }
 }
@@ -364,12 +381,13 @@ impl Batch {
                 let init = draw_initial(plan, || b.rng.symmetric_lane(l));
                 match overlap(plan, &init) {
                     None => break init,
-                    Some(msg) if tries + 1 >= MAX_REDRAWS => {
+                    Some((chain, msg)) if tries + 1 >= MAX_REDRAWS => {
                         return Err(InitError {
                             message: format!(
                                 "no non-overlapping initial condition in {MAX_REDRAWS} draws of the jitter (replica {}): {msg}",
                                 replicas[l]
                             ),
+                            chain,
                         });
                     }
                     Some(_) => tries += 1,

@@ -1,0 +1,135 @@
+//! One `[[linkbot]]` chain: size, joint angles, placement or explicit positions, inverted links.
+
+use crate::SceneError;
+use crate::field::FieldPath;
+use crate::read::{Cx, describe, section_keys};
+use linkbots_sim::params::Section;
+use linkbots_sim::scene::{LinkbotSpec, Shape};
+use toml::{Table, Value};
+
+impl Cx<'_> {
+    pub(crate) fn linkbot(&self, t: &Table, i: usize, d: f64) -> Result<LinkbotSpec, SceneError> {
+        let at = FieldPath::item("linkbot", i, "");
+        let mut keys = section_keys(Section::Linkbot);
+        keys.extend([
+            "inverted",
+            "position",
+            "heading",
+            "shape",
+            "positions",
+            "jitter",
+        ]);
+        self.unknown_keys(t, &keys, &at)?;
+        let g = |k| self.param(t, Section::Linkbot, k, &at);
+        let n = g("n")? as usize;
+        if n.is_multiple_of(2) {
+            return Err(self.err(
+                &FieldPath::item("linkbot", i, "n"),
+                format!("n = {n} is even; a V needs an odd number of bots, allowed: odd integers in [3, 31]"),
+            ));
+        }
+        let l = g("l")?;
+        if l <= d {
+            return Err(self.err(
+                &FieldPath::item("linkbot", i, "l"),
+                format!(
+                    "l = {l} cm must exceed the bot diameter d = {d} cm (allowed: ({d}, 10] cm)"
+                ),
+            ));
+        }
+        let (pos, heading, jitter) = self.placement(t, &at)?;
+        let mut shape = self
+            .choice(t, "shape", &[("neutral", 0u8), ("straight", 1u8)], 0u8, &at)
+            .map(|k| {
+                if k == 0 {
+                    Shape::Neutral
+                } else {
+                    Shape::Straight
+                }
+            })?;
+        if let Some(v) = t.get("positions") {
+            let p = FieldPath::item("linkbot", i, "positions");
+            if t.get("shape").is_some() {
+                return Err(self.err(&p, "give either shape or positions, not both".into()));
+            }
+            let Value::Array(items) = v else {
+                return Err(self.err(
+                    &p,
+                    format!(
+                        "expected a list of {n} points [x, y] in cm, found {}",
+                        v.type_str()
+                    ),
+                ));
+            };
+            if items.len() != n {
+                return Err(self.err(
+                    &p,
+                    format!(
+                        "{} points given, but n = {n}: give one [x, y] per bot",
+                        items.len()
+                    ),
+                ));
+            }
+            let pts = items
+                .iter()
+                .map(|q| self.point(q, &p))
+                .collect::<Result<Vec<_>, _>>()?;
+            if jitter.shape != 0.0 {
+                return Err(self.err(
+                    &FieldPath::item("linkbot", i, "jitter"),
+                    "shape jitter needs a generated shape (neutral); explicit positions take position and heading jitter only".into(),
+                ));
+            }
+            shape = Shape::Explicit(pts);
+        }
+        // With explicit positions the chain's reference point is its centre bot.
+        let pos = match &shape {
+            Shape::Explicit(p) => p[(n - 1) / 2],
+            _ => pos,
+        };
+        let inverted = self.inverted(t, i, n)?;
+        Ok(LinkbotSpec {
+            n,
+            l,
+            theta_c: g("theta_c")?.to_radians(),
+            theta_s: g("theta_s")?.to_radians(),
+            alpha_s: g("alpha_s")?.to_radians(),
+            inverted,
+            chirality: 1.0,
+            x: pos[0],
+            y: pos[1],
+            heading,
+            shape,
+            jitter,
+        })
+    }
+
+    /// `inverted = ["left_end"]`, `["right_end"]`, or link indices `[0, 5]`.
+    pub(crate) fn inverted(&self, t: &Table, i: usize, n: usize) -> Result<Vec<usize>, SceneError> {
+        let at = FieldPath::item("linkbot", i, "inverted");
+        let Some(v) = t.get("inverted") else {
+            return Ok(Vec::new());
+        };
+        let Value::Array(items) = v else {
+            return Err(self.err(
+                &at,
+                format!("expected a list of links, found {}", v.type_str()),
+            ));
+        };
+        let bad = |what: String| {
+            self.err(
+                &at,
+                format!("{what}; allowed: \"left_end\", \"right_end\" or link indices 0..={} (link j joins bots j and j+1)", n - 2),
+            )
+        };
+        items
+            .iter()
+            .map(|v| match v {
+                Value::String(s) if s == "left_end" => Ok(0),
+                Value::String(s) if s == "right_end" => Ok(n - 2),
+                Value::Integer(k) if *k >= 0 && (*k as usize) < n - 1 => Ok(*k as usize),
+                other => Err(bad(format!("invalid link {}", describe(other)))),
+            })
+            .collect()
+    }
+}
