@@ -1,9 +1,9 @@
 //! The whole scene document: top-level keys, the integrator, physics and paper tables, then
 //! every chain, free bot, wall and object, and the checks that span tables.
 
-use crate::SceneError;
 use crate::field::FieldPath;
-use crate::read::{Cx, section_keys};
+use crate::read::{Cx, section_keys, wrong_type};
+use crate::{Problem, SceneError};
 use linkbots_sim::params::Section;
 use linkbots_sim::scene::{Jitter, LinkbotSpec, NotchForm, Scene, Scheme};
 use toml::{Table, Value};
@@ -124,19 +124,16 @@ impl Cx<'_> {
             if scene.physics.notch_onset >= limit {
                 return Err(self.err(
                     &FieldPath::key("physics", "notch_onset"),
-                    format!(
-                        "notch_onset = {} deg must be below the narrowest joint of linkbot {i} ({} deg: min(theta_c, theta_s))",
-                        scene.physics.notch_onset.to_degrees(),
-                        limit.to_degrees()
-                    ),
+                    Problem::NotchOnsetTooWide {
+                        onset_deg: scene.physics.notch_onset.to_degrees(),
+                        chain: i,
+                        limit_deg: limit.to_degrees(),
+                    },
                 ));
             }
         }
         if scene.linkbots.is_empty() {
-            return Err(self.err(
-                &FieldPath::top("linkbot"),
-                "a scene needs at least one [[linkbot]] or [[bot]]".into(),
-            ));
+            return Err(self.err(&FieldPath::top("linkbot"), Problem::NoBots));
         }
         Ok(scene)
     }
@@ -178,10 +175,7 @@ impl Cx<'_> {
             }
             Some(other) => Err(self.err(
                 &jp,
-                format!(
-                    "expected a table {{ position, heading, shape }}, found {}",
-                    other.type_str()
-                ),
+                wrong_type("a table { position, heading, shape }", other.type_str()),
             )),
         }
     }

@@ -1,4 +1,6 @@
-//! The scene crate's error: where in which file a value is wrong, and what is allowed.
+//! The scene crate's error: where in which file a value is wrong ([`SceneError`]), and what is
+//! wrong and allowed ([`Problem`]), with the values a message names kept as fields so callers
+//! and tests can check them without parsing text.
 
 use std::fmt;
 
@@ -11,8 +13,9 @@ pub struct SceneError {
     pub line: Option<usize>,
     /// Dotted field path, e.g. `linkbot[1].theta_c`.
     pub field: String,
-    /// What is wrong and what is allowed.
-    pub message: String,
+    /// What is wrong and what is allowed (its Display is the message). Boxed, so that every
+    /// `Result` of the scene readers stays small.
+    pub message: Box<Problem>,
 }
 
 impl fmt::Display for SceneError {
@@ -25,3 +28,233 @@ impl fmt::Display for SceneError {
 }
 
 impl std::error::Error for SceneError {}
+
+/// What is wrong with a field, and what is allowed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Problem {
+    /// The file could not be read (the OS's reason).
+    CannotRead(String),
+    /// The text is not valid TOML (the parser's message).
+    Syntax(String),
+    /// A bug: a parameter the code asks for has no spec.
+    Internal(String),
+    /// A key this table does not define.
+    UnknownField {
+        /// The key.
+        key: String,
+        /// The keys allowed here.
+        allowed: Vec<String>,
+    },
+    /// A value of the wrong TOML type or shape.
+    WrongType {
+        /// What was expected, e.g. `a number`.
+        expected: String,
+        /// What was found, e.g. `string`.
+        found: String,
+    },
+    /// A number outside its allowed range.
+    OutOfRange {
+        /// The key.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range, e.g. `(0, 0.1]`.
+        allowed: String,
+        /// The unit printed after numbers (empty for none).
+        unit: &'static str,
+    },
+    /// A command-line value outside its allowed range.
+    FlagOutOfRange {
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        allowed: String,
+        /// The unit.
+        unit: &'static str,
+    },
+    /// A string value that is not one of the choices.
+    UnknownValue {
+        /// The value given.
+        value: String,
+        /// The choices.
+        allowed: Vec<String>,
+    },
+    /// An `[[object]]` shape that is not one of the known kinds.
+    UnknownShape {
+        /// The shape given.
+        shape: String,
+        /// The known kinds.
+        allowed: Vec<String>,
+    },
+    /// A point coordinate outside [-1e4, 1e4] cm.
+    CoordinateOutOfRange {
+        /// The coordinate (cm).
+        value: f64,
+    },
+    /// The time step is at or above the scene's stability limit.
+    AboveStabilityLimit {
+        /// The time step (s).
+        dt: f64,
+        /// The stiffest effect, which sets the limit.
+        effect: &'static str,
+        /// The limit (s): dt must be below it.
+        dt_max: f64,
+    },
+    /// Bots, links, walls or objects overlap in the initial configuration (without jitter).
+    InitialOverlap {
+        /// The chain (in the engine's chain order) of the first overlapping bot or link.
+        chain: usize,
+        /// The engine's description of the overlap.
+        detail: String,
+    },
+    /// `notch_onset` is not below a chain's narrowest joint, so the barrier never vanishes.
+    NotchOnsetTooWide {
+        /// The onset (degrees).
+        onset_deg: f64,
+        /// The `[[linkbot]]` chain index.
+        chain: usize,
+        /// The narrowest joint of that chain (degrees).
+        limit_deg: f64,
+    },
+    /// No `[[linkbot]]` and no `[[bot]]`.
+    NoBots,
+    /// A chain with an even number of bots (a V needs a centre bot).
+    EvenChain {
+        /// The bot count given.
+        n: usize,
+    },
+    /// A link no longer than the bot diameter.
+    LinkTooShort {
+        /// The link length (cm).
+        l: f64,
+        /// The bot diameter (cm).
+        d: f64,
+    },
+    /// Both `shape` and `positions` are given.
+    ShapeAndPositions,
+    /// `positions` does not give one point per bot.
+    PositionCount {
+        /// Points given.
+        given: usize,
+        /// Bots in the chain.
+        n: usize,
+    },
+    /// Shape jitter with explicit positions (it needs a generated shape).
+    ShapeJitterWithPositions,
+    /// An `inverted` entry that names no link.
+    InvalidLink {
+        /// What was given, described.
+        given: String,
+        /// The largest link index of the chain.
+        max: usize,
+    },
+    /// `gap` or `gap_at` on an arc wall.
+    GapOnArc,
+    /// A segment wall whose end points coincide.
+    ZeroLengthSegment,
+    /// A gap that does not fit inside its segment at `gap_at`.
+    GapDoesNotFit {
+        /// The gap width (cm).
+        gap: f64,
+        /// Where it is centred (fraction of the length).
+        gap_at: f64,
+        /// The segment's length (cm).
+        len: f64,
+    },
+    /// An arc wall without a radius.
+    ArcWithoutRadius,
+    /// A wall that is neither a segment nor an arc.
+    NotAWall,
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use Problem::*;
+        match self {
+            CannotRead(why) => write!(f, "cannot read scene file: {why}"),
+            Syntax(m) | Internal(m) => f.write_str(m),
+            UnknownField { key, allowed } => write!(
+                f,
+                "unknown field `{key}`; allowed here: {}",
+                allowed.join(", ")
+            ),
+            WrongType { expected, found } => write!(f, "expected {expected}, found {found}"),
+            OutOfRange {
+                key,
+                value,
+                allowed,
+                unit,
+            } => {
+                let sp = if unit.is_empty() { "" } else { " " };
+                write!(
+                    f,
+                    "{key} = {value}{sp}{unit} is out of range; allowed: {allowed}{sp}{unit}"
+                )
+            }
+            FlagOutOfRange {
+                value,
+                allowed,
+                unit,
+            } => write!(f, "{value} {unit} is out of range; allowed: {allowed} {unit}"),
+            UnknownValue { value, allowed } => write!(
+                f,
+                "unknown value \"{value}\"; allowed: {}",
+                allowed.join(", ")
+            ),
+            UnknownShape { shape, allowed } => write!(
+                f,
+                "unknown shape \"{shape}\"; allowed: {}",
+                allowed.join(", ")
+            ),
+            CoordinateOutOfRange { value } => {
+                write!(f, "coordinate {value} cm outside [-1e4, 1e4] cm")
+            }
+            AboveStabilityLimit { dt, effect, dt_max } => write!(
+                f,
+                "dt = {dt} s is above the stability limit of this scene's stiffest effect ({effect}): dt must be below {dt_max:.4e} s"
+            ),
+            InitialOverlap { detail, .. } => write!(f, "initial bots overlap: {detail}"),
+            NotchOnsetTooWide {
+                onset_deg,
+                chain,
+                limit_deg,
+            } => write!(
+                f,
+                "notch_onset = {onset_deg} deg must be below the narrowest joint of linkbot {chain} ({limit_deg} deg: min(theta_c, theta_s))"
+            ),
+            NoBots => f.write_str("a scene needs at least one [[linkbot]] or [[bot]]"),
+            EvenChain { n } => write!(
+                f,
+                "n = {n} is even; a V needs an odd number of bots, allowed: odd integers in [3, 31]"
+            ),
+            LinkTooShort { l, d } => write!(
+                f,
+                "l = {l} cm must exceed the bot diameter d = {d} cm (allowed: ({d}, 10] cm)"
+            ),
+            ShapeAndPositions => f.write_str("give either shape or positions, not both"),
+            PositionCount { given, n } => write!(
+                f,
+                "{given} points given, but n = {n}: give one [x, y] per bot"
+            ),
+            ShapeJitterWithPositions => f.write_str(
+                "shape jitter needs a generated shape (neutral); explicit positions take position and heading jitter only",
+            ),
+            InvalidLink { given, max } => write!(
+                f,
+                "invalid link {given}; allowed: \"left_end\", \"right_end\" or link indices 0..={max} (link j joins bots j and j+1)"
+            ),
+            GapOnArc => f.write_str("gap applies to segment walls only"),
+            ZeroLengthSegment => {
+                f.write_str("segment has zero length; give two distinct end points")
+            }
+            GapDoesNotFit { gap, gap_at, len } => write!(
+                f,
+                "a gap of {gap} cm at gap_at = {gap_at} does not fit inside the {len} cm segment"
+            ),
+            ArcWithoutRadius => f.write_str("arc needs a radius in cm"),
+            NotAWall => f.write_str(
+                "a wall is either segment = [[x1, y1], [x2, y2]] or arc = { center, radius, start, sweep }",
+            ),
+        }
+    }
+}

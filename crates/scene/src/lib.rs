@@ -15,7 +15,7 @@ mod obstacles;
 mod overrides;
 mod read;
 
-pub use error::SceneError;
+pub use error::{Problem, SceneError};
 pub use overrides::{Overrides, with_overrides};
 
 use field::{FieldPath, chain_path};
@@ -41,7 +41,7 @@ pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
         file: file.clone(),
         line: None,
         field: "(file)".into(),
-        message: format!("cannot read scene file: {e}"),
+        message: Box::new(Problem::CannotRead(e.to_string())),
     })?;
     let name = path
         .file_stem()
@@ -59,7 +59,7 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scene, SceneError> {
             file: file.into(),
             line,
             field: "(syntax)".into(),
-            message: e.message().to_string(),
+            message: Box::new(Problem::Syntax(e.message().to_string())),
         }
     })?;
     let mut cx = Cx { text, file };
@@ -69,16 +69,20 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scene, SceneError> {
     if scene.integrator.dt >= lim.dt_max {
         return Err(cx.err(
             &FieldPath::key("integrator", "dt"),
-            format!(
-                "dt = {} s is above the stability limit of this scene's stiffest effect ({}): dt must be below {:.4e} s",
-                scene.integrator.dt, lim.effect, lim.dt_max
-            ),
+            Problem::AboveStabilityLimit {
+                dt: scene.integrator.dt,
+                effect: lim.effect,
+                dt_max: lim.dt_max,
+            },
         ));
     }
     check_initial_overlap(&plan).map_err(|e| {
         cx.err(
             &chain_path(&scene, e.chain),
-            format!("initial bots overlap: {}", e.message),
+            Problem::InitialOverlap {
+                chain: e.chain,
+                detail: e.message,
+            },
         )
     })?;
     Ok(scene)
@@ -86,3 +90,6 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scene, SceneError> {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod messages;

@@ -1,8 +1,8 @@
 //! One `[[linkbot]]` chain: size, joint angles, placement or explicit positions, inverted links.
 
-use crate::SceneError;
 use crate::field::FieldPath;
-use crate::read::{Cx, describe, section_keys};
+use crate::read::{Cx, describe, section_keys, wrong_type};
+use crate::{Problem, SceneError};
 use linkbots_sim::params::Section;
 use linkbots_sim::scene::{LinkbotSpec, Shape};
 use toml::{Table, Value};
@@ -25,16 +25,14 @@ impl Cx<'_> {
         if n.is_multiple_of(2) {
             return Err(self.err(
                 &FieldPath::item("linkbot", i, "n"),
-                format!("n = {n} is even; a V needs an odd number of bots, allowed: odd integers in [3, 31]"),
+                Problem::EvenChain { n },
             ));
         }
         let l = g("l")?;
         if l <= d {
             return Err(self.err(
                 &FieldPath::item("linkbot", i, "l"),
-                format!(
-                    "l = {l} cm must exceed the bot diameter d = {d} cm (allowed: ({d}, 10] cm)"
-                ),
+                Problem::LinkTooShort { l, d },
             ));
         }
         let (pos, heading, jitter) = self.placement(t, &at)?;
@@ -50,24 +48,21 @@ impl Cx<'_> {
         if let Some(v) = t.get("positions") {
             let p = FieldPath::item("linkbot", i, "positions");
             if t.get("shape").is_some() {
-                return Err(self.err(&p, "give either shape or positions, not both".into()));
+                return Err(self.err(&p, Problem::ShapeAndPositions));
             }
             let Value::Array(items) = v else {
                 return Err(self.err(
                     &p,
-                    format!(
-                        "expected a list of {n} points [x, y] in cm, found {}",
-                        v.type_str()
-                    ),
+                    wrong_type(format!("a list of {n} points [x, y] in cm"), v.type_str()),
                 ));
             };
             if items.len() != n {
                 return Err(self.err(
                     &p,
-                    format!(
-                        "{} points given, but n = {n}: give one [x, y] per bot",
-                        items.len()
-                    ),
+                    Problem::PositionCount {
+                        given: items.len(),
+                        n,
+                    },
                 ));
             }
             let pts = items
@@ -77,7 +72,7 @@ impl Cx<'_> {
             if jitter.shape != 0.0 {
                 return Err(self.err(
                     &FieldPath::item("linkbot", i, "jitter"),
-                    "shape jitter needs a generated shape (neutral); explicit positions take position and heading jitter only".into(),
+                    Problem::ShapeJitterWithPositions,
                 ));
             }
             shape = Shape::Explicit(pts);
@@ -111,16 +106,7 @@ impl Cx<'_> {
             return Ok(Vec::new());
         };
         let Value::Array(items) = v else {
-            return Err(self.err(
-                &at,
-                format!("expected a list of links, found {}", v.type_str()),
-            ));
-        };
-        let bad = |what: String| {
-            self.err(
-                &at,
-                format!("{what}; allowed: \"left_end\", \"right_end\" or link indices 0..={} (link j joins bots j and j+1)", n - 2),
-            )
+            return Err(self.err(&at, wrong_type("a list of links", v.type_str())));
         };
         items
             .iter()
@@ -128,7 +114,13 @@ impl Cx<'_> {
                 Value::String(s) if s == "left_end" => Ok(0),
                 Value::String(s) if s == "right_end" => Ok(n - 2),
                 Value::Integer(k) if *k >= 0 && (*k as usize) < n - 1 => Ok(*k as usize),
-                other => Err(bad(format!("invalid link {}", describe(other)))),
+                other => Err(self.err(
+                    &at,
+                    Problem::InvalidLink {
+                        given: describe(other),
+                        max: n - 2,
+                    },
+                )),
             })
             .collect()
     }

@@ -1,8 +1,8 @@
 //! What the bots meet: `[[wall]]` segments (with gaps) and arcs, and `[[object]]` bodies.
 
-use crate::SceneError;
 use crate::field::FieldPath;
 use crate::read::Cx;
+use crate::{Problem, SceneError};
 use linkbots_sim::geometry::{OBJECT_KINDS, named_shape};
 use linkbots_sim::scene::{ObjectSpec, Wall};
 use toml::{Table, Value};
@@ -15,10 +15,7 @@ impl Cx<'_> {
         let at = FieldPath::item("wall", i, "");
         self.unknown_keys(t, &["segment", "arc", "gap", "gap_at"], &at)?;
         if t.get("arc").is_some() && (t.get("gap").is_some() || t.get("gap_at").is_some()) {
-            return Err(self.err(
-                &FieldPath::item("wall", i, "gap"),
-                "gap applies to segment walls only".into(),
-            ));
+            return Err(self.err(&FieldPath::item("wall", i, "gap"), Problem::GapOnArc));
         }
         match (t.get("segment"), t.get("arc")) {
             (Some(Value::Array(ab)), None) if ab.len() == 2 => {
@@ -26,7 +23,7 @@ impl Cx<'_> {
                 let a = self.point(&ab[0], &p)?;
                 let b = self.point(&ab[1], &p)?;
                 if a == b {
-                    return Err(self.err(&p, "segment has zero length; give two distinct end points".into()));
+                    return Err(self.err(&p, Problem::ZeroLengthSegment));
                 }
                 let len = linkbots_sim::geometry::dist2(a, b).sqrt();
                 let gap = self.ranged(t, "gap", 0.0, (0.0, len), "cm", &at)?;
@@ -39,7 +36,7 @@ impl Cx<'_> {
                 if f0 < 0.0 || f1 > 1.0 {
                     return Err(self.err(
                         &FieldPath::item("wall", i, "gap"),
-                        format!("a gap of {gap} cm at gap_at = {gap_at} does not fit inside the {len} cm segment"),
+                        Problem::GapDoesNotFit { gap, gap_at, len },
                     ));
                 }
                 let mut out = Vec::new();
@@ -62,7 +59,7 @@ impl Cx<'_> {
                 };
                 let radius = self.ranged(arc, "radius", f64::NAN, (1e-3, 1e4), "cm", &p)?;
                 if radius.is_nan() {
-                    return Err(self.err(&p, "arc needs a radius in cm".into()));
+                    return Err(self.err(&p, Problem::ArcWithoutRadius));
                 }
                 let start = self.ranged(arc, "start", 0.0, (-360.0, 360.0), "deg", &p)?;
                 let sweep = self.ranged(arc, "sweep", 360.0, (1e-6, 360.0), "deg", &p)?;
@@ -73,10 +70,7 @@ impl Cx<'_> {
                     sweep: sweep.to_radians(),
                 }])
             }
-            _ => Err(self.err(
-                &at,
-                "a wall is either segment = [[x1, y1], [x2, y2]] or arc = { center, radius, start, sweep }".into(),
-            )),
+            _ => Err(self.err(&at, Problem::NotAWall)),
         }
     }
 
@@ -102,10 +96,10 @@ impl Cx<'_> {
         let shape = named_shape(&kind, size, aspect).ok_or_else(|| {
             self.err(
                 &FieldPath::item("object", i, "shape"),
-                format!(
-                    "unknown shape \"{kind}\"; allowed: {}",
-                    OBJECT_KINDS.join(", ")
-                ),
+                Problem::UnknownShape {
+                    shape: kind.clone(),
+                    allowed: OBJECT_KINDS.iter().map(|k| k.to_string()).collect(),
+                },
             )
         })?;
         let mut p = at.clone();

@@ -1,6 +1,6 @@
 //! Command-line overrides of a loaded scene (`--dt`, `--duration`, ...), checked like the file.
 
-use crate::SceneError;
+use crate::{Problem, SceneError};
 use linkbots_sim::Plan;
 use linkbots_sim::params::{Section, spec};
 use linkbots_sim::scene::{Scene, Scheme};
@@ -21,26 +21,23 @@ pub struct Overrides {
 /// Applies command-line overrides with the same range and stability checks as the file.
 pub fn with_overrides(mut scene: Scene, o: &Overrides) -> Result<Scene, SceneError> {
     let check = |flag: &str, key: &str, v: f64| -> Result<f64, SceneError> {
-        let s = spec(Section::Integrator, key).ok_or_else(|| SceneError {
-            file: "(command line)".into(),
-            line: None,
-            field: flag.into(),
-            message: "internal: no such parameter".into(),
+        let s = spec(Section::Integrator, key).ok_or_else(|| {
+            flag_error(
+                flag,
+                Problem::Internal("internal: no such parameter".into()),
+            )
         })?;
         if s.allows(v) {
             Ok(v)
         } else {
-            Err(SceneError {
-                file: "(command line)".into(),
-                line: None,
-                field: flag.into(),
-                message: format!(
-                    "{v} {} is out of range; allowed: {} {}",
-                    s.unit,
-                    s.range_text(),
-                    s.unit
-                ),
-            })
+            Err(flag_error(
+                flag,
+                Problem::FlagOutOfRange {
+                    value: v,
+                    allowed: s.range_text(),
+                    unit: s.unit,
+                },
+            ))
         }
     };
     if let Some(v) = o.dt {
@@ -57,15 +54,24 @@ pub fn with_overrides(mut scene: Scene, o: &Overrides) -> Result<Scene, SceneErr
     }
     let lim = Plan::compile(&scene).stability_limit();
     if scene.integrator.dt >= lim.dt_max {
-        return Err(SceneError {
-            file: "(command line)".into(),
-            line: None,
-            field: "--dt".into(),
-            message: format!(
-                "dt = {} s is above the stability limit of this scene's stiffest effect ({}): dt must be below {:.4e} s",
-                scene.integrator.dt, lim.effect, lim.dt_max
-            ),
-        });
+        return Err(flag_error(
+            "--dt",
+            Problem::AboveStabilityLimit {
+                dt: scene.integrator.dt,
+                effect: lim.effect,
+                dt_max: lim.dt_max,
+            },
+        ));
     }
     Ok(scene)
+}
+
+/// An error about a command-line flag: there is no file or line to name.
+fn flag_error(flag: &str, problem: Problem) -> SceneError {
+    SceneError {
+        file: "(command line)".into(),
+        line: None,
+        field: flag.into(),
+        message: Box::new(problem),
+    }
 }

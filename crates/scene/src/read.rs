@@ -1,9 +1,9 @@
 //! The reading context and its typed readers: each takes a TOML value or table, checks its
 //! type and range, and returns the value or a [`SceneError`] located at the field.
 
-use crate::SceneError;
 use crate::field::FieldPath;
 use crate::locate;
+use crate::{Problem, SceneError};
 use linkbots_sim::params::{ParamSpec, Section, spec};
 use toml::{Table, Value};
 
@@ -14,12 +14,12 @@ pub(crate) struct Cx<'a> {
 }
 
 impl Cx<'_> {
-    pub(crate) fn err(&self, at: &FieldPath, message: String) -> SceneError {
+    pub(crate) fn err(&self, at: &FieldPath, message: Problem) -> SceneError {
         SceneError {
             file: self.file.into(),
             line: locate::line_of(self.text, at.table, at.index, at.key.as_deref()),
             field: at.display(),
-            message,
+            message: Box::new(message),
         }
     }
 
@@ -35,7 +35,10 @@ impl Cx<'_> {
                 p.key = Some(k.clone());
                 return Err(self.err(
                     &p,
-                    format!("unknown field `{k}`; allowed here: {}", allowed.join(", ")),
+                    Problem::UnknownField {
+                        key: k.clone(),
+                        allowed: allowed.iter().map(|a| a.to_string()).collect(),
+                    },
                 ));
             }
         }
@@ -48,13 +51,16 @@ impl Cx<'_> {
         &self,
         t: &Table,
         section: Section,
-        key: &str,
+        key: &'static str,
         at: &FieldPath,
     ) -> Result<f64, SceneError> {
         let s: &ParamSpec = match spec(section, key) {
             Some(s) => s,
             None => {
-                return Err(self.err(at, format!("internal: no parameter spec for {key}")));
+                return Err(self.err(
+                    at,
+                    Problem::Internal(format!("internal: no parameter spec for {key}")),
+                ));
             }
         };
         let mut p = at.clone();
@@ -64,17 +70,16 @@ impl Cx<'_> {
             Some(v) => self.number(v, &p)?,
         };
         if !s.allows(v) {
-            let unit = if s.unit == "-" {
-                String::new()
-            } else {
-                format!(" {}", s.unit)
-            };
+            // A dimensionless parameter's unit "-" is not printed.
+            let unit = if s.unit == "-" { "" } else { s.unit };
             return Err(self.err(
                 &p,
-                format!(
-                    "{key} = {v}{unit} is out of range; allowed: {}{unit}",
-                    s.range_text()
-                ),
+                Problem::OutOfRange {
+                    key,
+                    value: v,
+                    allowed: s.range_text(),
+                    unit,
+                },
             ));
         }
         Ok(v)
@@ -84,7 +89,7 @@ impl Cx<'_> {
         match v {
             Value::Float(f) => Ok(*f),
             Value::Integer(i) => Ok(*i as f64),
-            other => Err(self.err(at, format!("expected a number, found {}", other.type_str()))),
+            other => Err(self.err(at, wrong_type("a number", other.type_str()))),
         }
     }
 
@@ -92,10 +97,10 @@ impl Cx<'_> {
     pub(crate) fn ranged(
         &self,
         t: &Table,
-        key: &str,
+        key: &'static str,
         default: f64,
         (lo, hi): (f64, f64),
-        unit: &str,
+        unit: &'static str,
         at: &FieldPath,
     ) -> Result<f64, SceneError> {
         let mut p = at.clone();
@@ -107,7 +112,12 @@ impl Cx<'_> {
         if !(v.is_finite() && v >= lo && v <= hi) {
             return Err(self.err(
                 &p,
-                format!("{key} = {v} {unit} is out of range; allowed: [{lo}, {hi}] {unit}"),
+                Problem::OutOfRange {
+                    key,
+                    value: v,
+                    allowed: format!("[{lo}, {hi}]"),
+                    unit,
+                },
             ));
         }
         Ok(v)
@@ -117,17 +127,14 @@ impl Cx<'_> {
         let arr = match v {
             Value::Array(a) if a.len() == 2 => a,
             other => {
-                return Err(self.err(
-                    at,
-                    format!("expected a point [x, y] in cm, found {}", describe(other)),
-                ));
+                return Err(self.err(at, wrong_type("a point [x, y] in cm", describe(other))));
             }
         };
         let x = self.number(&arr[0], at)?;
         let y = self.number(&arr[1], at)?;
         for c in [x, y] {
             if !c.is_finite() || c.abs() > 1.0e4 {
-                return Err(self.err(at, format!("coordinate {c} cm outside [-1e4, 1e4] cm")));
+                return Err(self.err(at, Problem::CoordinateOutOfRange { value: c }));
             }
         }
         Ok([x, y])
@@ -144,9 +151,7 @@ impl Cx<'_> {
         match t.get(key) {
             None => Ok(None),
             Some(Value::String(s)) => Ok(Some(s.as_str())),
-            Some(other) => {
-                Err(self.err(&p, format!("expected a string, found {}", other.type_str())))
-            }
+            Some(other) => Err(self.err(&p, wrong_type("a string", other.type_str()))),
         }
     }
 
@@ -166,10 +171,12 @@ impl Cx<'_> {
             None => {
                 let mut p = at.clone();
                 p.key = Some(key.into());
-                let names: Vec<&str> = options.iter().map(|(n, _)| *n).collect();
                 Err(self.err(
                     &p,
-                    format!("unknown value \"{s}\"; allowed: {}", names.join(", ")),
+                    Problem::UnknownValue {
+                        value: s.into(),
+                        allowed: options.iter().map(|(n, _)| n.to_string()).collect(),
+                    },
                 ))
             }
         }
@@ -185,7 +192,7 @@ impl Cx<'_> {
             Some(Value::Table(t)) => Ok(Some(t)),
             Some(other) => Err(self.err(
                 &FieldPath::top(key),
-                format!("expected a table [{key}], found {}", other.type_str()),
+                wrong_type(format!("a table [{key}]"), other.type_str()),
             )),
         }
     }
@@ -204,13 +211,13 @@ impl Cx<'_> {
                     Value::Table(t) => Ok(t),
                     other => Err(self.err(
                         &FieldPath::item(key, i, ""),
-                        format!("expected a table [[{key}]], found {}", other.type_str()),
+                        wrong_type(format!("a table [[{key}]]"), other.type_str()),
                     )),
                 })
                 .collect(),
             Some(other) => Err(self.err(
                 &FieldPath::top(key),
-                format!("expected [[{key}]] tables, found {}", other.type_str()),
+                wrong_type(format!("[[{key}]] tables"), other.type_str()),
             )),
         }
     }
@@ -223,6 +230,14 @@ pub(crate) fn section_keys(section: Section) -> Vec<&'static str> {
         .filter(|p| p.section == section)
         .map(|p| p.key)
         .collect()
+}
+
+/// A [`Problem::WrongType`]: what was `expected` and what was `found`.
+pub(crate) fn wrong_type(expected: impl Into<String>, found: impl Into<String>) -> Problem {
+    Problem::WrongType {
+        expected: expected.into(),
+        found: found.into(),
+    }
 }
 
 /// A value's TOML type for messages, with the length of arrays.

@@ -3,7 +3,7 @@
 use super::*;
 use linkbots_sim::scene::Wall;
 
-const GOOD: &str = r#"
+pub(crate) const GOOD: &str = r#"
 [integrator]
 dt = 1e-3
 duration = 2
@@ -181,7 +181,12 @@ fn overlapping_bots_name_the_table_of_the_first_chain() {
     ));
     assert_eq!(e.field, "bot[0].position", "{e}");
     assert!(
+        matches!(*e.message, Problem::InitialOverlap { chain: 1, .. }),
+        "{e}"
+    );
+    assert!(
         e.message
+            .to_string()
             .starts_with("initial bots overlap: bot 0 of linkbot 1 and bot 0 of linkbot 2 overlap"),
         "{e}"
     );
@@ -193,5 +198,8 @@ fn overlapping_bots_name_the_table_of_the_first_chain() {
         "{GOOD}\n[[linkbot]]\nn = 3\nposition = [30, 0]\n\n[[wall]]\nsegment = [[25, 0], [35, 0]]\n"
     ));
     assert_eq!(e.field, "linkbot[1].position", "{e}");
-    assert!(e.message.contains("of linkbot 1 "), "{e}");
+    assert!(
+        matches!(*e.message, Problem::InitialOverlap { chain: 1, .. }),
+        "{e}"
+    );
 }
