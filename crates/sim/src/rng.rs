@@ -123,6 +123,43 @@ impl LaneRng {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand_xoshiro::rand_core::{Rng, SeedableRng};
+    use rand_xoshiro::{SplitMix64, Xoshiro256PlusPlus};
+
+    /// Each lane is xoshiro256++ as published: its raw outputs equal, bit for bit, those of
+    /// `rand_xoshiro`'s reference implementation started from the same state.
+    #[test]
+    fn every_lane_is_the_reference_xoshiro256plusplus() {
+        let keys = [0, 1, 2, 3, 7, 1000, u64::MAX, 42];
+        for seed in [0, 1, 77, u64::MAX] {
+            let mut lanes = LaneRng::new(seed, &keys);
+            let mut reference: Vec<Xoshiro256PlusPlus> = keys
+                .iter()
+                .map(|&r| {
+                    let mut bytes = [0u8; 32];
+                    for (k, w) in seed_state(seed, r).iter().enumerate() {
+                        bytes[8 * k..8 * k + 8].copy_from_slice(&w.to_le_bytes());
+                    }
+                    Xoshiro256PlusPlus::from_seed(bytes)
+                })
+                .collect();
+            for _ in 0..1000 {
+                let got = lanes.next_all();
+                for (l, g) in reference.iter_mut().enumerate() {
+                    assert_eq!(got[l], g.next_u64(), "seed {seed}, lane {l}");
+                }
+            }
+        }
+    }
+
+    /// The key mixer is SplitMix64's output function: `mix(z)` is the first output of
+    /// `rand_xoshiro`'s SplitMix64 seeded with `z`.
+    #[test]
+    fn mix_is_splitmix64() {
+        for z in [0, 1, 0x6A09_E667_F3BC_C909, u64::MAX] {
+            assert_eq!(mix(z), SplitMix64::seed_from_u64(z).next_u64(), "{z}");
+        }
+    }
 
     #[test]
     fn lanes_are_independent_of_their_neighbours() {
