@@ -1,7 +1,7 @@
 //! One run's trajectory as an HDF5 file in H5MD layout (see `docs/data-format.md`).
 
 use linkbots_h5::{Attr, Data, Dataset, FileSpec};
-use linkbots_sim::params::Resolved;
+use linkbots_sim::scene::Resolved;
 use linkbots_sim::scene::Scene;
 use linkbots_sim::{Plan, Track};
 
@@ -26,7 +26,7 @@ fn s(v: &str) -> Attr {
 
 /// Every resolved parameter of the scene (the engine's one list), as attributes.
 pub fn parameter_attrs(scene: &Scene) -> Vec<(String, Attr)> {
-    linkbots_sim::params::resolved(scene)
+    linkbots_sim::scene::resolved(scene)
         .into_iter()
         .map(|(k, v)| match v {
             Resolved::Num(x) => (k, Attr::F64(x)),

@@ -12,7 +12,7 @@ use crate::record::{Dims, Records};
 use crate::sweep::{Point, Sweep};
 use linkbots_h5::{ALLOW_NONFINITE, Attr, Data, Dataset, FileSpec, H5Reader};
 use linkbots_sim::Plan;
-use linkbots_sim::params::Resolved;
+use linkbots_sim::scene::Resolved;
 use std::path::{Path, PathBuf};
 use toml::Value;
 
@@ -55,7 +55,7 @@ fn value_attr(v: &Value) -> Attr {
 /// Every resolved parameter of a point in interface units (the engine's one list:
 /// scene-wide ones keyed `table.key`, per-chain ones `linkbot<i>.key`).
 fn parameter_attrs(plan: &Plan) -> Vec<(String, Attr)> {
-    linkbots_sim::params::resolved(&plan.scene)
+    linkbots_sim::scene::resolved(&plan.scene)
         .into_iter()
         .map(|(k, v)| match v {
             Resolved::Num(x) => (k, Attr::F64(x)),

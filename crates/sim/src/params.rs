@@ -348,71 +348,6 @@ pub fn default_of(section: Section, key: &str) -> f64 {
     }
 }
 
-/// A resolved parameter value, for output metadata.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Resolved {
-    /// A number in interface units.
-    Num(f64),
-    /// A named choice (scheme, notch form).
-    Text(&'static str),
-}
-
-/// Every resolved parameter of a scene in interface units: scene-wide ones keyed `table.key`
-/// (from [`PARAMS`]), per-chain ones `linkbot<i>.key`. The one list every output file records.
-pub fn resolved(scene: &crate::Scene) -> Vec<(String, Resolved)> {
-    use crate::scene::NotchForm;
-    let ph = &scene.physics;
-    let it = &scene.integrator;
-    let mut v = Vec::new();
-    for p in PARAMS {
-        let val = match (p.section, p.key) {
-            (Section::Physics, "d") => ph.d,
-            (Section::Physics, "v0") => ph.v0,
-            (Section::Physics, "d_t") => ph.d_t,
-            (Section::Physics, "d_r") => ph.d_r,
-            (Section::Physics, "link_rate") => ph.link_rate,
-            (Section::Physics, "steric_rate") => ph.steric_rate,
-            (Section::Physics, "notch_rate") => ph.notch_rate,
-            (Section::Physics, "notch_onset") => ph.notch_onset.to_degrees(),
-            (Section::Physics, "align_length") => ph.align_length,
-            (Section::Physics, "contact_rate") => ph.contact_rate,
-            (Section::Physics, "link_width") => ph.link_width,
-            (Section::Physics, "link_iterations") => ph.link_iterations as f64,
-            (Section::Integrator, "dt") => it.dt,
-            (Section::Integrator, "duration") => it.duration,
-            (Section::Integrator, "record_every") => it.record_every as f64,
-            (Section::Integrator, "substeps") => it.substeps as f64,
-            (Section::Paper, "k") => scene.paper.k,
-            (Section::Paper, "noise") => scene.paper.noise,
-            // Per-chain parameters are listed per chain below.
-            (Section::Linkbot, _) => continue,
-            (_, other) => panic!("parameter {other} has no resolved value; add it here"),
-        };
-        v.push((
-            format!("{}.{}", p.section.table(), p.key),
-            Resolved::Num(val),
-        ));
-    }
-    v.push(("integrator.scheme".into(), Resolved::Text(it.scheme.name())));
-    v.push((
-        "physics.notch_form".into(),
-        Resolved::Text(match ph.notch_form {
-            NotchForm::Literal => "literal",
-            NotchForm::Continuous => "continuous",
-        }),
-    ));
-    for (i, ch) in scene.linkbots.iter().enumerate() {
-        let k = |name: &str| format!("linkbot{i}.{name}");
-        v.push((k("n"), Resolved::Num(ch.n as f64)));
-        v.push((k("l"), Resolved::Num(ch.l)));
-        v.push((k("theta_c"), Resolved::Num(ch.theta_c.to_degrees())));
-        v.push((k("theta_s"), Resolved::Num(ch.theta_s.to_degrees())));
-        v.push((k("alpha_s"), Resolved::Num(ch.alpha_s.to_degrees())));
-        v.push((k("alpha_c"), Resolved::Num(ch.alpha_c(ph.d).to_degrees())));
-    }
-    v
-}
-
 /// The Markdown table of every parameter, as embedded in `docs/model.md`.
 pub fn markdown_table() -> String {
     let mut out = String::from(
@@ -440,21 +375,6 @@ mod tests {
     fn every_default_is_allowed() {
         for s in PARAMS {
             assert!(s.allows(s.default), "{} default outside its range", s.key);
-        }
-    }
-
-    #[test]
-    fn every_parameter_has_a_resolved_value() {
-        let mut scene = crate::Scene::empty("t");
-        scene.linkbots.push(crate::LinkbotSpec::default_chain());
-        let r = resolved(&scene);
-        for p in PARAMS.iter().filter(|p| p.section != Section::Linkbot) {
-            let key = format!("{}.{}", p.section.table(), p.key);
-            assert!(r.iter().any(|(k, _)| *k == key), "{key}");
-        }
-        for p in PARAMS.iter().filter(|p| p.section == Section::Linkbot) {
-            let key = format!("linkbot0.{}", p.key);
-            assert!(r.iter().any(|(k, _)| *k == key), "{key}");
         }
     }
 
