@@ -17,7 +17,7 @@
 
 use linkbots_sim::geometry::{dist2, nearest_on_wall, signed_distance};
 use linkbots_sim::scene::{LinkbotSpec, NotchForm, Scene, Scheme, Shape, Wall};
-use linkbots_sim::topology::{shape_positions, v_angle, wrap_half};
+use linkbots_sim::topology::{shape_positions, v_angle, wrap_half_open};
 use linkbots_sim::{Batch, Plan, check_initial_overlap};
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -138,7 +138,7 @@ fn measure(plan: &Plan, b: &Batch, lane: usize, w: &mut Worst, settled: bool) ->
     (sum, count)
 }
 
-/// Largest notch excess g = |wrap_half(c_b - c_a)| - (theta_a + theta_b) / 2 + onset over the
+/// Largest notch excess g = |wrap_half_open(c_b - c_a)| - (theta_a + theta_b) / 2 + onset over the
 /// joints of a configuration (docs/model.md, step 3).
 fn max_notch_excess(plan: &Plan, p: &[[f64; 2]]) -> f64 {
     let links = &plan.topo.links;
@@ -152,7 +152,7 @@ fn max_notch_excess(plan: &Plan, p: &[[f64; 2]]) -> f64 {
         .iter()
         .map(|j| {
             let (la, lb) = (links[j.a], links[j.b]);
-            wrap_half(centre(j.b) - centre(j.a)).abs() - 0.5 * (la.width + lb.width)
+            wrap_half_open(centre(j.b) - centre(j.a)).abs() - 0.5 * (la.width + lb.width)
                 + plan.notch_onset
         })
         .fold(f64::NEG_INFINITY, f64::max)

@@ -147,7 +147,7 @@ fn no_link_crosses_a_wall_an_object_or_another_link_in_any_shipped_sweep() {
     );
 }
 
-/// The settle rounds that unjam a replica (`Batch::settle`) run per lane and restore the others
+/// The settle rounds that unjam a replica (`Engine::settle` in the engine's `step.rs`) run per lane and restore the others
 /// bit for bit, so a jammed replica's run must not depend on the replicas beside it in its
 /// batch: the z = 3 cm broken-wall corridor (where chains jam and settle rounds run), each replica
 /// alone and in a batch of 16, bit-identical.

@@ -1,6 +1,6 @@
 """Cross-checks of the NumPy reference (linkbots_ref.py) against theory and the Rust engine.
 
-  1. unit checks: the clamp_heading cases of kernels.rs's tests, the neutral V angle 2 alpha_c,
+  1. unit checks: the clamp_heading cases of crest.rs's tests, the neutral V angle 2 alpha_c,
      and the engine's step-0 frame of n7-wall (deterministic) against the reference's;
   2. deterministic trajectory: n7-wall without noise from a jittered start (the engine's step-0
      frame), 2 s, reference vs engine frame by frame;
@@ -96,7 +96,7 @@ def unit_checks():
     two = lambda phi, ca, wa, cb, wb: float(  # noqa: E731
         ref.clamp_two(np.array([phi]), ca, np.array(wa), cb, np.array(wb))[0]
     )
-    # the cases of kernels.rs tests clamp_single_window / clamp_intersection_and_empty_fallback
+    # the cases of crest.rs tests clamp_single_window / clamp_intersection_and_empty_fallback
     assert one(0.1, 0.0, 0.4) == 0.1
     assert abs(one(0.5, 0.0, 0.4) - 0.2) < 1e-15
     assert abs(one(-0.9, 0.0, 0.4) + 0.2) < 1e-15
@@ -118,7 +118,7 @@ def unit_checks():
     assert abs(v - 2 * ref.alpha_c(ch, 1.5)) < 1e-12
     side = pos[1] - pos[2]
     assert abs(math.acos(-side[1] / 1.6) - math.radians(15)) < 1e-9
-    print(f"  clamp cases of kernels.rs ok; neutral V angle {math.degrees(v):.3f} deg = 2 alpha_c ok")
+    print(f"  clamp cases of crest.rs ok; neutral V angle {math.degrees(v):.3f} deg = 2 alpha_c ok")
 
 
 # -------------------------------------------------------------------- 2. deterministic check

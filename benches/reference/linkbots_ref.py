@@ -6,7 +6,7 @@ state arrays of shape (R, N) (R replicas stepped together, N bots), one function
 `step()` and a `run()`. It follows `docs/model.md` and the Rust kernels line by line:
 
   forces from the positions at the start of the step
-    links    F_i += k_link (|r_ij| - L) r_ij/|r_ij|                  (kernels.rs `links`)
+    links    F_i += k_link (|r_ij| - L) r_ij/|r_ij|                  (forces.rs `links`)
     sterics  F_i -= k_steric (d - |r_ij|) r_ij/|r_ij|, every pair < d  (`sterics`)
     notch    F_k -= kappa (exp(g) - 1) dg/dr_k at every joint, g > 0    (`notch`)
   update (Euler-Maruyama, `update`)
@@ -103,7 +103,7 @@ def standard_scene(name: str) -> Scene:
 
 
 def wrap_half(a):
-    """Wrap an angle difference of two crest axes into (-pi/2, pi/2] (topology.rs `wrap_half`)."""
+    """Wrap an angle difference of two crest axes into (-pi/2, pi/2] (topology.rs `wrap_half_open`)."""
     x = np.fmod(a, PI)  # same sign as a, like Rust's %
     x = np.where(x > PI / 2, x - PI, x)
     x = np.where(x <= -PI / 2, x + PI, x)
@@ -334,7 +334,7 @@ def clamp_one(phi, ca, wa):
 def clamp_two(phi, ca, wa, cb, wb):
     """Project headings onto the intersection of two windows (modulo pi) by the smallest axis
     rotation; if the intersection is empty, go to the midpoint of the gap between them
-    (kernels.rs `clamp_heading`)."""
+    (crest.rs `clamp_heading`)."""
     ha, hb = 0.5 * wa, 0.5 * wb
     a = wrap_half(phi - ca)  # heading relative to window a
     delta = wrap_half(cb - ca)  # centre of window b relative to window a

@@ -9,8 +9,8 @@
 //! has).
 #![allow(unsafe_code)]
 
-use crate::batch::Batch;
 use crate::plan::Plan;
+use crate::step::Engine;
 
 /// An instruction-set level the step can be compiled for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,7 +67,7 @@ impl Isa {
     }
 }
 
-fn steps_baseline(plan: &Plan, b: &mut Batch, n: u64) {
+fn steps_baseline(plan: &Plan, b: &mut Engine, n: u64) {
     for _ in 0..n {
         b.step_body(plan);
     }
@@ -75,7 +75,7 @@ fn steps_baseline(plan: &Plan, b: &mut Batch, n: u64) {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn steps_avx2(plan: &Plan, b: &mut Batch, n: u64) {
+fn steps_avx2(plan: &Plan, b: &mut Engine, n: u64) {
     for _ in 0..n {
         b.step_body(plan);
     }
@@ -83,7 +83,7 @@ fn steps_avx2(plan: &Plan, b: &mut Batch, n: u64) {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-fn steps_avx512(plan: &Plan, b: &mut Batch, n: u64) {
+fn steps_avx512(plan: &Plan, b: &mut Engine, n: u64) {
     for _ in 0..n {
         b.step_body(plan);
     }
@@ -91,7 +91,7 @@ fn steps_avx512(plan: &Plan, b: &mut Batch, n: u64) {
 
 /// `n` steps at `isa`, or at the baseline if this CPU lacks it. The loop sits inside the
 /// compiled copy, so the plan's constants are loaded once per call, not once per step.
-pub fn steps(plan: &Plan, b: &mut Batch, isa: Isa, n: u64) {
+pub(crate) fn steps(plan: &Plan, b: &mut Engine, isa: Isa, n: u64) {
     #[cfg(target_arch = "x86_64")]
     {
         if isa.available() {

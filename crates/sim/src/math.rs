@@ -24,18 +24,11 @@ pub fn round(x: f64) -> f64 {
     (x + ROUND_MAGIC) - ROUND_MAGIC
 }
 
-/// `x` wrapped into [-pi, pi] (|x| < 1e15).
+/// `x` wrapped into the closed [-pi/2, pi/2] (crest axes are defined modulo pi): both ends occur
+/// (a tie rounds to even), unlike `topology::wrap_half_open`, which never returns -pi/2. This
+/// one is branch-free and vectorises; the kernels use it.
 #[inline(always)]
-pub fn wrap(x: f64) -> f64 {
-    let k = round(x * (0.5 / PI));
-    // Three-part 2 pi (Cody-Waite, Cephes split): k * hi is exact for |k| < 2^24.
-    ((x - k * 6.283_185_005_187_988) - k * 3.019_915_766_344_638_5e-7)
-        - k * 2.156_121_143_263_247_6e-14
-}
-
-/// `x` wrapped into [-pi/2, pi/2] (crest axes are defined modulo pi).
-#[inline(always)]
-pub fn wrap_half(x: f64) -> f64 {
+pub fn wrap_half_closed(x: f64) -> f64 {
     let k = round(x * (1.0 / PI));
     ((x - k * 3.141_592_502_593_994) - k * 1.509_957_883_172_319_3e-7)
         - k * 1.078_060_571_631_623_8e-14
@@ -253,12 +246,14 @@ mod tests {
 
     #[test]
     fn wraps() {
-        assert!(close(wrap(3.0 * PI + 0.1), -PI + 0.1, 1e-14));
-        assert!(close(wrap_half(PI - 0.1), -0.1, 1e-14));
+        // Both ends of the closed range come out.
+        assert_eq!(wrap_half_closed(FRAC_PI_2), FRAC_PI_2);
+        assert_eq!(wrap_half_closed(-FRAC_PI_2), -FRAC_PI_2);
+        assert!(close(wrap_half_closed(PI - 0.1), -0.1, 1e-14));
         assert!(
-            close(wrap_half(0.3 + 5.0 * PI), 0.3 - PI, 1e-13)
-                || close(wrap_half(0.3 + 5.0 * PI), 0.3, 1e-13)
+            close(wrap_half_closed(0.3 + 5.0 * PI), 0.3 - PI, 1e-13)
+                || close(wrap_half_closed(0.3 + 5.0 * PI), 0.3, 1e-13)
         );
-        assert!(close(wrap_half(0.3 + 4.0 * PI), 0.3, 1e-13));
+        assert!(close(wrap_half_closed(0.3 + 4.0 * PI), 0.3, 1e-13));
     }
 }

@@ -9,20 +9,23 @@ use crate::geometry::{bounding_radius, radius_of_gyration};
 use crate::scene::{NotchForm, ObjectShape, ObjectSpec, Scene, Scheme, Wall};
 use crate::topology::Topology;
 
-/// One effect of the model. The step runs the kernels of a plan in this order.
+/// One effect of the model. A plan lists its kernels in the order the step runs them, which is
+/// the order of this enum: the force kernels, the terms of the position update, the
+/// projections, the crest clamp ([`KernelKind`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kernel {
     /// Spring between chain neighbours (rest length L): the paper map's links, and the
     /// consistent model's when `link_iterations = 0`.
     Links,
-    /// One-sided overlap repulsion between bots of the same chain.
-    Sterics,
-    /// One-sided overlap repulsion between bots of different chains.
-    InterChainSterics,
     /// Bending force when a joint's two crest windows stop overlapping.
     Notch,
     /// Contact forces between bots and passive objects, and the objects' rigid-body motion.
     Objects,
+    /// One-sided overlap repulsion between bots of the same chain.
+    Sterics,
+    /// One-sided overlap repulsion between bots of different chains (in the same pass over the
+    /// neighbour list as [`Kernel::Sterics`]).
+    InterChainSterics,
     /// Self-propulsion along the heading.
     Propulsion,
     /// Translational noise.
@@ -34,7 +37,8 @@ pub enum Kernel {
     RigidLinks,
     /// A bot and a bar of its own chain that it is not part of kept apart (no link crossing).
     LinkCrossing,
-    /// A bot and a bar of another chain kept apart (chains cannot cross each other).
+    /// A bot and a bar of another chain kept apart (chains cannot cross each other; in the same
+    /// pass over the neighbour list as [`Kernel::LinkCrossing`]).
     InterChainLinks,
     /// Bars kept out of mobile objects (disc edges, polygon corners), reaction on the object.
     LinkObjects,
@@ -48,7 +52,104 @@ pub enum Kernel {
     Crest,
 }
 
+/// What a kernel may touch, which is what its function signature allows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum KernelKind {
+    /// Reads the state, adds to the force buffers; runs first in every (sub)step.
+    Force,
+    /// A term of the position and heading update (one fused pass after the forces).
+    Update,
+    /// Moves the state after the update to satisfy a constraint (walls, contacts, links).
+    Projection,
+    /// Moves headings into their crest windows, once per step at the end.
+    Clamp,
+}
+
+/// A force kernel as the step calls it: one pass that reads the state and writes forces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ForceKernel {
+    /// [`Kernel::Links`].
+    Links,
+    /// [`Kernel::Notch`].
+    Notch,
+    /// [`Kernel::Objects`] (the contact forces; the objects move with the update).
+    Objects,
+    /// [`Kernel::Sterics`] and [`Kernel::InterChainSterics`], one pass over the neighbour list.
+    Sterics,
+}
+
+/// A projection as the step calls it: one pass that moves the state after the update.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Projection {
+    /// [`Kernel::RigidLinks`] (each round after a wall projection when the plan has walls).
+    RigidLinks,
+    /// [`Kernel::LinkCrossing`] and [`Kernel::InterChainLinks`], one pass over the neighbour list.
+    BotBars,
+    /// [`Kernel::LinkObjects`].
+    LinkObjects,
+    /// [`Kernel::ObjectObjects`].
+    ObjectObjects,
+    /// [`Kernel::LinkWalls`].
+    LinkWalls,
+    /// [`Kernel::Walls`], bots and then objects.
+    Walls,
+}
+
+impl Projection {
+    /// Whether its displacement stands for a contact force and turns the next headings (when the
+    /// plan's projections turn headings at all).
+    pub(crate) fn turns(self) -> bool {
+        matches!(self, Projection::BotBars | Projection::LinkObjects)
+    }
+}
+
 impl Kernel {
+    /// Which kind of kernel this is.
+    pub fn kind(self) -> KernelKind {
+        match self {
+            Kernel::Links
+            | Kernel::Notch
+            | Kernel::Objects
+            | Kernel::Sterics
+            | Kernel::InterChainSterics => KernelKind::Force,
+            Kernel::Propulsion | Kernel::TranslationalNoise | Kernel::RotationalNoise => {
+                KernelKind::Update
+            }
+            Kernel::RigidLinks
+            | Kernel::LinkCrossing
+            | Kernel::InterChainLinks
+            | Kernel::LinkObjects
+            | Kernel::ObjectObjects
+            | Kernel::LinkWalls
+            | Kernel::Walls => KernelKind::Projection,
+            Kernel::Crest => KernelKind::Clamp,
+        }
+    }
+
+    /// The force pass that runs this kernel, if it is a force kernel.
+    fn force(self) -> Option<ForceKernel> {
+        match self {
+            Kernel::Links => Some(ForceKernel::Links),
+            Kernel::Notch => Some(ForceKernel::Notch),
+            Kernel::Objects => Some(ForceKernel::Objects),
+            Kernel::Sterics | Kernel::InterChainSterics => Some(ForceKernel::Sterics),
+            _ => None,
+        }
+    }
+
+    /// The projection pass that runs this kernel, if it is a projection.
+    fn projection(self) -> Option<Projection> {
+        match self {
+            Kernel::RigidLinks => Some(Projection::RigidLinks),
+            Kernel::LinkCrossing | Kernel::InterChainLinks => Some(Projection::BotBars),
+            Kernel::LinkObjects => Some(Projection::LinkObjects),
+            Kernel::ObjectObjects => Some(Projection::ObjectObjects),
+            Kernel::LinkWalls => Some(Projection::LinkWalls),
+            Kernel::Walls => Some(Projection::Walls),
+            _ => None,
+        }
+    }
+
     /// Stable name used in docs, benches and logs.
     pub fn name(self) -> &'static str {
         match self {
@@ -120,8 +221,12 @@ pub struct Plan {
     pub scene: Scene,
     /// Chain structure.
     pub topo: Topology,
-    /// Effects to run, in order.
+    /// Effects to run, in the order the step runs them.
     pub kernels: Vec<Kernel>,
+    /// The force passes of a (sub)step, in order (from `kernels`).
+    pub(crate) force_passes: Vec<ForceKernel>,
+    /// The projection passes after the update, in order (from `kernels`).
+    pub(crate) projections: Vec<Projection>,
     /// Time step (s).
     pub dt: f64,
     /// Number of steps.
@@ -255,17 +360,17 @@ impl Plan {
         if chains && link_iterations == 0 {
             kernels.push(Kernel::Links);
         }
-        if !pairs.is_empty() {
-            kernels.push(Kernel::Sterics);
-        }
-        if !inter_pairs.is_empty() {
-            kernels.push(Kernel::InterChainSterics);
-        }
         if !topo.joints.is_empty() {
             kernels.push(Kernel::Notch);
         }
         if !objects.is_empty() {
             kernels.push(Kernel::Objects);
+        }
+        if !pairs.is_empty() {
+            kernels.push(Kernel::Sterics);
+        }
+        if !inter_pairs.is_empty() {
+            kernels.push(Kernel::InterChainSterics);
         }
         if ph.v0 != 0.0 {
             kernels.push(Kernel::Propulsion);
@@ -322,8 +427,15 @@ impl Plan {
         if !topo.links.is_empty() {
             kernels.push(Kernel::Crest);
         }
+        let mut force_passes: Vec<ForceKernel> = kernels.iter().filter_map(|k| k.force()).collect();
+        force_passes.dedup();
+        let mut projections: Vec<Projection> =
+            kernels.iter().filter_map(|k| k.projection()).collect();
+        projections.dedup();
         Plan {
             topo,
+            force_passes,
+            projections,
             forces: Self::any_force_kernel(&kernels),
             mask: kernels.iter().fold(0, |m, &k| m | 1 << k as u32),
             kernels,
@@ -380,7 +492,7 @@ impl Plan {
                 || self.runs(Kernel::LinkObjects))
     }
 
-    /// Whether jammed replicas get extra rounds of projections (`Batch::settle`): rigid links
+    /// Whether jammed replicas get extra rounds of projections (`Engine::settle` in `step.rs`): rigid links
     /// with something that can push bots across their links after the solve (walls, another
     /// chain, objects). A free chain's solve already leaves second-order errors only.
     pub fn settles(&self) -> bool {

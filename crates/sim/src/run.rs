@@ -1,6 +1,7 @@
 //! Running replicas to the end and recording decimated trajectories.
 
-use crate::batch::{Batch, Failure, InitError};
+use crate::batch::{Batch, Failure};
+use crate::init::InitError;
 use crate::plan::Plan;
 use crate::rng::LANES;
 

@@ -8,7 +8,7 @@
 //! centred at `psi + s (pi - alpha)` with width theta, where `s = -1` on the left arm (bots < c),
 //! `+1` on the right arm, flipped for an inverted link and for a mirrored chain. The centre links
 //! use alpha_c = asin(d/2L) + theta_c/2 and theta_c, the side links alpha_s and theta_s.
-//! Windows act on the crest's axis (modulo pi, see [`wrap_half`]), so a 180 deg notch imposes no
+//! Windows act on the crest's axis (modulo pi, see [`wrap_half_open`]), so a 180 deg notch imposes no
 //! constraint at all, which is the paper's reading of "link angles 180 deg".
 
 use crate::scene::{LinkbotSpec, Scene};
@@ -166,12 +166,14 @@ pub fn wrap(a: f64) -> f64 {
     x
 }
 
-/// Wraps an angle into (-pi/2, pi/2]: the difference of two crest *axes*.
+/// Wraps an angle into the half-open (-pi/2, pi/2]: the difference of two crest *axes*. Scalar,
+/// with `%` and branches (initial shapes, analysis); the step's kernels use the branch-free
+/// `math::wrap_half_closed`, whose range also includes -pi/2.
 ///
 /// A crest is a cuboid sitting in a ribbon-shaped notch, so its orientation in the notch is an
 /// axis, defined modulo pi; window arithmetic is done modulo pi.
 #[inline]
-pub fn wrap_half(a: f64) -> f64 {
+pub fn wrap_half_open(a: f64) -> f64 {
     let h = PI / 2.0;
     let mut x = a % PI;
     if x > h {
@@ -300,7 +302,8 @@ mod tests {
                 // Heading +y; left link at half-angle gamma/2 from -y on the left, right mirrored.
                 let psi_a = 1.5 * PI - gamma / 2.0;
                 let psi_b = 1.5 * PI + gamma / 2.0;
-                wrap_half(psi_b + lb.offset - psi_a - la.offset).abs() - 0.5 * (la.width + lb.width)
+                wrap_half_open(psi_b + lb.offset - psi_a - la.offset).abs()
+                    - 0.5 * (la.width + lb.width)
             };
             assert!(excess(lo + 1e-6) < 0.0 && excess(hi - 1e-6) < 0.0);
             if tc < 90.0 {

@@ -5,7 +5,7 @@ mod common;
 
 use linkbots_sim::geometry::dist2;
 use linkbots_sim::scene::{ObjectShape, ObjectSpec, Scene, Wall};
-use linkbots_sim::topology::{Topology, v_angle, wrap_half};
+use linkbots_sim::topology::{Topology, v_angle, wrap_half_open};
 use linkbots_sim::{Plan, Track, run_batch};
 use std::f64::consts::PI;
 
@@ -101,7 +101,7 @@ fn max_excess(topo: &Topology, t: &Track, frame: usize) -> f64 {
         .iter()
         .map(|j| {
             let (la, lb) = (topo.links[j.a], topo.links[j.b]);
-            wrap_half(psi(j.b) - psi(j.a)).abs() - 0.5 * (la.width + lb.width)
+            wrap_half_open(psi(j.b) - psi(j.a)).abs() - 0.5 * (la.width + lb.width)
         })
         .fold(f64::NEG_INFINITY, f64::max)
 }

@@ -24,8 +24,8 @@ fn free_chain_runs_no_wall_object_or_inter_chain_code() {
     assert_eq!(
         plan.kernels,
         vec![
-            Sterics,
             Notch,
+            Sterics,
             Propulsion,
             TranslationalNoise,
             RotationalNoise,
@@ -87,6 +87,38 @@ fn wall_and_object_and_second_chain_add_their_kernels() {
     });
     let p = Plan::compile(&arena);
     assert!(p.runs(Walls) && !p.runs(LinkWalls) && !p.runs(InterChainLinks));
+}
+
+/// The plan lists its kernels in the order the step runs them: force kernels, the update's
+/// terms, projections, the crest clamp, each kind in the order of the `Kernel` enum.
+#[test]
+fn kernels_are_listed_in_run_order() {
+    let mut s = common::wall_scene(20.0, 15.0, 1.0);
+    s.linkbots
+        .push(common::chain(7, 20.0, 15.0, [10.0, -3.0], 90.0));
+    for o in [2.0, 6.0] {
+        s.objects.push(ObjectSpec {
+            kind: "disc".into(),
+            shape: ObjectShape::Disc { radius: 1.0 },
+            x: o,
+            y: 5.0,
+            angle: 0.0,
+            mobility: 0.5,
+            rot_mobility: 1.0,
+            jitter: Default::default(),
+        });
+    }
+    for scheme in [
+        linkbots_sim::Scheme::Consistent,
+        linkbots_sim::Scheme::Paper,
+    ] {
+        s.integrator.scheme = scheme;
+        let plan = Plan::compile(&s);
+        let kinds: Vec<_> = plan.kernels.iter().map(|k| k.kind()).collect();
+        assert!(kinds.is_sorted(), "{:?}", plan.kernels);
+        let order: Vec<u32> = plan.kernels.iter().map(|&k| k as u32).collect();
+        assert!(order.is_sorted(), "{:?}", plan.kernels);
+    }
 }
 
 #[test]
