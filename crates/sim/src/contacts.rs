@@ -20,7 +20,7 @@
 //! links or points outside and lanes inside, with a whole-vector test that skips the expensive
 //! part when no lane is in contact.
 
-use crate::plan::Plan;
+use crate::plan::{Kernel, Plan};
 use crate::rng::LANES;
 use crate::state::{Lane, State};
 
@@ -150,8 +150,8 @@ fn link_walls_of_chain(
 #[inline(always)]
 pub(crate) fn link_contacts(plan: &Plan, b: &mut State, near: &[[usize; 2]]) {
     let reach = plan.radius + plan.bar_radius;
-    let same = plan.runs(crate::Kernel::LinkCrossing);
-    let inter = plan.runs(crate::Kernel::InterChainLinks);
+    let same = plan.runs(Kernel::LinkCrossing);
+    let inter = plan.runs(Kernel::InterChainLinks);
     let d2 = plan.d * plan.d;
     for &[p, q] in near {
         let in_chain = plan.topo.chain_of[p] == plan.topo.chain_of[q];
@@ -360,7 +360,7 @@ mod tests {
         s.linkbots.push(chain3(0.0, -6.0));
         s.linkbots.push(chain3(10.0, -6.0));
         let plan = Plan::compile(&s);
-        assert!(plan.runs(crate::Kernel::InterChainLinks));
+        assert!(plan.runs(Kernel::InterChainLinks));
         let mut e = Batch::new(&plan, 1, &[0]).unwrap().engine;
         let b = &mut e.state;
         // Bot 3 (chain 1) 0.5 cm above the middle of chain 0's bar (1, 2): it overlaps the bar's
