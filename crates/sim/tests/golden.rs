@@ -171,6 +171,37 @@ fn variants() -> Vec<(&'static str, Scene)> {
     // Overlapping the square at the start: the first object-object projection separates them.
     s.objects.push(disc(2.6, 3.6, 1.0, 0.7));
     out.push(("gap-two-chains-objects", s));
+    // A gap narrower than d (bots that no position satisfies every wall for stay where they
+    // were) next to a corner of two walls.
+    let mut s = Scene::empty("narrow-gap-corner");
+    s.linkbots.push(jittered(chain(5, 0.0, -2.5, 90.0)));
+    s.walls.push(Wall::Segment {
+        a: [-40.0, 0.0],
+        b: [-0.5, 0.0],
+    });
+    s.walls.push(Wall::Segment {
+        a: [0.5, 0.0],
+        b: [40.0, 0.0],
+    });
+    s.walls.push(Wall::Segment {
+        a: [-5.0, 0.0],
+        b: [-5.0, -20.0],
+    });
+    out.push(("narrow-gap-corner", s));
+    // A chain driven into an acute (45 deg) wedge: the alternating wall projections do not
+    // converge within their sweeps for bots near the apex, which then keep their position.
+    let mut s = Scene::empty("acute-wedge");
+    s.linkbots.push(jittered(chain(5, 0.0, -6.0, 90.0)));
+    let half = 22.5_f64.to_radians().tan();
+    s.walls.push(Wall::Segment {
+        a: [0.0, 0.0],
+        b: [-20.0 * half, -20.0],
+    });
+    s.walls.push(Wall::Segment {
+        a: [0.0, 0.0],
+        b: [20.0 * half, -20.0],
+    });
+    out.push(("acute-wedge", s));
     // An arena (full circle) and a partial arc, a chain with a square against the arc.
     let mut s = Scene::empty("arena-arc-square");
     s.linkbots.push(jittered(chain(7, 0.0, -3.0, 60.0)));
@@ -276,6 +307,10 @@ const GOLDEN: &[(&str, u64)] = &[
     ("springs-two-chains/3", 0xfff2987b646ddd4c),
     ("gap-two-chains-objects", 0x3ab2e9dac846aadf),
     ("gap-two-chains-objects/3", 0x5e2482a9c513386b),
+    ("narrow-gap-corner", 0x22b9caeb9549ea5a),
+    ("narrow-gap-corner/3", 0x3850b0a0f351947e),
+    ("acute-wedge", 0xe72c90e9275bc6c9),
+    ("acute-wedge/3", 0xb1fb4ac23c0cefee),
     ("arena-arc-square", 0x5a73f0008b45b7c6),
     ("arena-arc-square/3", 0x21708ad878a3eedd),
     ("paper-free-bots", 0xba9ebcdd97485934),
