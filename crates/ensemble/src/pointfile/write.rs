@@ -6,7 +6,7 @@ use super::layout::{Dims, Field, Records, datasets};
 use crate::sweep::{Point, Sweep};
 use linkbots_h5::{ALLOW_NONFINITE, Attr, Data, Dataset, FileSpec};
 use linkbots_sim::Plan;
-use linkbots_sim::params::Resolved;
+use linkbots_sim::scene::Resolved;
 use toml::Value;
 
 /// Layout version of ensemble files (bump on any change of the "Ensembles" section).
@@ -30,7 +30,7 @@ fn value_attr(v: &Value) -> Attr {
 /// Every resolved parameter of a point in interface units (the engine's one list:
 /// scene-wide ones keyed `table.key`, per-chain ones `linkbot<i>.key`).
 fn parameter_attrs(plan: &Plan) -> Vec<(String, Attr)> {
-    linkbots_sim::params::resolved(&plan.scene)
+    linkbots_sim::scene::resolved(&plan.scene)
         .into_iter()
         .map(|(k, v)| match v {
             Resolved::Num(x) => (k, Attr::F64(x)),
