@@ -8,28 +8,8 @@ use linkbots_sim::scene::Scene;
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
 
-/// A wall of the scene, as the analysis needs it.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Wall {
-    /// A straight segment `a`-`b`, with an optional gap width (cm).
-    Segment {
-        /// One end (cm).
-        a: [f64; 2],
-        /// The other end (cm).
-        b: [f64; 2],
-        /// Gap width (cm), 0 when none.
-        gap: f64,
-        /// Where the gap's centre lies along `a`-`b` (fraction of the length).
-        gap_at: f64,
-    },
-    /// A circular arc (or circle) of centre `c` and radius `r` (cm).
-    Arc {
-        /// Centre (cm).
-        c: [f64; 2],
-        /// Radius (cm).
-        r: f64,
-    },
-}
+/// A `[[wall]]` entry of the scene (a gap wall is one entry): the scene crate's one reader.
+pub use linkbots_scene::WallEntry as Wall;
 
 /// A swept value of a point: a number, or the TOML text of a string or list.
 #[derive(Debug, Clone, PartialEq)]
@@ -202,34 +182,9 @@ fn num(v: Option<&Value>) -> Option<f64> {
     }
 }
 
-fn pt(v: Option<&Value>) -> Option<[f64; 2]> {
-    let Value::Array(a) = v? else { return None };
-    Some([num(a.first())?, num(a.get(1))?])
-}
-
 /// Walls and objects of a scene document.
 fn scene_geometry(doc: &Table) -> (Vec<Wall>, Vec<(String, f64)>) {
-    let mut walls = Vec::new();
-    if let Some(Value::Array(ws)) = doc.get("wall") {
-        for w in ws {
-            let Value::Table(t) = w else { continue };
-            if let Some(Value::Array(ab)) = t.get("segment") {
-                if let (Some(a), Some(b)) = (pt(ab.first()), pt(ab.get(1))) {
-                    walls.push(Wall::Segment {
-                        a,
-                        b,
-                        gap: num(t.get("gap")).unwrap_or(0.0),
-                        gap_at: num(t.get("gap_at")).unwrap_or(0.5),
-                    });
-                }
-            } else if let Some(Value::Table(arc)) = t.get("arc") {
-                walls.push(Wall::Arc {
-                    c: pt(arc.get("center")).unwrap_or([0.0, 0.0]),
-                    r: num(arc.get("radius")).unwrap_or(f64::NAN),
-                });
-            }
-        }
-    }
+    let walls = linkbots_scene::wall_entries(doc);
     let mut objects = Vec::new();
     if let Some(Value::Array(os)) = doc.get("object") {
         for o in os {

@@ -10,9 +10,10 @@ use crate::pointfile::{
     Dims, NEVER, Records, STATUS_INIT_FAILED, STATUS_LINK_BROKEN, STATUS_NONFINITE, STATUS_OK,
 };
 use crate::sweep::{EventSpec, Point};
+use linkbots_scene::WallEntry;
 use linkbots_sim::geometry::{nearest_on_wall, object_gap};
 use linkbots_sim::{Batch, Plan};
-use toml::{Table, Value};
+use toml::Table;
 
 /// The line a scene `[[wall]]` entry lies on, for the crossing event. A wall with a gap is one
 /// entry in the scene file (the engine splits it in two), so "crossed wall w" for a gap wall
@@ -63,43 +64,13 @@ impl CrossLine {
     }
 }
 
-fn num(v: Option<&Value>) -> Option<f64> {
-    match v? {
-        Value::Float(f) => Some(*f),
-        Value::Integer(i) => Some(*i as f64),
-        _ => None,
-    }
-}
-
-fn pt(v: Option<&Value>) -> Option<[f64; 2]> {
-    match v? {
-        Value::Array(a) if a.len() == 2 => Some([num(a.first())?, num(a.get(1))?]),
-        _ => None,
-    }
-}
-
 /// The crossing line of every `[[wall]]` of a (validated) scene document, in file order.
 pub fn cross_lines(doc: &Table) -> Vec<CrossLine> {
-    let Some(Value::Array(walls)) = doc.get("wall") else {
-        return Vec::new();
-    };
-    walls
-        .iter()
-        .filter_map(|w| {
-            let Value::Table(t) = w else { return None };
-            if let Some(Value::Array(ab)) = t.get("segment") {
-                return Some(CrossLine::Segment {
-                    a: pt(ab.first())?,
-                    b: pt(ab.get(1))?,
-                });
-            }
-            let Some(Value::Table(arc)) = t.get("arc") else {
-                return None;
-            };
-            Some(CrossLine::Circle {
-                c: pt(arc.get("center")).unwrap_or([0.0, 0.0]),
-                r: num(arc.get("radius"))?,
-            })
+    linkbots_scene::wall_entries(doc)
+        .into_iter()
+        .map(|w| match w {
+            WallEntry::Segment { a, b, .. } => CrossLine::Segment { a, b },
+            WallEntry::Arc { c, r } => CrossLine::Circle { c, r },
         })
         .collect()
 }

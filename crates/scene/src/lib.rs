@@ -7,6 +7,7 @@
 //! [`linkbots_sim::params::PARAMS`], so this crate holds no numbers of its own.
 
 mod document;
+mod entries;
 mod error;
 mod field;
 mod linkbot;
@@ -15,6 +16,7 @@ mod obstacles;
 mod overrides;
 mod read;
 
+pub use entries::{WallEntry, wall_entries};
 pub use error::{Problem, SceneError};
 pub use overrides::{Overrides, with_overrides};
 
