@@ -2,11 +2,10 @@
 //! the signals a classifier reads from it, stacked over time. It is what a person labels a run
 //! from (`linkbots inspect`), so it shows the run and never a classifier's verdict.
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::Fail;
-use crate::render::{Draw, titled};
+use crate::render::{Area, Draw};
 use crate::style::{Metrics, Style};
 use crate::time_series::TimeSeries;
 use crate::trajectories::Trajectories;
@@ -23,6 +22,10 @@ pub struct ContactSheet {
 }
 
 impl Draw for ContactSheet {
+    fn title(&self) -> &str {
+        &self.title
+    }
+
     fn check(&self) -> Result<(), Fail> {
         self.plane.check()?;
         self.signals.check()
@@ -34,15 +37,10 @@ impl Draw for ContactSheet {
         style.clone().with_svg_size(w + right.0, h.max(right.1))
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail> {
-        let area = titled(root, &self.title, m)?;
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
         let (w, _) = area.dim_in_pixel();
         let (left, right) = area.split_horizontally(w / 2);
-        self.plane.draw(&left, m)?;
-        self.signals.draw(&right, m)
+        self.plane.draw_titled(&left, m)?;
+        self.signals.draw_titled(&right, m)
     }
 }

@@ -3,7 +3,6 @@
 //! [`ErrorSeries`] on linear or log axes.
 
 use plotters::chart::ChartContext;
-use plotters::coord::Shift;
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::ranged1d::Ranged;
 use plotters::prelude::*;
@@ -11,8 +10,8 @@ use plotters::prelude::*;
 use crate::data::{Axis, Corner, ErrorSeries, IntervalStyle};
 use crate::error::Fail;
 use crate::render::{
-    self, Draw, Extent, chart_builder, finite, line_glyph, pick_corner, runs, same_len, style_mesh,
-    titled,
+    self, Area, Draw, Extent, chart_builder, draw_line, draw_mesh, drawable, finite, nonempty,
+    pick_corner, plain_label, same_len,
 };
 use crate::style::Metrics;
 
@@ -43,10 +42,9 @@ pub(crate) fn check_series(
     let mut n = 0;
     for s in series {
         let what = format!("series {:?}", s.label);
-        same_len(&what, s.x.len(), s.y.len())?;
+        n += drawable(&what, &s.x, &s.y, ok)?;
         same_len(&format!("{what} (lower bounds)"), s.y.len(), s.lower.len())?;
         same_len(&format!("{what} (upper bounds)"), s.y.len(), s.upper.len())?;
-        n += s.x.iter().zip(&s.y).filter(|(a, b)| ok(**a, **b)).count();
     }
     Ok(n)
 }
@@ -143,25 +141,26 @@ where
         }
     }
     let style = color.stroke_width(m.line());
-    let mut labelled = false;
-    for run in runs(&s.x[..n], &s.y[..n], ok) {
-        let single = run.len() == 1;
-        let anno = chart.draw_series(LineSeries::new(run.clone(), style))?;
-        if !labelled && !s.label.is_empty() {
-            anno.label(s.label.clone()).legend(line_glyph(style, m));
-            labelled = true;
-        }
-        let r = if single { m.marker() + 1 } else { m.marker() };
-        chart.draw_series(run.into_iter().map(|p| Circle::new(p, r, color.filled())))?;
-    }
-    Ok(labelled)
+    let line = (&s.x[..n], &s.y[..n]);
+    draw_line(chart, line, ok, style, &s.label, m, |chart, run| {
+        let r = if run.len() == 1 {
+            m.marker() + 1
+        } else {
+            m.marker()
+        };
+        chart.draw_series(run.iter().map(|p| Circle::new(*p, r, color.filled())))?;
+        Ok(())
+    })
 }
 
 impl Draw for SeriesWithErrors {
+    fn title(&self) -> &str {
+        &self.title
+    }
+
     fn check(&self) -> Result<(), Fail> {
-        if check_series(&self.series, finite)? == 0 {
-            return Err(Fail::Empty("no finite (x, y) point in any series".into()));
-        }
+        let n = check_series(&self.series, finite)?;
+        nonempty(n, "no finite (x, y) point in any series")?;
         if let Some((a, b)) = self.y_range
             && !(a.is_finite() && b.is_finite() && a < b)
         {
@@ -172,19 +171,12 @@ impl Draw for SeriesWithErrors {
         Ok(())
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail> {
-        let area = titled(root, &self.title, m)?;
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
         let (mut ex, mut ey) = (Extent::default(), Extent::default());
         extend(&self.series, &mut ex, &mut ey, false);
         let xr = ex.padded(0.05);
         let yr = self.y_range.unwrap_or_else(|| ey.padded(0.08));
-        let mut chart = chart_builder(&area, m).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-        let mut mesh = chart.configure_mesh();
-        style_mesh(&mut mesh, m, &self.x, &self.y, false);
+        let mut chart = chart_builder(area, m).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
         let whole = |v: &f64| {
             if *v == v.round() {
                 render::plain(*v)
@@ -192,26 +184,28 @@ impl Draw for SeriesWithErrors {
                 String::new()
             }
         };
-        let plain = |v: &f64| render::plain(*v);
-        if self.x_whole {
-            // One tick per whole number in range (at most 10), none between them.
-            let span = (xr.1.floor() - xr.0.ceil()).max(0.0) as usize + 1;
-            mesh.x_labels(span.min(10)).x_label_formatter(&whole);
-        } else {
-            mesh.x_label_formatter(&plain);
-        }
-        mesh.y_label_formatter(&|v| render::plain(*v)).draw()?;
+        let x_label: &dyn Fn(&f64) -> String = if self.x_whole { &whole } else { &plain_label };
+        draw_mesh(
+            &mut chart,
+            m,
+            (&self.x, &self.y),
+            false,
+            (x_label, &plain_label),
+            |mesh| {
+                if self.x_whole {
+                    // One tick per whole number in range (at most 10), none between them.
+                    let span = (xr.1.floor() - xr.0.ceil()).max(0.0) as usize + 1;
+                    mesh.x_labels(span.min(10));
+                }
+            },
+        )?;
         let mut labelled = false;
         for (i, s) in self.series.iter().enumerate() {
             labelled |= draw_error_series(&mut chart, s, m.style.color(i), m, finite, yr.0, yr.1)?;
         }
-        let pts = self
-            .series
-            .iter()
-            .flat_map(|s| s.x.iter().zip(&s.y))
-            .filter(|(a, b)| finite(**a, **b))
-            .map(|(a, b)| (render::norm(*a, xr, false), render::norm(*b, yr, false)));
-        render::draw_legend(&mut chart, m, pick_corner(self.legend, pts), labelled)?;
+        let pts = self.series.iter().flat_map(|s| s.x.iter().zip(&s.y));
+        let corner = pick_corner(self.legend, pts, xr, yr, false);
+        render::draw_legend(&mut chart, m, corner, labelled)?;
         Ok(())
     }
 }

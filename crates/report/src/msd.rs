@@ -2,7 +2,6 @@
 //! slope-1 (diffusive) guides and an optional analytic curve (e.g. the active Brownian particle
 //! MSD with the fitted v0, D_r, D_t).
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -10,8 +9,8 @@ use crate::data::{Axis, Corner, ErrorSeries, Series};
 use crate::error::Fail;
 use crate::errors::{check_series, draw_error_series, extend};
 use crate::render::{
-    self, Draw, Extent, chart_builder, font, line_glyph, pick_corner, positive, runs, same_len,
-    style_mesh, titled,
+    self, Area, Draw, Extent, decades, font, line_glyph, loglog_chart, nonempty, pick_corner,
+    positive, runs, same_len,
 };
 use crate::style::Metrics;
 
@@ -107,25 +106,19 @@ impl LogLogMsd {
 }
 
 impl Draw for LogLogMsd {
+    fn title(&self) -> &str {
+        &self.title
+    }
+
     fn check(&self) -> Result<(), Fail> {
         let n = check_series(&self.series, positive)?;
         if let Some(a) = &self.analytic {
             same_len("analytic curve", a.x.len(), a.y.len())?;
         }
-        if n == 0 {
-            return Err(Fail::Empty(
-                "no positive finite (lag, MSD) point in any series".into(),
-            ));
-        }
-        Ok(())
+        nonempty(n, "no positive finite (lag, MSD) point in any series")
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail> {
-        let area = titled(root, &self.title, m)?;
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
         let (mut ex, mut ey) = (Extent::default(), Extent::default());
         extend(&self.series, &mut ex, &mut ey, true);
         let guides = self.guides();
@@ -144,15 +137,8 @@ impl Draw for LogLogMsd {
         }
         let xr = ex.padded_log(0.04);
         let yr = ey.padded_log(0.06);
-        let dx = (xr.1 / xr.0).log10();
-        let dy = (yr.1 / yr.0).log10();
-        let mut chart = chart_builder(&area, m)
-            .build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale())?;
-        let mut mesh = chart.configure_mesh();
-        style_mesh(&mut mesh, m, &self.x, &self.y, true);
-        mesh.x_label_formatter(&|v| render::log_tick(*v, dx))
-            .y_label_formatter(&|v| render::log_tick(*v, dy))
-            .draw()?;
+        let dy = decades(yr);
+        let mut chart = loglog_chart(area, m, xr, yr, (&self.x, &self.y))?;
 
         let fg = m.style.foreground;
         let mut labelled = false;
@@ -197,13 +183,9 @@ impl Draw for LogLogMsd {
             let at = (mid.0, mid.1 * 10f64.powf(-0.02 * dy));
             chart.draw_series(std::iter::once(Text::new(text.to_string(), at, style)))?;
         }
-        let pts = self
-            .series
-            .iter()
-            .flat_map(|s| s.x.iter().zip(&s.y))
-            .filter(|(a, b)| positive(**a, **b))
-            .map(|(a, b)| (render::norm(*a, xr, true), render::norm(*b, yr, true)));
-        render::draw_legend(&mut chart, m, pick_corner(self.legend, pts), labelled)?;
+        let pts = self.series.iter().flat_map(|s| s.x.iter().zip(&s.y));
+        let corner = pick_corner(self.legend, pts, xr, yr, true);
+        render::draw_legend(&mut chart, m, corner, labelled)?;
         Ok(())
     }
 }

@@ -2,13 +2,12 @@
 //! class distribution, not only the dominant class: the cell is one bar stacked from the class
 //! probabilities (bottom to top, in class order), with the dominant probability written on it.
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::Axis;
 use crate::error::Fail;
-use crate::render::{self, Draw, chart_builder, font, style_mesh, titled};
+use crate::render::{self, Area, Draw, chart_builder, draw_mesh, font};
 use crate::style::Metrics;
 
 /// One grid cell: its coordinates and the probability of each class.
@@ -62,7 +61,7 @@ pub(crate) fn text_width(text: &str, size: f64) -> f64 {
 /// Legend of colour classes in a side panel: a filled box and the name per class, then an
 /// optional note line (how to read the cells).
 pub(crate) fn draw_class_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
+    area: &Area<DB>,
     classes: &[String],
     note: &[&str],
     m: &Metrics,
@@ -108,6 +107,10 @@ pub(crate) fn legend_width(classes: &[String], note: &[&str], m: &Metrics) -> u3
 }
 
 impl Draw for PhaseDiagram {
+    fn title(&self) -> &str {
+        &self.title
+    }
+
     fn check(&self) -> Result<(), Fail> {
         if self.classes.is_empty() {
             return Err(Fail::Invalid("no class names".into()));
@@ -133,12 +136,7 @@ impl Draw for PhaseDiagram {
         Ok(())
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail> {
-        let area = titled(root, &self.title, m)?;
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
         let xs = distinct(self.cells.iter().map(|c| c.x));
         let ys = distinct(self.cells.iter().map(|c| c.y));
         let note = ["bar: class probabilities", "number: P(dominant class)"];
@@ -157,14 +155,11 @@ impl Draw for PhaseDiagram {
                 .map(|x| render::plain(*x))
                 .unwrap_or_default()
         };
-        let mut mesh = chart.configure_mesh();
-        style_mesh(&mut mesh, m, &self.x, &self.y, false);
-        mesh.disable_mesh()
-            .x_labels(xs.len())
-            .y_labels(ys.len())
-            .x_label_formatter(&|v| label(&xs, *v))
-            .y_label_formatter(&|v| label(&ys, *v))
-            .draw()?;
+        let (x_label, y_label) = (|v: &f64| label(&xs, *v), |v: &f64| label(&ys, *v));
+        let axes = (&self.x, &self.y);
+        draw_mesh(&mut chart, m, axes, false, (&x_label, &y_label), |mesh| {
+            mesh.disable_mesh().x_labels(xs.len()).y_labels(ys.len());
+        })?;
 
         let (pw, ph) = chart.plotting_area().dim_in_pixel();
         let cell_px = (pw as f64 / nx, ph as f64 / ny);

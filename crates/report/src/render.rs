@@ -1,32 +1,42 @@
-//! Rendering machinery shared by all figures: font registration, the PNG + SVG writer with atomic
-//! renames, and small helpers (finite runs, ranges, mesh styling, legend placement, log ticks).
+//! Rendering machinery shared by all figures: the [`Draw`] trait (title, checks, drawing), font
+//! registration, the PNG + SVG writer with atomic renames, and the helpers every figure kind
+//! would otherwise repeat (column checks, finite runs, ranges, the mesh, data lines, legend
+//! placement, log ticks).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use plotters::chart::{ChartContext, MeshStyle, SeriesLabelPosition};
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::Ranged;
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::prelude::*;
 
 use crate::data::{Axis, Corner};
 use crate::error::{ErrorKind, Fail, ReportError};
 use crate::style::{FONT_FAMILY, Metrics, Style};
 
+/// A drawing area in backend pixels, as every figure and helper receives it.
+pub(crate) type Area<DB> = DrawingArea<DB, Shift>;
+
 /// A figure that can draw itself on any plotters backend. Private so plotters stays out of the
 /// public API: callers only see the data structs and the `fn figure(&data, &style, dir, name)`.
 pub(crate) trait Draw {
+    /// The figure title, drawn above the figure by [`Draw::draw_titled`].
+    fn title(&self) -> &str;
     /// Rejects empty or inconsistent input before any file is touched.
     fn check(&self) -> Result<(), Fail>;
-    /// Draws on `root`, already filled with the background.
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail>;
+    /// Draws the figure on `area`, the part of the canvas below its title.
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail>;
     /// The style actually used (a figure may need another canvas aspect, e.g. stacked panels).
     fn style(&self, style: &Style) -> Style {
         style.clone()
+    }
+    /// Draws the title and the figure below it on `root`, already filled with the background:
+    /// one place for the title, so every figure (and a figure inside a contact sheet) gets the
+    /// same one.
+    fn draw_titled<DB: DrawingBackend>(&self, root: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
+        self.draw(&titled(root, self.title(), m)?, m)
     }
 }
 
@@ -84,7 +94,7 @@ pub(crate) fn render_rgb<P: Draw>(plot: &P, style: &Style) -> Result<(Vec<u8>, (
     {
         let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
         root.fill(&style.background)?;
-        plot.draw(&root, &Metrics::new(&style, size))?;
+        plot.draw_titled(&root, &Metrics::new(&style, size))?;
         root.present()?;
     }
     Ok((buf, size))
@@ -98,7 +108,7 @@ fn render_svg<P: Draw>(plot: &P, style: &Style) -> Result<String, Fail> {
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&style.background)?;
-        plot.draw(&root, &Metrics::new(&style, size))?;
+        plot.draw_titled(&root, &Metrics::new(&style, size))?;
         root.present()?;
     }
     // The SVG names the font but cannot ship it (embedding 700 kB per file is too much): give
@@ -198,6 +208,26 @@ pub(crate) fn same_len(what: &str, a: usize, b: usize) -> Result<(), Fail> {
     Ok(())
 }
 
+/// Checks that the columns `x` and `y` of the part named `what` have the same length and counts
+/// the points passing `ok`: the validation every figure with (x, y) columns does per series.
+pub(crate) fn drawable(
+    what: &str,
+    x: &[f64],
+    y: &[f64],
+    ok: fn(f64, f64) -> bool,
+) -> Result<usize, Fail> {
+    same_len(what, x.len(), y.len())?;
+    Ok(x.iter().zip(y).filter(|(a, b)| ok(**a, **b)).count())
+}
+
+/// Rejects a figure with no drawable point (`n == 0`) as empty, saying `what` was missing.
+pub(crate) fn nonempty(n: usize, what: &str) -> Result<(), Fail> {
+    if n == 0 {
+        return Err(Fail::Empty(what.into()));
+    }
+    Ok(())
+}
+
 /// Running min/max of finite values.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Extent {
@@ -268,11 +298,7 @@ pub(crate) fn font(size: f64, m: &Metrics) -> TextStyle<'static> {
 }
 
 /// Draws the figure title and returns the area below it.
-pub(crate) fn titled<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
-    m: &Metrics,
-) -> Result<DrawingArea<DB, Shift>, Fail> {
+fn titled<DB: DrawingBackend>(root: &Area<DB>, title: &str, m: &Metrics) -> Result<Area<DB>, Fail> {
     let top = root.margin(m.margin() / 2, 0, 0, 0);
     if title.is_empty() {
         return Ok(top);
@@ -280,19 +306,34 @@ pub(crate) fn titled<DB: DrawingBackend>(
     Ok(top.titled(title, font(m.title(), m))?)
 }
 
-/// Applies the house mesh style: axis titles with units, tick fonts, light grid.
+/// Formats the tick labels of one axis.
+type TickLabel<'f, V> = &'f dyn Fn(&V) -> String;
+
+/// A chart with logarithmic x and y axes.
+type LogLogChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>;
+
+/// Draws the chart's mesh in the house style: axis titles with units, tick fonts, light grid,
+/// the tick labels `labels` (x, y), then whatever `configure` changes for this figure (tick
+/// counts, hidden grid lines), so each figure states only how its mesh differs.
 ///
 /// Minor grid lines are kept on log axes only (there they mark 2..9 x 10^k and help reading
 /// values); on linear axes plotters draws ten per major step, which clutters the plot.
-pub(crate) fn style_mesh<X: Ranged, Y: Ranged, DB: DrawingBackend>(
-    mesh: &mut MeshStyle<'_, '_, X, Y, DB>,
+pub(crate) fn draw_mesh<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     m: &Metrics,
-    x: &Axis,
-    y: &Axis,
+    (x, y): (&Axis, &Axis),
     log: bool,
-) {
+    labels: (TickLabel<'_, X::ValueType>, TickLabel<'_, Y::ValueType>),
+    configure: impl FnOnce(&mut MeshStyle<'a, '_, X, Y, DB>),
+) -> Result<(), Fail>
+where
+    DB: DrawingBackend,
+    X: Ranged + ValueFormatter<X::ValueType>,
+    Y: Ranged + ValueFormatter<Y::ValueType>,
+{
     let grid = m.style.grid;
     let light = if log { grid.mix(0.35) } else { grid.mix(0.0) };
+    let mut mesh = chart.configure_mesh();
     mesh.x_desc(x.title())
         .y_desc(y.title())
         .axis_desc_style(font(m.axis_title(), m))
@@ -302,7 +343,45 @@ pub(crate) fn style_mesh<X: Ranged, Y: Ranged, DB: DrawingBackend>(
         .axis_style(m.style.foreground.stroke_width(m.thin()))
         .set_all_tick_mark_size(m.ipx(5.0) as i32)
         .x_labels(7)
-        .y_labels(7);
+        .y_labels(7)
+        .x_label_formatter(labels.0)
+        .y_label_formatter(labels.1);
+    configure(&mut mesh);
+    mesh.draw()?;
+    Ok(())
+}
+
+/// Tick label of a linear axis: the value as [`plain`] prints it.
+pub(crate) fn plain_label(v: &f64) -> String {
+    plain(*v)
+}
+
+/// How many decades a positive range spans (sets how densely log ticks are labelled).
+pub(crate) fn decades((lo, hi): (f64, f64)) -> f64 {
+    (hi / lo).log10()
+}
+
+/// The chart of a log-log figure over `xr` x `yr` with its mesh drawn, log tick labels on both
+/// axes: the frame the MSD and the work-precision diagram share.
+pub(crate) fn loglog_chart<'a, DB: DrawingBackend>(
+    area: &'a Area<DB>,
+    m: &Metrics,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    axes: (&Axis, &Axis),
+) -> Result<LogLogChart<'a, DB>, Fail> {
+    let (dx, dy) = (decades(xr), decades(yr));
+    let mut chart = chart_builder(area, m)
+        .build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale())?;
+    draw_mesh(
+        &mut chart,
+        m,
+        axes,
+        true,
+        (&|v| log_tick(*v, dx), &|v| log_tick(*v, dy)),
+        |_| {},
+    )?;
+    Ok(chart)
 }
 
 /// Height reserved under the plot for tick labels + x-axis title.
@@ -317,7 +396,7 @@ pub(crate) fn y_label_area(m: &Metrics) -> u32 {
 
 /// A chart builder with the house margins and label areas.
 pub(crate) fn chart_builder<'a, 'b, DB: DrawingBackend>(
-    area: &'a DrawingArea<DB, Shift>,
+    area: &'a Area<DB>,
     m: &Metrics,
 ) -> ChartBuilder<'a, 'b, DB> {
     let mut b = ChartBuilder::on(area);
@@ -328,16 +407,23 @@ pub(crate) fn chart_builder<'a, 'b, DB: DrawingBackend>(
     b
 }
 
-/// Picks a legend corner: the one whose 40 % x 40 % box holds the fewest points. Points come in
-/// normalised plot coordinates (0..1 on both axes, y up).
-pub(crate) fn pick_corner(
+/// Picks a legend corner: the one whose 40 % x 40 % box holds the fewest of the data `points`
+/// drawable on the chart over `xr` x `yr` (finite, and positive when `log`).
+pub(crate) fn pick_corner<'p>(
     want: Corner,
-    points: impl Iterator<Item = (f64, f64)>,
+    points: impl Iterator<Item = (&'p f64, &'p f64)>,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    log: bool,
 ) -> SeriesLabelPosition {
+    let ok = if log { positive } else { finite };
     let c = match want {
         Corner::Auto => {
             let mut count = [0usize; 4]; // UR, UL, LR, LL
-            for (x, y) in points {
+            let normalised = points
+                .filter(|(a, b)| ok(**a, **b))
+                .map(|(a, b)| (norm(*a, xr, log), norm(*b, yr, log)));
+            for (x, y) in normalised {
                 let right = x > 0.6;
                 let left = x < 0.4;
                 let up = y > 0.6;
@@ -366,7 +452,7 @@ pub(crate) fn pick_corner(
 }
 
 /// Normalises a value to 0..1 over `(lo, hi)`, in log space when `log`.
-pub(crate) fn norm(v: f64, (lo, hi): (f64, f64), log: bool) -> f64 {
+fn norm(v: f64, (lo, hi): (f64, f64), log: bool) -> f64 {
     if log {
         (v.log10() - lo.log10()) / (hi.log10() - lo.log10())
     } else {
@@ -405,9 +491,43 @@ pub(crate) fn line_glyph(
     move |(x, y)| PathElement::new(vec![(x, y), (x + w, y)], style)
 }
 
+/// Draws the line through the points of `x`, `y` passing `ok`, one `LineSeries` per run (a gap
+/// breaks the line), with the legend entry `label` on the first run (none if empty), and calls
+/// `each` with every run right after its line (for markers). Returns whether a legend entry was
+/// added. Every solid data line goes through here (the MSD's dashed analytic curve is drawn on
+/// its own).
+pub(crate) fn draw_line<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    (x, y): (&[f64], &[f64]),
+    ok: fn(f64, f64) -> bool,
+    style: ShapeStyle,
+    label: &str,
+    m: &Metrics,
+    mut each: impl FnMut(
+        &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+        &[(f64, f64)],
+    ) -> Result<(), Fail>,
+) -> Result<bool, Fail>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let mut labelled = false;
+    for run in runs(x, y, ok) {
+        let anno = chart.draw_series(LineSeries::new(run.clone(), style))?;
+        if !labelled && !label.is_empty() {
+            anno.label(label).legend(line_glyph(style, m));
+            labelled = true;
+        }
+        each(chart, &run)?;
+    }
+    Ok(labelled)
+}
+
 /// Tick label on a log axis: plain numbers from 0.001 to 10^4, "10⁻⁵"-style powers outside,
 /// and 2 / 5 multiples only when the axis spans few decades (else they crowd the axis).
-pub(crate) fn log_tick(v: f64, decades: f64) -> String {
+fn log_tick(v: f64, decades: f64) -> String {
     if !(v.is_finite() && v > 0.0) {
         return String::new();
     }

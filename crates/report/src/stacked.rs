@@ -3,14 +3,13 @@
 //! `below + lower ..= below + upper`, where `below` is the stacked height of the earlier outcomes,
 //! so the whisker shows where that segment's top could lie.
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::Axis;
 use crate::error::Fail;
 use crate::phase::{draw_class_legend, legend_width};
-use crate::render::{self, Draw, chart_builder, font, style_mesh, titled};
+use crate::render::{self, Area, Draw, chart_builder, draw_mesh, font};
 use crate::style::Metrics;
 
 /// One bar: a condition and its outcome probabilities with intervals.
@@ -44,6 +43,10 @@ pub struct StackedProbabilities {
 }
 
 impl Draw for StackedProbabilities {
+    fn title(&self) -> &str {
+        &self.title
+    }
+
     fn check(&self) -> Result<(), Fail> {
         if self.outcomes.is_empty() {
             return Err(Fail::Invalid("no outcome names".into()));
@@ -68,12 +71,7 @@ impl Draw for StackedProbabilities {
         Ok(())
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail> {
-        let area = titled(root, &self.title, m)?;
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
         let note = ["whisker: interval", "of each segment"];
         let lw = legend_width(&self.outcomes, &note, m);
         let (w, _) = area.dim_in_pixel();
@@ -119,20 +117,26 @@ impl Draw for StackedProbabilities {
                 .and_then(|i| labels.get(i).cloned())
                 .unwrap_or_default()
         };
-        let mut mesh = chart.configure_mesh();
-        style_mesh(&mut mesh, m, &self.x, &self.y, false);
-        mesh.disable_x_mesh()
-            .x_labels(nc)
-            .x_label_style(font(tick, m))
-            .x_label_formatter(&|v| label(*v))
-            .y_label_formatter(&|v| {
-                if *v <= 1.0 + 1e-9 {
-                    render::plain(*v)
-                } else {
-                    String::new()
-                }
-            })
-            .draw()?;
+        let probability = |v: &f64| {
+            if *v <= 1.0 + 1e-9 {
+                render::plain(*v)
+            } else {
+                String::new()
+            }
+        };
+        let condition = |v: &f64| label(*v);
+        draw_mesh(
+            &mut chart,
+            m,
+            (&self.x, &self.y),
+            false,
+            (&condition, &probability),
+            |mesh| {
+                mesh.disable_x_mesh()
+                    .x_labels(nc)
+                    .x_label_style(font(tick, m));
+            },
+        )?;
         if rotate {
             // Top-to-bottom text hanging from each tick: with Rotate90 the text's left edge
             // becomes its top, so anchoring Left/Center at the tick puts it below the axis.

@@ -3,14 +3,13 @@
 
 use std::collections::HashMap;
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::data::{Axis, Corner, Series};
 use crate::error::Fail;
 use crate::render::{
-    self, Draw, Extent, chart_builder, finite, font, line_glyph, pick_corner, runs, same_len,
-    style_mesh, titled,
+    self, Area, Draw, Extent, chart_builder, draw_line, draw_mesh, drawable, finite, font,
+    nonempty, pick_corner, plain_label,
 };
 use crate::style::{Metrics, Style};
 
@@ -39,6 +38,10 @@ pub struct TimeSeries {
 }
 
 impl Draw for TimeSeries {
+    fn title(&self) -> &str {
+        &self.title
+    }
+
     fn check(&self) -> Result<(), Fail> {
         if self.panels.is_empty() {
             return Err(Fail::Empty("no panel".into()));
@@ -46,18 +49,10 @@ impl Draw for TimeSeries {
         let mut n = 0;
         for p in &self.panels {
             for l in &p.lines {
-                same_len(&format!("line {:?}", l.label), l.x.len(), l.y.len())?;
-                n +=
-                    l.x.iter()
-                        .zip(&l.y)
-                        .filter(|(a, b)| finite(**a, **b))
-                        .count();
+                n += drawable(&format!("line {:?}", l.label), &l.x, &l.y, finite)?;
             }
         }
-        if n == 0 {
-            return Err(Fail::Empty("no finite point in any line".into()));
-        }
-        Ok(())
+        nonempty(n, "no finite point in any line")
     }
 
     /// Stacked panels get a taller canvas so each keeps a readable height.
@@ -70,12 +65,7 @@ impl Draw for TimeSeries {
         style.clone().with_svg_size(w, (h / 2 * n + h / 6).max(h))
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail> {
-        let area = titled(root, &self.title, m)?;
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
         let mut ex = Extent::default();
         for l in self.panels.iter().flat_map(|p| &p.lines) {
             for (&x, &y) in l.x.iter().zip(&l.y) {
@@ -119,39 +109,35 @@ impl Draw for TimeSeries {
             } else {
                 Axis::default()
             };
-            let mut mesh = chart.configure_mesh();
-            style_mesh(&mut mesh, m, &x_axis, &p.y, false);
-            mesh.x_label_formatter(&|v| render::plain(*v))
-                .y_label_formatter(&|v| render::plain(*v))
-                .y_labels(if self.panels.len() > 2 { 5 } else { 7 })
-                .draw()?;
+            let y_labels = if self.panels.len() > 2 { 5 } else { 7 };
+            draw_mesh(
+                &mut chart,
+                m,
+                (&x_axis, &p.y),
+                false,
+                (&plain_label, &plain_label),
+                |mesh| {
+                    mesh.y_labels(y_labels);
+                },
+            )?;
 
             let mut labelled = false;
             for (i, l) in p.lines.iter().enumerate() {
                 let ci = colours.get(l.label.as_str()).copied().unwrap_or(i);
                 let style = m.style.color(ci).stroke_width(m.line());
-                let mut first = true;
-                for run in runs(&l.x, &l.y, finite) {
-                    let anno = chart.draw_series(LineSeries::new(run, style))?;
-                    if first && !l.label.is_empty() {
-                        anno.label(l.label.clone()).legend(line_glyph(style, m));
-                        labelled = true;
-                    }
-                    first = false;
-                }
+                labelled |= draw_line(
+                    &mut chart,
+                    (&l.x, &l.y),
+                    finite,
+                    style,
+                    &l.label,
+                    m,
+                    |_, _| Ok(()),
+                )?;
             }
-            let pts = p
-                .lines
-                .iter()
-                .flat_map(|l| l.x.iter().zip(&l.y))
-                .filter(|(a, b)| finite(**a, **b))
-                .map(|(a, b)| {
-                    (
-                        render::norm(*a, (x0, x1), false),
-                        render::norm(*b, (y0, y1), false),
-                    )
-                });
-            render::draw_legend(&mut chart, m, pick_corner(p.legend, pts), labelled)?;
+            let pts = p.lines.iter().flat_map(|l| l.x.iter().zip(&l.y));
+            let corner = pick_corner(p.legend, pts, (x0, x1), (y0, y1), false);
+            render::draw_legend(&mut chart, m, corner, labelled)?;
         }
         Ok(())
     }

@@ -1,14 +1,13 @@
 //! 2-D tracks in the plane (x, y in cm) at equal aspect, with walls, object outlines and chain
 //! snapshots (bot centres joined by the chain, a circle of the bot diameter at each centre).
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::data::{Axis, Corner, Series};
 use crate::error::Fail;
 use crate::render::{
-    self, Draw, Extent, chart_builder, finite, line_glyph, pick_corner, runs, same_len, style_mesh,
-    titled,
+    self, Area, Draw, Extent, chart_builder, draw_line, draw_mesh, drawable, finite, nonempty,
+    pick_corner, plain_label, runs,
 };
 use crate::style::Metrics;
 
@@ -107,39 +106,22 @@ impl Trajectories {
 }
 
 impl Draw for Trajectories {
-    fn check(&self) -> Result<(), Fail> {
-        for t in &self.tracks {
-            same_len(&format!("track {:?}", t.label), t.x.len(), t.y.len())?;
-        }
-        for s in &self.snapshots {
-            same_len(&format!("snapshot {:?}", s.label), s.x.len(), s.y.len())?;
-        }
-        let points =
-            |x: &[f64], y: &[f64]| x.iter().zip(y).filter(|(a, b)| finite(**a, **b)).count();
-        let n: usize = self
-            .tracks
-            .iter()
-            .map(|t| points(&t.x, &t.y))
-            .sum::<usize>()
-            + self
-                .snapshots
-                .iter()
-                .map(|s| points(&s.x, &s.y))
-                .sum::<usize>();
-        if n == 0 {
-            return Err(Fail::Empty(
-                "no finite point in any track or chain snapshot".into(),
-            ));
-        }
-        Ok(())
+    fn title(&self) -> &str {
+        &self.title
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail> {
-        let area = titled(root, &self.title, m)?;
+    fn check(&self) -> Result<(), Fail> {
+        let mut n = 0;
+        for t in &self.tracks {
+            n += drawable(&format!("track {:?}", t.label), &t.x, &t.y, finite)?;
+        }
+        for s in &self.snapshots {
+            n += drawable(&format!("snapshot {:?}", s.label), &s.x, &s.y, finite)?;
+        }
+        nonempty(n, "no finite point in any track or chain snapshot")
+    }
+
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
         let (ex, ey) = self.extent();
         let (mut x0, mut x1) = ex.padded(0.05);
         let (mut y0, mut y1) = ey.padded(0.05);
@@ -163,12 +145,15 @@ impl Draw for Trajectories {
             }
         }
 
-        let mut chart = chart_builder(&area, m).build_cartesian_2d(x0..x1, y0..y1)?;
-        let mut mesh = chart.configure_mesh();
-        style_mesh(&mut mesh, m, &self.x, &self.y, false);
-        mesh.x_label_formatter(&|v| render::plain(*v))
-            .y_label_formatter(&|v| render::plain(*v))
-            .draw()?;
+        let mut chart = chart_builder(area, m).build_cartesian_2d(x0..x1, y0..y1)?;
+        draw_mesh(
+            &mut chart,
+            m,
+            (&self.x, &self.y),
+            false,
+            (&plain_label, &plain_label),
+            |_| {},
+        )?;
 
         let fg = m.style.foreground;
         for obj in &self.objects {
@@ -200,15 +185,8 @@ impl Draw for Trajectories {
         let mut labelled = false;
         for (i, t) in self.tracks.iter().enumerate() {
             let style = m.style.color(i).stroke_width(m.line());
-            let mut first = true;
-            for run in runs(&t.x, &t.y, finite) {
-                let anno = chart.draw_series(LineSeries::new(run, style))?;
-                if first && !t.label.is_empty() {
-                    anno.label(t.label.clone()).legend(line_glyph(style, m));
-                    labelled = true;
-                }
-                first = false;
-            }
+            let line = (&t.x[..], &t.y[..]);
+            labelled |= draw_line(&mut chart, line, finite, style, &t.label, m, |_, _| Ok(()))?;
             if let Some((x, y)) = t.x.iter().zip(&t.y).find(|(a, b)| finite(**a, **b)) {
                 chart.draw_series(std::iter::once(Circle::new(
                     (*x, *y),
@@ -245,30 +223,16 @@ impl Draw for Trajectories {
                 }
             }
             let style = c.stroke_width(m.line());
-            let mut first = true;
-            for run in runs(&s.x, &s.y, finite) {
-                let anno = chart.draw_series(LineSeries::new(run, style))?;
-                if first && !s.label.is_empty() {
-                    anno.label(s.label.clone()).legend(line_glyph(style, m));
-                    labelled = true;
-                }
-                first = false;
-            }
+            let line = (&s.x[..], &s.y[..]);
+            labelled |= draw_line(&mut chart, line, finite, style, &s.label, m, |_, _| Ok(()))?;
         }
 
         let pts = self
             .tracks
             .iter()
             .flat_map(|t| t.x.iter().zip(&t.y))
-            .chain(self.snapshots.iter().flat_map(|s| s.x.iter().zip(&s.y)))
-            .filter(|(a, b)| finite(**a, **b))
-            .map(|(a, b)| {
-                (
-                    render::norm(*a, (x0, x1), false),
-                    render::norm(*b, (y0, y1), false),
-                )
-            });
-        let pos = pick_corner(self.legend, pts);
+            .chain(self.snapshots.iter().flat_map(|s| s.x.iter().zip(&s.y)));
+        let pos = pick_corner(self.legend, pts, (x0, x1), (y0, y1), false);
         render::draw_legend(&mut chart, m, pos, labelled)?;
         Ok(())
     }

@@ -2,15 +2,14 @@
 //! curve per method with each point labelled by its dt, and a horizontal band for the Monte Carlo
 //! error floor so no method appears more accurate than the sampling noise allows.
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::{Axis, Corner};
 use crate::error::Fail;
 use crate::render::{
-    self, Draw, Extent, chart_builder, font, line_glyph, pick_corner, positive, runs, same_len,
-    style_mesh, titled,
+    self, Area, Draw, Extent, decades, draw_line, drawable, font, loglog_chart, nonempty,
+    pick_corner, positive, same_len,
 };
 use crate::style::Metrics;
 
@@ -56,10 +55,14 @@ pub struct WorkPrecision {
 }
 
 impl Draw for WorkPrecision {
+    fn title(&self) -> &str {
+        &self.title
+    }
+
     fn check(&self) -> Result<(), Fail> {
         let mut n = 0;
         for c in &self.curves {
-            same_len(&format!("curve {:?}", c.label), c.time.len(), c.error.len())?;
+            n += drawable(&format!("curve {:?}", c.label), &c.time, &c.error, positive)?;
             if !c.point_labels.is_empty() {
                 same_len(
                     &format!("curve {:?} (point labels)", c.label),
@@ -67,27 +70,11 @@ impl Draw for WorkPrecision {
                     c.point_labels.len(),
                 )?;
             }
-            n += c
-                .time
-                .iter()
-                .zip(&c.error)
-                .filter(|(a, b)| positive(**a, **b))
-                .count();
         }
-        if n == 0 {
-            return Err(Fail::Empty(
-                "no positive finite (time, error) point in any curve".into(),
-            ));
-        }
-        Ok(())
+        nonempty(n, "no positive finite (time, error) point in any curve")
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        m: &Metrics,
-    ) -> Result<(), Fail> {
-        let area = titled(root, &self.title, m)?;
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, m: &Metrics) -> Result<(), Fail> {
         let (mut ex, mut ey) = (Extent::default(), Extent::default());
         for c in &self.curves {
             for (&t, &e) in c.time.iter().zip(&c.error) {
@@ -105,15 +92,8 @@ impl Draw for WorkPrecision {
         let xr = ex.padded_log(0.04);
         let xr = (xr.0, xr.1 * 10f64.powf(0.1 * (xr.1 / xr.0).log10()));
         let yr = ey.padded_log(0.06);
-        let dx = (xr.1 / xr.0).log10();
-        let dy = (yr.1 / yr.0).log10();
-        let mut chart = chart_builder(&area, m)
-            .build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale())?;
-        let mut mesh = chart.configure_mesh();
-        style_mesh(&mut mesh, m, &self.x, &self.y, true);
-        mesh.x_label_formatter(&|v| render::log_tick(*v, dx))
-            .y_label_formatter(&|v| render::log_tick(*v, dy))
-            .draw()?;
+        let dx = decades(xr);
+        let mut chart = loglog_chart(area, m, xr, yr, (&self.x, &self.y))?;
 
         if let Some(f) = &self.floor {
             let lo = if f.lower > 0.0 {
@@ -143,34 +123,37 @@ impl Draw for WorkPrecision {
         for (i, c) in self.curves.iter().enumerate() {
             let color = m.style.color(i);
             let style = color.stroke_width(m.line());
-            let mut first = true;
-            for run in runs(&c.time, &c.error, positive) {
-                let anno = chart.draw_series(LineSeries::new(run.clone(), style))?;
-                if first && !c.label.is_empty() {
-                    anno.label(c.label.clone()).legend(line_glyph(style, m));
-                    labelled = true;
-                }
-                first = false;
-                // Methods differ by marker shape as well as colour.
-                match i % 3 {
-                    0 => {
-                        chart
-                            .draw_series(run.iter().map(|p| Circle::new(*p, r, color.filled())))?;
+            labelled |= draw_line(
+                &mut chart,
+                (&c.time, &c.error),
+                positive,
+                style,
+                &c.label,
+                m,
+                |chart, run| {
+                    // Methods differ by marker shape as well as colour.
+                    match i % 3 {
+                        0 => {
+                            chart.draw_series(
+                                run.iter().map(|p| Circle::new(*p, r, color.filled())),
+                            )?;
+                        }
+                        1 => {
+                            chart.draw_series(
+                                run.iter()
+                                    .map(|p| TriangleMarker::new(*p, r + 1, color.filled())),
+                            )?;
+                        }
+                        _ => {
+                            chart.draw_series(run.iter().map(|p| {
+                                EmptyElement::at(*p)
+                                    + Rectangle::new([(-r, -r), (r, r)], color.filled())
+                            }))?;
+                        }
                     }
-                    1 => {
-                        chart.draw_series(
-                            run.iter()
-                                .map(|p| TriangleMarker::new(*p, r + 1, color.filled())),
-                        )?;
-                    }
-                    _ => {
-                        chart.draw_series(run.iter().map(|p| {
-                            EmptyElement::at(*p)
-                                + Rectangle::new([(-r, -r), (r, r)], color.filled())
-                        }))?;
-                    }
-                }
-            }
+                    Ok(())
+                },
+            )?;
             // dt labels where the curve is not: error falls with time, so the segments leave
             // each point towards the lower right and arrive from the upper left. Even curves label
             // upper right, odd curves lower left, so two close curves do not print on each other.
@@ -188,13 +171,9 @@ impl Draw for WorkPrecision {
                 }
             }
         }
-        let pts = self
-            .curves
-            .iter()
-            .flat_map(|c| c.time.iter().zip(&c.error))
-            .filter(|(a, b)| positive(**a, **b))
-            .map(|(a, b)| (render::norm(*a, xr, true), render::norm(*b, yr, true)));
-        render::draw_legend(&mut chart, m, pick_corner(self.legend, pts), labelled)?;
+        let pts = self.curves.iter().flat_map(|c| c.time.iter().zip(&c.error));
+        let corner = pick_corner(self.legend, pts, xr, yr, true);
+        render::draw_legend(&mut chart, m, corner, labelled)?;
         Ok(())
     }
 }
