@@ -8,7 +8,7 @@ use crate::scene_draw::clip_walls;
 use crate::{Figure, Inputs};
 use linkbots_analysis::labels::read_labels;
 use linkbots_analysis::stats::wilson;
-use linkbots_report::{Axis, Condition, Corner, Plot, StackedProbabilities, Trajectories};
+use linkbots_report::{Axis, Condition, Plot, StackedProbabilities, Trajectories};
 
 /// Inputs: `[runs/broken-walls, tables/broken-walls, data/labels/labels.csv]`.
 pub fn broken_walls_trajectories(c: &Inputs) -> Result<Figure, Error> {
@@ -62,17 +62,13 @@ pub fn broken_walls_trajectories(c: &Inputs) -> Result<Figure, Error> {
             "Broken walls z = {}d: passing and trapped",
             fmt_num(z / first.d())
         ),
-        x: cm("x"),
-        y: cm("y"),
         tracks,
         walls: clip_walls(first.walls(), bx),
         snapshots,
-        legend: Corner::Auto,
-        ..Default::default()
+        ..plane()
     };
-    let plot = Plot::Trajectories(fig);
     Ok(Figure::new(
-        plot,
+        Plot::Trajectories(fig),
         format!(
             "Centre-bot tracks (first 10 s) of two link-bots meeting staggered walls z = {}d = {} \
          cm apart (paper Fig 3C): one that gets past both walls (a passage time in the runs \
@@ -148,9 +144,8 @@ pub fn broken_walls(c: &Inputs) -> Result<Figure, Error> {
         outcomes: outcomes.iter().map(|s| s.to_string()).collect(),
         conditions,
     };
-    let plot = Plot::StackedProbabilities(fig);
     Ok(Figure::new(
-        plot,
+        Plot::StackedProbabilities(fig),
         format!(
             "Outcomes at two overlapping broken walls for every (θc, αs): passed both walls within \
                   {} s, trapped (no passage, stationary gait) or still moving without passing, counted \

@@ -49,9 +49,8 @@ pub fn channel_trajectories(c: &Inputs) -> Result<Figure, Error> {
             ..Default::default()
         }],
     };
-    let plot = Plot::TimeSeries(fig);
     Ok(Figure::new(
-        plot,
+        Plot::TimeSeries(fig),
         format!(
             "Distance travelled by the centre bot of an N = {} link-bot moving vertex first along a \
          channel of width x = {}d = {} cm, seed 0 for every side spread angle of the sweep; mean \
@@ -119,9 +118,8 @@ pub fn channel_speed(c: &Inputs) -> Result<Figure, Error> {
         legend: Corner::Auto,
         x_whole: false,
     };
-    let plot = Plot::SeriesWithErrors(fig);
     Ok(Figure::new(
-        plot,
+        Plot::SeriesWithErrors(fig),
         format!(
             "Mean speed along a channel of width {}d against the side spread αs ({}), ±1 standard \
          error across runs. Ensemble: {runs} runs per point, {per} points per N. The speeds vary \

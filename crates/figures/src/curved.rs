@@ -103,16 +103,12 @@ pub fn curved_trajectories(c: &Inputs) -> Result<Figure, Error> {
     };
     let fig = Trajectories {
         title: format!("{title_what}: three designs, seed 0"),
-        x: cm("x"),
-        y: cm("y"),
         tracks,
         walls: first.walls(),
-        legend: Corner::Auto,
-        ..Default::default()
+        ..plane()
     };
-    let plot = Plot::Trajectories(fig);
     Ok(Figure::new(
-        plot,
+        Plot::Trajectories(fig),
         format!(
             "Centre-bot tracks (first {} s, seed 0) of three link-bot designs meeting {}: {}. \
          Designs that stay on the surface follow it round, the others leave: the obstacle sorts \
@@ -171,9 +167,8 @@ pub fn curved_leaving(c: &Inputs) -> Result<Figure, Error> {
         legend: Corner::Auto,
         x_whole: false,
     };
-    let plot = Plot::SeriesWithErrors(fig);
     Ok(Figure::new(
-        plot,
+        Plot::SeriesWithErrors(fig),
         format!(
             "Probability that a link-bot that touched a circular obstacle leaves its surface within \
                   the run (Kaplan-Meier from first touch, 95 % intervals; series shifted slightly along x \

@@ -6,7 +6,7 @@ use crate::inputs::*;
 use crate::parts::*;
 use crate::scene_draw::clip_walls;
 use crate::{Figure, Inputs};
-use linkbots_report::{Corner, Plot, Series, Trajectories};
+use linkbots_report::{Plot, Series, Trajectories};
 
 /// Inputs: `[tables/gap-width, runs/gap-width]`.
 pub fn gap_trajectories(c: &Inputs) -> Result<Figure, Error> {
@@ -64,17 +64,13 @@ pub fn gap_trajectories(c: &Inputs) -> Result<Figure, Error> {
             fmt_num(gap / p.d()),
             fmt_num(p.data.param("linkbot0.n"))
         ),
-        x: cm("x"),
-        y: cm("y"),
         tracks,
         walls: clip_walls(p.walls(), bx),
         snapshots,
-        legend: Corner::Auto,
-        ..Default::default()
+        ..plane()
     };
-    let plot = Plot::Trajectories(fig);
     Ok(Figure::new(
-        plot,
+        Plot::Trajectories(fig),
         format!(
             "Centre-bot tracks (first {} s) of {k} of the {} runs of a link-bot (N = {}) meeting a \
                   wall with a gap of b = {} cm (the gap width and N of the ensemble whose passage \

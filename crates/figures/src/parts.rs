@@ -2,10 +2,12 @@
 //! passage-against-length figure, bounding boxes.
 
 use crate::Figure;
-use crate::caption::{fmt_num, size_note};
+use crate::caption::{cm, fmt_num, size_note};
 use crate::error::Error;
 use crate::inputs::{Csv, Tables};
-use linkbots_report::{Axis, ChainSnapshot, Condition, Corner, ErrorSeries, Plot, Series};
+use linkbots_report::{
+    Axis, ChainSnapshot, Condition, Corner, ErrorSeries, Plot, Series, Trajectories,
+};
 
 /// Bounding box of tracks and snapshots, padded by `pad` cm.
 pub(crate) fn extent(tracks: &[Series], snaps: &[ChainSnapshot], pad: f64) -> (f64, f64, f64, f64) {
@@ -132,6 +134,17 @@ pub(crate) fn class_conditions(
 /// Names a series from its group value (and the tables, for companion columns).
 pub(crate) type GroupLabel = dyn Fn(&Tables, f64) -> String;
 
+/// The defaults of a figure in the plane: x and y in cm, legend placed automatically. Figures
+/// write `Trajectories { title, tracks, walls, ..plane() }`.
+pub(crate) fn plane() -> Trajectories {
+    Trajectories {
+        x: cm("x"),
+        y: cm("y"),
+        legend: Corner::Auto,
+        ..Default::default()
+    }
+}
+
 /// Where a passage figure puts its legend.
 pub(crate) enum LegendAt {
     Auto,
@@ -182,9 +195,8 @@ pub(crate) fn passage_against_length(
         },
         x_whole: false,
     };
-    let plot = Plot::SeriesWithErrors(fig);
     Ok(Figure::new(
-        plot,
+        Plot::SeriesWithErrors(fig),
         format!(
             "{what} within {} s (Kaplan-Meier, censored runs kept) {against} (d = {} cm), {per}, with \
          95 % intervals (series shifted slightly along x so the whiskers do not overlap). {}",

@@ -84,9 +84,8 @@ pub fn performance(c: &Inputs) -> Result<Figure, Error> {
         x_whole: true,
         ..Default::default()
     };
-    let plot = Plot::SeriesWithErrors(fig);
     Ok(Figure::new(
-        plot,
+        Plot::SeriesWithErrors(fig),
         format!(
             "Bot-steps per second of the standard scenes on 1 and 2 threads (median and range of the \
          repeats in {name}.csv, measured by benches/run-all.sh on {machine}). Median on 1 thread, \

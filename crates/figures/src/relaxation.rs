@@ -66,12 +66,10 @@ pub fn relaxation_snapshots(c: &Inputs) -> Result<Figure, Error> {
         x: cm("x across the heading"),
         y: cm("y along the heading"),
         snapshots,
-        legend: Corner::Auto,
-        ..Default::default()
+        ..plane()
     };
-    let plot = Plot::Trajectories(fig);
     Ok(Figure::new(
-        plot,
+        Plot::Trajectories(fig),
         format!(
             "Snapshots of one link-bot (N = {}, θc = {}, αs = {}) started from a random shape, in its \
          own frame (centre bot at the origin, heading up), light to dark in time: the chain \
@@ -129,9 +127,8 @@ pub fn relaxation_angle(c: &Inputs) -> Result<Figure, Error> {
             ..Default::default()
         }],
     };
-    let plot = Plot::TimeSeries(fig);
     Ok(Figure::new(
-        plot,
+        Plot::TimeSeries(fig),
         format!(
             "V angle at the centre bot against time for {} of the {full} full-chain tracks (random initial \
          shapes, shape jitter ±{}), with the neutral angle 2αc = {}: every run settles into the \

@@ -3,6 +3,7 @@
 use crate::caption::*;
 use crate::error::Error;
 use crate::inputs::*;
+use crate::parts::plane;
 use crate::{Figure, Inputs};
 use linkbots_analysis::series::windowed_speed;
 use linkbots_report::{
@@ -26,16 +27,12 @@ pub fn free_bot_trajectory(c: &Inputs) -> Result<Figure, Error> {
     let radius = p.arena_radius().unwrap_or(f64::NAN);
     let fig = Trajectories {
         title: format!("Single bot in the {} cm arena", fmt_num(2.0 * radius)),
-        x: cm("x"),
-        y: cm("y"),
         tracks,
         walls: p.walls(),
-        legend: Corner::Auto,
-        ..Default::default()
+        ..plane()
     };
-    let plot = Plot::Trajectories(fig);
     Ok(Figure::new(
-        plot,
+        Plot::Trajectories(fig),
         format!(
             "Trajectories of a single self-propelled bot (v0 = {} cm/s) in the circular arena of \
          radius {} cm over {} s: {k} of the {} runs of the ensemble (dot = start). The bot runs \
@@ -92,9 +89,8 @@ pub fn free_bot_speed(c: &Inputs) -> Result<Figure, Error> {
             ..Default::default()
         }],
     };
-    let plot = Plot::TimeSeries(fig);
     Ok(Figure::new(
-        plot,
+        Plot::TimeSeries(fig),
         format!(
             "Speed of the free bot, |Δr|/Δt over 0.1 s windows, for two runs and the mean over all \
          {} ok runs, with the self-propulsion speed v0 = {} cm/s. The speed stays near v0 in the \
@@ -163,9 +159,8 @@ pub fn free_bot_msd(c: &Inputs) -> Result<Figure, Error> {
         guides: true,
         legend: Corner::UpperLeft,
     };
-    let plot = Plot::LogLogMsd(fig);
     Ok(Figure::new(
-        plot,
+        Plot::LogLogMsd(fig),
         format!(
             "Windowed MSD of the free bot's centre with ±1 standard error across {} runs, slope-2 \
          (ballistic) and slope-1 (diffusive) guides, and the analytic active-Brownian MSD of the \

@@ -56,9 +56,8 @@ pub fn transport(c: &Inputs) -> Result<Figure, Error> {
         outcomes: classes.iter().map(|s| s.to_string()).collect(),
         conditions: sorted,
     };
-    let plot = Plot::StackedProbabilities(fig);
     Ok(Figure::new(
-        plot,
+        Plot::StackedProbabilities(fig),
         format!(
             "Transport class of a mobile disc (push, pull, pass, wrap, or no contact) over the chain \
          length N, the side spread αs and the disc diameter d_obj (in bot diameters d = {} cm), \
@@ -133,17 +132,13 @@ pub fn transport_snapshots(c: &Inputs) -> Result<Figure, Error> {
             deg(p.data.param("linkbot0.alpha_s")),
             fmt_num(t.points.num(row, "object.0.size")),
         ),
-        x: cm("x"),
-        y: cm("y"),
         tracks,
         objects,
         snapshots,
-        legend: Corner::Auto,
-        ..Default::default()
+        ..plane()
     };
-    let plot = Plot::Trajectories(fig);
     Ok(Figure::new(
-        plot,
+        Plot::Trajectories(fig),
         format!(
             "Snapshots every 3 s (light to dark) of a link-bot (N = {}, θc = {}, αs = {}) meeting a \
          mobile disc of diameter {} cm, with the disc outline at the same times and the tracks \
@@ -183,9 +178,8 @@ pub fn enclosure(c: &Inputs) -> Result<Figure, Error> {
         outcomes: classes.iter().map(|s| s.to_string()).collect(),
         conditions: conds,
     };
-    let plot = Plot::StackedProbabilities(fig);
     Ok(Figure::new(
-        plot,
+        Plot::StackedProbabilities(fig),
         format!(
             "Outcome when a long link-bot (N = {}, θc = {}, αs = {}) meets a mobile ellipse, square, \
          triangle, L or cross: enclosure (held between the arms for at least 80 % of the frames \
@@ -282,9 +276,8 @@ pub fn enclosure_snapshots(c: &Inputs) -> Result<Figure, Error> {
         legend: Corner::LowerRight,
         ..Default::default()
     };
-    let plot = Plot::Trajectories(fig);
     Ok(Figure::new(
-        plot,
+        Plot::Trajectories(fig),
         format!(
             "The link-bot (N = {}, αs = {}) and each object at the frame after 2 s where the chain's \
          bots are on average closest to the object's centroid, each panel centred on its object \

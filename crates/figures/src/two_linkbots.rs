@@ -7,7 +7,7 @@ use crate::parts::*;
 use crate::scene_draw::clip_walls;
 use crate::{Figure, Inputs};
 use linkbots_analysis::stats::wilson;
-use linkbots_report::{Axis, Condition, Corner, Plot, StackedProbabilities, Trajectories};
+use linkbots_report::{Axis, Condition, Plot, StackedProbabilities, Trajectories};
 
 /// The runs table's `two_chain_outcome` of (point, seed): which chains ended through the gap
 /// (`both`, `chain 0 only`, `chain 1 only`, `neither`; `docs/analysis.md`).
@@ -73,13 +73,10 @@ fn two_case(c: &Inputs, case: &str) -> Result<Figure, Error> {
             "Two link-bots at a gap: {case} (seed {})",
             p.data.seed_index[r]
         ),
-        x: cm("x"),
-        y: cm("y"),
         tracks,
         walls: clip_walls(p.walls(), bx),
         snapshots,
-        legend: Corner::Auto,
-        ..Default::default()
+        ..plane()
     };
     let plot = Plot::Trajectories(fig);
     let how = if case == "cooperative" {
@@ -167,9 +164,8 @@ pub fn two_outcomes(c: &Inputs) -> Result<Figure, Error> {
         outcomes,
         conditions,
     };
-    let plot = Plot::StackedProbabilities(fig);
     Ok(Figure::new(
-        plot,
+        Plot::StackedProbabilities(fig),
         format!(
             "Which chains ended wholly through the gap (every bot on the far side of the wall at the \
          end of the run: the runs table's two_chain_outcome; a chain that got through and came \
