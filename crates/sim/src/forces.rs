@@ -63,14 +63,7 @@ pub(crate) fn links(plan: &Plan, s: &State, out: &mut Forces, breaks: &mut Break
             let dy = s.y[j][l] - s.y[i][l];
             let r = (dx * dx + dy * dy).sqrt();
             broken[l] = (r - link.rest).abs() > link.rest;
-            // r = 0 only for coincident bots: push them apart along x rather than divide by 0.
-            let pos = r > 0.0;
-            let inv = if pos { 1.0 / r } else { 0.0 };
-            let (ux, uy) = if pos {
-                (dx * inv, dy * inv)
-            } else {
-                (1.0, 0.0)
-            };
+            let (ux, uy) = unit_or_x(dx, dy, r);
             let f = k * (r - link.rest);
             fxi[l] += f * ux;
             fyi[l] += f * uy;
@@ -79,6 +72,21 @@ pub(crate) fn links(plan: &Plan, s: &State, out: &mut Forces, breaks: &mut Break
         }
         (out.fx[i], out.fy[i], out.fx[j], out.fy[j]) = (fxi, fyi, fxj, fyj);
         breaks.record(&broken, i);
+    }
+}
+
+/// The unit vector (dx, dy) / r of a pair at distance `r`, or +x when r = 0: coincident bots
+/// are pushed apart along x rather than divided by 0. Shared by the link and steric springs so
+/// both treat a coincident pair alike; `#[inline(always)]` and select-only, so the lane loops
+/// that call it stay call-free and vectorise as before (the same operations in the same order).
+#[inline(always)]
+fn unit_or_x(dx: f64, dy: f64, r: f64) -> (f64, f64) {
+    let pos = r > 0.0;
+    let inv = if pos { 1.0 / r } else { 0.0 };
+    if pos {
+        (dx * inv, dy * inv)
+    } else {
+        (1.0, 0.0)
     }
 }
 
@@ -104,13 +112,7 @@ pub(crate) fn sterics(plan: &Plan, s: &State, near: &[[usize; 2]], out: &mut For
             let r2 = dx * dx + dy * dy;
             let r = r2.sqrt();
             let touch = r2 < d * d;
-            let pos = r > 0.0;
-            let inv = if pos { 1.0 / r } else { 0.0 };
-            let (ux, uy) = if pos {
-                (dx * inv, dy * inv)
-            } else {
-                (1.0, 0.0)
-            };
+            let (ux, uy) = unit_or_x(dx, dy, r);
             let f = k * (d - r);
             // Selects, not additions of zero, so a pair that does not touch leaves the sums
             // bit for bit unchanged.
