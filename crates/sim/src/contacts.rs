@@ -266,25 +266,8 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use crate::batch::Batch;
-    use crate::scene::{LinkbotSpec, ObjectShape, ObjectSpec, Scene, Wall};
-
-    fn chain3(x: f64, y: f64) -> LinkbotSpec {
-        LinkbotSpec {
-            n: 3,
-            x,
-            y,
-            ..LinkbotSpec::default_chain()
-        }
-    }
-
-    fn set(b: &mut State, bot: usize, p: [f64; 2]) {
-        b.x[bot] = [p[0]; LANES];
-        b.y[bot] = [p[1]; LANES];
-    }
-
-    fn sum_pos(b: &State, bots: std::ops::Range<usize>) -> [f64; 2] {
-        bots.fold([0.0, 0.0], |a, k| [a[0] + b.x[k][0], a[1] + b.y[k][0]])
-    }
+    use crate::scene::{ObjectSpec, Scene, Wall};
+    use crate::testing::{chain3, set, sum_pos};
 
     #[test]
     fn a_wall_end_between_two_bots_pushes_the_bar_off_it() {
@@ -319,16 +302,7 @@ mod tests {
     fn bar_and_object_contact_is_equal_and_opposite() {
         let mut s = Scene::empty("disc");
         s.linkbots.push(chain3(0.0, -6.0));
-        s.objects.push(ObjectSpec {
-            kind: "disc".into(),
-            shape: ObjectShape::Disc { radius: 0.5 },
-            x: 0.0,
-            y: 5.0,
-            angle: 0.0,
-            mobility: 0.5,
-            rot_mobility: 1.0,
-            jitter: Default::default(),
-        });
+        s.objects.push(ObjectSpec::disc(0.0, 5.0, 0.5, 0.5));
         let plan = Plan::compile(&s);
         let mut e = Batch::new(&plan, 1, &[0]).unwrap().engine;
         let b = &mut e.state;

@@ -45,6 +45,8 @@ pub mod scene;
 pub mod standard;
 pub(crate) mod state;
 pub(crate) mod step;
+#[cfg(test)]
+mod testing;
 pub mod topology;
 pub(crate) mod walls;
 

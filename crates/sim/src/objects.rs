@@ -203,32 +203,15 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use crate::batch::Batch;
-    use crate::scene::{LinkbotSpec, ObjectShape, ObjectSpec, Scene};
-
-    fn chain3(x: f64, y: f64) -> LinkbotSpec {
-        LinkbotSpec {
-            n: 3,
-            x,
-            y,
-            ..LinkbotSpec::default_chain()
-        }
-    }
+    use crate::scene::{ObjectSpec, Scene};
+    use crate::testing::chain3;
 
     #[test]
     fn overlapping_objects_are_separated_by_their_mobilities() {
         let mut s = Scene::empty("objects");
         s.linkbots.push(chain3(0.0, -8.0));
         for (x, m) in [(0.0, 0.5), (1.5, 0.25)] {
-            s.objects.push(ObjectSpec {
-                kind: "disc".into(),
-                shape: ObjectShape::Disc { radius: 1.0 },
-                x,
-                y: 5.0,
-                angle: 0.0,
-                mobility: m,
-                rot_mobility: 1.0,
-                jitter: Default::default(),
-            });
+            s.objects.push(ObjectSpec::disc(x, 5.0, 1.0, m));
         }
         let plan = Plan::compile(&s);
         assert!(plan.runs(crate::Kernel::ObjectObjects));

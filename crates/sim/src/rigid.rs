@@ -239,25 +239,8 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use crate::batch::Batch;
-    use crate::scene::{LinkbotSpec, Scene};
-
-    fn chain3(x: f64, y: f64) -> LinkbotSpec {
-        LinkbotSpec {
-            n: 3,
-            x,
-            y,
-            ..LinkbotSpec::default_chain()
-        }
-    }
-
-    fn set(b: &mut State, bot: usize, p: [f64; 2]) {
-        b.x[bot] = [p[0]; LANES];
-        b.y[bot] = [p[1]; LANES];
-    }
-
-    fn sum_pos(b: &State, bots: std::ops::Range<usize>) -> [f64; 2] {
-        bots.fold([0.0, 0.0], |a, k| [a[0] + b.x[k][0], a[1] + b.y[k][0]])
-    }
+    use crate::scene::Scene;
+    use crate::testing::{chain3, set, sum_pos};
 
     #[test]
     fn rigid_links_restore_lengths_and_keep_the_centre_of_mass() {

@@ -302,6 +302,24 @@ pub struct ObjectSpec {
     pub jitter: Jitter,
 }
 
+impl ObjectSpec {
+    /// A disc of `radius` centred at (x, y) with translational mobility `mobility`, unrotated,
+    /// rotational mobility 1 and no jitter: the disc that scenes built in code (the standard
+    /// benchmarks, the tests) place, so that each need not spell out every field.
+    pub fn disc(x: f64, y: f64, radius: f64, mobility: f64) -> Self {
+        ObjectSpec {
+            kind: "disc".into(),
+            shape: ObjectShape::Disc { radius },
+            x,
+            y,
+            angle: 0.0,
+            mobility,
+            rot_mobility: 1.0,
+            jitter: Jitter::default(),
+        }
+    }
+}
+
 /// A complete validated scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {

@@ -3,7 +3,7 @@
 //! Same set in `linkbots bench` and the criterion bench in `benches/step.rs`: a free bot, N = 7
 //! free, at a wall and with a disc, N = 3 and N = 31 at a wall, two and ten link-bots at a wall.
 
-use crate::scene::{LinkbotSpec, ObjectShape, ObjectSpec, Scene, Wall};
+use crate::scene::{LinkbotSpec, ObjectSpec, Scene, Wall};
 
 fn chain(n: usize, pos: [f64; 2]) -> LinkbotSpec {
     LinkbotSpec {
@@ -21,6 +21,16 @@ fn wall() -> Wall {
     }
 }
 
+/// A standard scene of N = `n` chains at `starts` heading toward the wall at y = 0.
+fn at_wall(name: &'static str, n: usize, starts: &[[f64; 2]]) -> (&'static str, Scene) {
+    let mut s = Scene::empty(name);
+    for &p in starts {
+        s.linkbots.push(chain(n, p));
+    }
+    s.walls.push(wall());
+    (name, s)
+}
+
 /// (name, scene) for every standard scene.
 pub fn standard_scenes() -> Vec<(&'static str, Scene)> {
     let mut out = Vec::new();
@@ -30,43 +40,17 @@ pub fn standard_scenes() -> Vec<(&'static str, Scene)> {
     let mut s = Scene::empty("n7-free");
     s.linkbots.push(chain(7, [0.0, 0.0]));
     out.push(("n7-free", s));
-    let mut s = Scene::empty("n7-wall");
-    s.linkbots.push(chain(7, [0.0, -1.5]));
-    s.walls.push(wall());
-    out.push(("n7-wall", s));
+    out.push(at_wall("n7-wall", 7, &[[0.0, -1.5]]));
     let mut s = Scene::empty("n7-disc");
     s.linkbots.push(chain(7, [0.0, -3.5]));
-    s.objects.push(ObjectSpec {
-        kind: "disc".into(),
-        shape: ObjectShape::Disc { radius: 2.0 },
-        x: 0.0,
-        y: 0.0,
-        angle: 0.0,
-        mobility: 0.5,
-        rot_mobility: 1.0,
-        jitter: Default::default(),
-    });
+    s.objects.push(ObjectSpec::disc(0.0, 0.0, 2.0, 0.5));
     out.push(("n7-disc", s));
-    let mut s = Scene::empty("n3-wall");
-    s.linkbots.push(chain(3, [0.0, -1.5]));
-    s.walls.push(wall());
-    out.push(("n3-wall", s));
-    let mut s = Scene::empty("n31-wall");
-    s.linkbots.push(chain(31, [0.0, -1.5]));
-    s.walls.push(wall());
-    out.push(("n31-wall", s));
-    let mut s = Scene::empty("two-linkbots");
-    s.linkbots.push(chain(7, [0.0, -1.5]));
-    s.linkbots.push(chain(7, [12.0, -1.5]));
-    s.walls.push(wall());
-    out.push(("two-linkbots", s));
+    out.push(at_wall("n3-wall", 3, &[[0.0, -1.5]]));
+    out.push(at_wall("n31-wall", 31, &[[0.0, -1.5]]));
+    out.push(at_wall("two-linkbots", 7, &[[0.0, -1.5], [12.0, -1.5]]));
     // Ten chains side by side at one wall, 12 cm apart: inter-chain sterics through the
     // neighbour list, so the cost per bot-step should not grow with the number of chains.
-    let mut s = Scene::empty("ten-linkbots");
-    for k in 0..10 {
-        s.linkbots.push(chain(7, [12.0 * k as f64, -1.5]));
-    }
-    s.walls.push(wall());
-    out.push(("ten-linkbots", s));
+    let ten: Vec<[f64; 2]> = (0..10).map(|k| [12.0 * k as f64, -1.5]).collect();
+    out.push(at_wall("ten-linkbots", 7, &ten));
     out
 }

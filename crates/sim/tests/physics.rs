@@ -4,7 +4,7 @@
 mod common;
 
 use linkbots_sim::geometry::dist2;
-use linkbots_sim::scene::{ObjectShape, ObjectSpec, Scene, Wall};
+use linkbots_sim::scene::{ObjectSpec, Scene, Wall};
 use linkbots_sim::topology::{Topology, v_angle, wrap_half_open};
 use linkbots_sim::{Plan, Track, run_batch};
 use std::f64::consts::PI;
@@ -213,16 +213,7 @@ fn symmetric_scene() -> Scene {
         rot_mobility: 1.0,
         jitter: Default::default(),
     });
-    s.objects.push(ObjectSpec {
-        kind: "disc".into(),
-        shape: ObjectShape::Disc { radius: 1.0 },
-        x: 0.8,
-        y: -3.0,
-        angle: 0.0,
-        mobility: 0.5,
-        rot_mobility: 1.0,
-        jitter: Default::default(),
-    });
+    s.objects.push(ObjectSpec::disc(0.8, -3.0, 1.0, 0.5));
     s.walls.push(Wall::Arc {
         center: [0.0, 0.0],
         radius: 22.5,

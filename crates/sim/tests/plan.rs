@@ -4,7 +4,7 @@ mod common;
 
 use linkbots_sim::Kernel::*;
 use linkbots_sim::Plan;
-use linkbots_sim::scene::{ObjectShape, ObjectSpec, Scene};
+use linkbots_sim::scene::{ObjectSpec, Scene};
 
 #[test]
 fn free_bot_runs_propulsion_and_noise_only() {
@@ -50,16 +50,7 @@ fn wall_and_object_and_second_chain_add_their_kernels() {
     let mut s = common::wall_scene(20.0, 15.0, 1.0);
     assert!(Plan::compile(&s).runs(Walls));
     assert!(!Plan::compile(&s).runs(Objects));
-    s.objects.push(ObjectSpec {
-        kind: "disc".into(),
-        shape: ObjectShape::Disc { radius: 2.0 },
-        x: 0.0,
-        y: 5.0,
-        angle: 0.0,
-        mobility: 0.5,
-        rot_mobility: 1.0,
-        jitter: Default::default(),
-    });
+    s.objects.push(ObjectSpec::disc(0.0, 5.0, 2.0, 0.5));
     s.linkbots
         .push(common::chain(7, 20.0, 15.0, [10.0, -3.0], 90.0));
     let plan = Plan::compile(&s);
@@ -97,16 +88,7 @@ fn kernels_are_listed_in_run_order() {
     s.linkbots
         .push(common::chain(7, 20.0, 15.0, [10.0, -3.0], 90.0));
     for o in [2.0, 6.0] {
-        s.objects.push(ObjectSpec {
-            kind: "disc".into(),
-            shape: ObjectShape::Disc { radius: 1.0 },
-            x: o,
-            y: 5.0,
-            angle: 0.0,
-            mobility: 0.5,
-            rot_mobility: 1.0,
-            jitter: Default::default(),
-        });
+        s.objects.push(ObjectSpec::disc(o, 5.0, 1.0, 0.5));
     }
     for scheme in [
         linkbots_sim::Scheme::Consistent,
