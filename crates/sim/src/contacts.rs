@@ -22,7 +22,7 @@
 
 use crate::plan::{Kernel, Plan};
 use crate::rng::LANES;
-use crate::state::{Lane, State};
+use crate::state::{Lane, State, any_closer};
 
 /// One bar against one point per lane: where the point is closer than `reach` to the interior
 /// of the bar, the bar parameter t, the unit direction that moves the bar away from the point,
@@ -103,12 +103,7 @@ pub(crate) fn link_walls(plan: &Plan, b: &mut State) {
         for (links, centre, radius) in &plan.chain_reach {
             // Most wall ends are far from most chains: one test per chain and lane.
             let far = radius + reach;
-            let mut near = false;
-            for l in 0..LANES {
-                let (dx, dy) = (b.x[*centre][l] - p[0], b.y[*centre][l] - p[1]);
-                near |= dx * dx + dy * dy < far * far;
-            }
-            if near {
+            if any_closer(&b.x[*centre], &b.y[*centre], &px, &py, far * far) {
                 link_walls_of_chain(plan, b, &px, &py, reach, links.clone());
             }
         }
@@ -158,13 +153,7 @@ pub(crate) fn link_contacts(plan: &Plan, b: &mut State, near: &[[usize; 2]]) {
         if (in_chain && !same) || (!in_chain && !inter) {
             continue;
         }
-        let mut close = false;
-        for l in 0..LANES {
-            let dx = b.x[q][l] - b.x[p][l];
-            let dy = b.y[q][l] - b.y[p][l];
-            close |= dx * dx + dy * dy < d2;
-        }
-        if !close {
+        if !any_closer(&b.x[q], &b.y[q], &b.x[p], &b.y[p], d2) {
             continue;
         }
         for (bot, other) in [(p, q), (q, p)] {
@@ -214,13 +203,7 @@ pub(crate) fn link_objects(plan: &Plan, b: &mut State) {
         let far = o.bound + 1.1 * plan.topo.links.first().map_or(0.0, |k| k.rest) + plan.bar_radius;
         for link in &plan.topo.links {
             let (i, j) = (link.inner, link.outer);
-            let mut near = false;
-            for l in 0..LANES {
-                let dx = b.x[i][l] - b.ox[oi][l];
-                let dy = b.y[i][l] - b.oy[oi][l];
-                near |= dx * dx + dy * dy < far * far;
-            }
-            if !near {
+            if !any_closer(&b.x[i], &b.y[i], &b.ox[oi], &b.oy[oi], far * far) {
                 continue;
             }
             for q in &points {

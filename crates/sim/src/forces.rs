@@ -12,7 +12,7 @@ use crate::math::{exp, sin_cos, wrap_half_closed};
 use crate::plan::Plan;
 use crate::rng::LANES;
 use crate::scene::NotchForm;
-use crate::state::{Breaks, Lane, State};
+use crate::state::{Breaks, Lane, State, any_closer};
 
 /// What the force kernels write: per bot the force (as a velocity), per object the reaction
 /// of its contacts as a velocity and an angular velocity.
@@ -95,13 +95,7 @@ fn unit_or_x(dx: f64, dy: f64, r: f64) -> (f64, f64) {
 pub(crate) fn sterics(plan: &Plan, s: &State, near: &[[usize; 2]], out: &mut Forces) {
     let (k, d) = (plan.steric_rate, plan.d);
     for &[i, j] in near {
-        let mut any = false;
-        for l in 0..LANES {
-            let dx = s.x[j][l] - s.x[i][l];
-            let dy = s.y[j][l] - s.y[i][l];
-            any |= dx * dx + dy * dy < d * d;
-        }
-        if !any {
+        if !any_closer(&s.x[j], &s.y[j], &s.x[i], &s.y[i], d * d) {
             continue; // no lane in contact: nothing to add
         }
         let (mut fxi, mut fyi) = (out.fx[i], out.fy[i]);

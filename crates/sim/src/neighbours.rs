@@ -4,7 +4,7 @@
 
 use crate::plan::Plan;
 use crate::rng::LANES;
-use crate::state::{Lane, State};
+use crate::state::{Lane, State, any_closer};
 
 /// Neighbour lists pay off once there are more pairs than bots (N >= 5 chains): only about
 /// one pair per bot is ever close.
@@ -46,13 +46,7 @@ impl Neighbours {
             return;
         }
         for [i, j] in all {
-            let mut close = false;
-            for l in 0..LANES {
-                let dx = s.x[j][l] - s.x[i][l];
-                let dy = s.y[j][l] - s.y[i][l];
-                close |= dx * dx + dy * dy < cut * cut;
-            }
-            if close {
+            if any_closer(&s.x[j], &s.y[j], &s.x[i], &s.y[i], cut * cut) {
                 self.near.push([i, j]);
             }
         }

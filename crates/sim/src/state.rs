@@ -14,6 +14,21 @@ use crate::rng::LANES;
 /// One value per lane.
 pub(crate) type Lane = [f64; LANES];
 
+/// Whether in some lane the points (ax, ay) and (bx, by) are closer than `sqrt(r2)`: the
+/// whole-vector test by which a kernel skips a pair (bot pair, bot and object, chain and wall
+/// end) that no lane is near, one copy for every such kernel. It only decides whether a kernel
+/// looks at the pair, so it cannot change a lane's result; `#[inline(always)]` and call-free,
+/// so it stays inside each dispatch copy of the step.
+#[inline(always)]
+pub(crate) fn any_closer(ax: &Lane, ay: &Lane, bx: &Lane, by: &Lane, r2: f64) -> bool {
+    let mut any = false;
+    for l in 0..LANES {
+        let (dx, dy) = (ax[l] - bx[l], ay[l] - by[l]);
+        any |= dx * dx + dy * dy < r2;
+    }
+    any
+}
+
 /// Why a lane was stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FailureKind {

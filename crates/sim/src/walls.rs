@@ -4,7 +4,7 @@ use crate::math::{atan2, round};
 use crate::plan::Plan;
 use crate::rng::LANES;
 use crate::scene::Wall;
-use crate::state::{Lane, State};
+use crate::state::{Lane, State, any_closer};
 use std::f64::consts::PI;
 
 /// Per bot, the walls it touched in the last recording wall projection (the one before each
@@ -105,12 +105,7 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane, rec: Option<&mut WallC
     let touch = if rec.is_some() { r * (1.0 + TOUCH) } else { r };
     // Most bots are far from most walls: skip the square root and division unless some lane
     // is in contact (a whole-vector test, so it cannot change any lane's result).
-    let mut any = false;
-    for l in 0..LANES {
-        let (dx, dy) = (x[l] - qx[l], y[l] - qy[l]);
-        any |= dx * dx + dy * dy < touch * touch;
-    }
-    if !any {
+    if !any_closer(x, y, &qx, &qy, touch * touch) {
         return false;
     }
     let (mut moved, mut touching) = ([false; LANES], [false; LANES]);
