@@ -22,7 +22,7 @@
 
 use crate::plan::{Kernel, Plan};
 use crate::rng::LANES;
-use crate::state::{Lane, State};
+use crate::state::{Lane, State, any_closer};
 
 /// One bar against one point per lane: where the point is closer than `reach` to the interior
 /// of the bar, the bar parameter t, the unit direction that moves the bar away from the point,
@@ -103,12 +103,7 @@ pub(crate) fn link_walls(plan: &Plan, b: &mut State) {
         for (links, centre, radius) in &plan.chain_reach {
             // Most wall ends are far from most chains: one test per chain and lane.
             let far = radius + reach;
-            let mut near = false;
-            for l in 0..LANES {
-                let (dx, dy) = (b.x[*centre][l] - p[0], b.y[*centre][l] - p[1]);
-                near |= dx * dx + dy * dy < far * far;
-            }
-            if near {
+            if any_closer(&b.x[*centre], &b.y[*centre], &px, &py, far * far) {
                 link_walls_of_chain(plan, b, &px, &py, reach, links.clone());
             }
         }
@@ -158,13 +153,7 @@ pub(crate) fn link_contacts(plan: &Plan, b: &mut State, near: &[[usize; 2]]) {
         if (in_chain && !same) || (!in_chain && !inter) {
             continue;
         }
-        let mut close = false;
-        for l in 0..LANES {
-            let dx = b.x[q][l] - b.x[p][l];
-            let dy = b.y[q][l] - b.y[p][l];
-            close |= dx * dx + dy * dy < d2;
-        }
-        if !close {
+        if !any_closer(&b.x[q], &b.y[q], &b.x[p], &b.y[p], d2) {
             continue;
         }
         for (bot, other) in [(p, q), (q, p)] {
@@ -214,13 +203,7 @@ pub(crate) fn link_objects(plan: &Plan, b: &mut State) {
         let far = o.bound + 1.1 * plan.topo.links.first().map_or(0.0, |k| k.rest) + plan.bar_radius;
         for link in &plan.topo.links {
             let (i, j) = (link.inner, link.outer);
-            let mut near = false;
-            for l in 0..LANES {
-                let dx = b.x[i][l] - b.ox[oi][l];
-                let dy = b.y[i][l] - b.oy[oi][l];
-                near |= dx * dx + dy * dy < far * far;
-            }
-            if !near {
+            if !any_closer(&b.x[i], &b.y[i], &b.ox[oi], &b.oy[oi], far * far) {
                 continue;
             }
             for q in &points {
@@ -266,25 +249,8 @@ mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
     use crate::batch::Batch;
-    use crate::scene::{LinkbotSpec, ObjectShape, ObjectSpec, Scene, Wall};
-
-    fn chain3(x: f64, y: f64) -> LinkbotSpec {
-        LinkbotSpec {
-            n: 3,
-            x,
-            y,
-            ..LinkbotSpec::default_chain()
-        }
-    }
-
-    fn set(b: &mut State, bot: usize, p: [f64; 2]) {
-        b.x[bot] = [p[0]; LANES];
-        b.y[bot] = [p[1]; LANES];
-    }
-
-    fn sum_pos(b: &State, bots: std::ops::Range<usize>) -> [f64; 2] {
-        bots.fold([0.0, 0.0], |a, k| [a[0] + b.x[k][0], a[1] + b.y[k][0]])
-    }
+    use crate::scene::{ObjectSpec, Scene, Wall};
+    use crate::testing::{chain3, set, sum_pos};
 
     #[test]
     fn a_wall_end_between_two_bots_pushes_the_bar_off_it() {
@@ -319,16 +285,7 @@ mod tests {
     fn bar_and_object_contact_is_equal_and_opposite() {
         let mut s = Scene::empty("disc");
         s.linkbots.push(chain3(0.0, -6.0));
-        s.objects.push(ObjectSpec {
-            kind: "disc".into(),
-            shape: ObjectShape::Disc { radius: 0.5 },
-            x: 0.0,
-            y: 5.0,
-            angle: 0.0,
-            mobility: 0.5,
-            rot_mobility: 1.0,
-            jitter: Default::default(),
-        });
+        s.objects.push(ObjectSpec::disc(0.0, 5.0, 0.5, 0.5));
         let plan = Plan::compile(&s);
         let mut e = Batch::new(&plan, 1, &[0]).unwrap().engine;
         let b = &mut e.state;
