@@ -47,25 +47,24 @@ pub struct PointData {
     pub seed_index: Vec<i64>,
     /// Status per run (0 ok).
     pub status: Vec<i64>,
-    /// `[runs, frames, chains, 3]`.
+    /// Dataset `centre/value` (`[runs, frames, chains, 3]`; the meaning of every dataset is in
+    /// `linkbots_ensemble::pointfile::Records`).
     pub centre: Vec<f64>,
-    /// `[runs, frames, objects, 3]` (empty without objects).
+    /// Dataset `objects/value` (empty without objects).
     pub object_track: Vec<f64>,
-    /// `[runs, frames, objects]`: gap between the object's surface and the nearest bot of any
-    /// chain (cm, <= 0 in contact; empty without objects).
+    /// Dataset `objects/gap` (empty without objects).
     pub object_gap: Vec<f64>,
-    /// `[runs, chains]` event times, -1 never.
+    /// Dataset `events/touched_surface`.
     pub touched: Vec<f64>,
-    /// `[runs, chains]`.
+    /// Dataset `events/left_surface`.
     pub left_surface: Vec<f64>,
-    /// `[runs, chains]`.
+    /// Dataset `events/reached_boundary`.
     pub reached_boundary: Vec<f64>,
-    /// `[runs, chains, walls]`.
+    /// Dataset `events/centre_crossed_wall`.
     pub centre_crossed: Vec<f64>,
-    /// `[runs, chains, walls]`: first time the whole chain was through (every bot on the far
-    /// side of the wall's line), -1 never.
+    /// Dataset `events/chain_crossed_wall`: passage is measured with it.
     pub chain_crossed: Vec<f64>,
-    /// `[runs, chains, walls]`: last recorded time the whole chain was through, -1 never.
+    /// Dataset `events/chain_last_crossed_wall`: end states are measured with it.
     pub chain_last_crossed: Vec<f64>,
     /// Per chain: `(n, [runs, n, 2])`, every bot's position (cm) at the run's last valid frame.
     pub final_pos: Vec<(usize, Vec<f64>)>,

@@ -58,15 +58,7 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
             ("seed".into(), Attr::I64(info.seed as i64)),
             ("replica".into(), Attr::I64(info.replica as i64)),
             ("steps".into(), Attr::I64(plan.steps as i64)),
-            (
-                "kernels".into(),
-                s(&plan
-                    .kernels
-                    .iter()
-                    .map(|k| k.name())
-                    .collect::<Vec<_>>()
-                    .join(",")),
-            ),
+            ("kernels".into(), s(&plan.kernel_names())),
             ("status".into(), s(status)),
             ("failure_kind".into(), s(fail_kind)),
             ("failure_step".into(), Attr::I64(fail_step)),

@@ -163,10 +163,8 @@ pub fn gait_n_l(c: &Inputs) -> Result<Figure, Error> {
         })
         .collect();
     let runs = t.runs_per_point();
-    let (tc, a) = (
-        t.points.num(0, "linkbot0.theta_c"),
-        t.points.num(0, "linkbot0.alpha_s"),
-    );
+    // The design every cell shares.
+    let [tc, a] = ["linkbot0.theta_c", "linkbot0.alpha_s"].map(|k| t.points.num(0, k));
     let plot = phase_plot(
         format!(
             "Gait probabilities vs N and L, θc = {}, αs = {} ({runs} runs per cell)",

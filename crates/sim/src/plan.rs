@@ -524,6 +524,15 @@ impl Plan {
         })
     }
 
+    /// The kernels in run order, comma-separated: the `kernels` attribute of output files.
+    pub fn kernel_names(&self) -> String {
+        self.kernels
+            .iter()
+            .map(|k| k.name())
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
     /// The explicit-Euler stability limit of the stiffest effect in the plan.
     ///
     /// Each effect is linearised as an overdamped spring system with per-bot stiffness bounded

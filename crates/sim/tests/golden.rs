@@ -9,7 +9,7 @@
 
 use linkbots_sim::geometry::named_shape;
 use linkbots_sim::plan::NoiseFrame;
-use linkbots_sim::scene::{LinkbotSpec, ObjectShape, ObjectSpec, Scene, Scheme, Wall};
+use linkbots_sim::scene::{LinkbotSpec, ObjectSpec, Scene, Scheme, Wall};
 use linkbots_sim::standard::standard_scenes;
 use linkbots_sim::{Batch, Kernel, Plan, Track, run_batch};
 
@@ -95,16 +95,7 @@ fn jittered(mut c: LinkbotSpec) -> LinkbotSpec {
 }
 
 fn disc(x: f64, y: f64, radius: f64, mobility: f64) -> ObjectSpec {
-    ObjectSpec {
-        kind: "disc".into(),
-        shape: ObjectShape::Disc { radius },
-        x,
-        y,
-        angle: 0.0,
-        mobility,
-        rot_mobility: 1.0,
-        jitter: Default::default(),
-    }
+    ObjectSpec::disc(x, y, radius, mobility)
 }
 
 fn square(x: f64, y: f64, angle: f64) -> ObjectSpec {

@@ -82,15 +82,7 @@ fn root_attrs(
             "record_every".into(),
             Attr::I64(plan.scene.integrator.record_every.max(1) as i64),
         ),
-        (
-            "kernels".into(),
-            s(&plan
-                .kernels
-                .iter()
-                .map(|k| k.name())
-                .collect::<Vec<_>>()
-                .join(",")),
-        ),
+        ("kernels".into(), s(&plan.kernel_names())),
         (
             "events.touch_distance".into(),
             Attr::F64(sweep.events.touch_distance),
