@@ -21,7 +21,7 @@ pub struct Inputs<'a> {
 
 impl Inputs<'_> {
     /// Input `k`, or an error saying how many the figure needs.
-    pub(crate) fn input(&self, k: usize) -> Result<&Path, Error> {
+    pub fn input(&self, k: usize) -> Result<&Path, Error> {
         self.paths
             .get(k)
             .map(PathBuf::as_path)
@@ -35,14 +35,16 @@ impl Inputs<'_> {
 
 /// A CSV table as written by polars: a header line, comma-separated cells, quotes around cells
 /// that contain commas or quotes. An empty cell is null (read as NaN by [`Csv::num`]).
-pub(crate) struct Csv {
-    pub(crate) path: PathBuf,
-    pub(crate) header: Vec<String>,
-    pub(crate) rows: Vec<Vec<String>>,
+pub struct Csv {
+    path: PathBuf,
+    header: Vec<String>,
+    /// The cells, one vector per row, as text.
+    pub rows: Vec<Vec<String>>,
 }
 
 impl Csv {
-    pub(crate) fn read(path: &Path) -> Result<Csv, Error> {
+    /// Reads a table file; an error names the file.
+    pub fn read(path: &Path) -> Result<Csv, Error> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
             path: path.to_path_buf(),
             source,
@@ -60,11 +62,13 @@ impl Csv {
         })
     }
 
-    pub(crate) fn col(&self, name: &str) -> Option<usize> {
+    /// Index of column `name`, if the table has it.
+    pub fn col(&self, name: &str) -> Option<usize> {
         self.header.iter().position(|h| h == name)
     }
 
-    pub(crate) fn need(&self, name: &str) -> Result<usize, Error> {
+    /// Index of column `name`, or an error naming the table and the column.
+    pub fn need(&self, name: &str) -> Result<usize, Error> {
         self.col(name).ok_or_else(|| Error::Column {
             path: self.path.clone(),
             column: name.to_string(),
@@ -72,14 +76,15 @@ impl Csv {
     }
 
     /// Cell as a number; NaN when null, missing or not a number.
-    pub(crate) fn num(&self, row: usize, name: &str) -> f64 {
+    pub fn num(&self, row: usize, name: &str) -> f64 {
         self.col(name)
             .and_then(|c| self.rows.get(row)?.get(c))
             .and_then(|s| s.parse::<f64>().ok())
             .unwrap_or(f64::NAN)
     }
 
-    pub(crate) fn text(&self, row: usize, name: &str) -> &str {
+    /// Cell as text; empty when null or missing.
+    pub fn text(&self, row: usize, name: &str) -> &str {
         self.col(name)
             .and_then(|c| self.rows.get(row)?.get(c))
             .map_or("", String::as_str)
@@ -87,13 +92,16 @@ impl Csv {
 }
 
 /// The `points` and `runs` tables of one tables directory.
-pub(crate) struct Tables {
-    pub(crate) points: Csv,
-    pub(crate) runs: Csv,
+pub struct Tables {
+    /// `points.csv`: one row per point.
+    pub points: Csv,
+    /// `runs.csv`: one row per run.
+    pub runs: Csv,
 }
 
 impl Tables {
-    pub(crate) fn read(dir: &Path) -> Result<Tables, Error> {
+    /// Reads `DIR/points.csv` and `DIR/runs.csv`.
+    pub fn read(dir: &Path) -> Result<Tables, Error> {
         Ok(Tables {
             points: Csv::read(&dir.join("points.csv"))?,
             runs: Csv::read(&dir.join("runs.csv"))?,
@@ -101,7 +109,7 @@ impl Tables {
     }
 
     /// Runs per point (the smallest over points, which is what limits the intervals).
-    pub(crate) fn runs_per_point(&self) -> usize {
+    pub fn runs_per_point(&self) -> usize {
         (0..self.points.rows.len())
             .map(|r| self.points.num(r, "runs"))
             .filter(|v| v.is_finite())

@@ -35,8 +35,12 @@ pub mod single_bot;
 pub mod transport;
 pub mod two_linkbots;
 
+/// `docs/contributing.md`, included so that its example figure is compiled and run as a doctest.
+#[doc = include_str!("../../../docs/contributing.md")]
+pub mod contributing {}
+
 pub use error::Error;
-pub use inputs::Inputs;
+pub use inputs::{Csv, Inputs, Tables};
 
 use linkbots_report::{Plot, ReportError, Style};
 use std::path::{Path, PathBuf};

@@ -238,3 +238,54 @@ pub(crate) fn object_forces(plan: &Plan, s: &State, out: &mut Forces) {
         (out.ofx[oi], out.ofy[oi], out.otq[oi]) = (ofx, ofy, otq);
     }
 }
+
+/// The worked example of `docs/contributing.md` ("Adding an effect kernel"): compiled and tested
+/// here so the page cannot drift from the engine's real types. Not part of the model.
+#[cfg(test)]
+mod contributing_example {
+    use super::*;
+
+    /// Tilt: every bot drifts with velocity `g` (cm/s) down the slope.
+    #[inline(always)]
+    pub(crate) fn tilt(g: [f64; 2], s: &State, out: &mut Forces) {
+        for i in 0..s.x.len() {
+            for l in 0..LANES {
+                out.fx[i][l] += g[0];
+                out.fy[i][l] += g[1];
+            }
+        }
+    }
+
+    #[test]
+    fn a_force_kernel_adds_forces_and_leaves_the_state_alone() {
+        let s = State::new(3, 0, LANES);
+        let mut f = Forces::new(3, 0);
+        tilt([0.5, -1.0], &s, &mut f);
+        tilt([0.5, -1.0], &s, &mut f);
+        assert!(f.fx.iter().flatten().all(|&v| v == 1.0));
+        assert!(f.fy.iter().flatten().all(|&v| v == -2.0));
+        assert!(s.x.iter().chain(&s.y).flatten().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn the_page_shows_this_code() {
+        let page = include_str!("../../../docs/contributing.md");
+        let here = include_str!("forces.rs");
+        let block = page
+            .split("```rust,ignore\n")
+            .nth(1)
+            .and_then(|b| b.split("```").next())
+            .unwrap_or_default();
+        assert!(
+            block.contains("fn tilt("),
+            "docs/contributing.md lost its kernel example"
+        );
+        let lines: Vec<&str> = here.lines().map(str::trim).collect();
+        for l in block.lines().map(str::trim).filter(|l| !l.is_empty()) {
+            assert!(
+                lines.contains(&l),
+                "docs/contributing.md shows `{l}`, not in forces.rs"
+            );
+        }
+    }
+}
