@@ -68,6 +68,8 @@ pub(crate) enum Fail {
     Empty(String),
     Invalid(String),
     Draw(String),
+    /// The embedded DejaVu Sans face (`regular`, `bold`, ...) plotters would not register.
+    Font(&'static str),
 }
 
 impl<E: std::error::Error + Send + Sync> From<plotters::drawing::DrawingAreaErrorKind<E>> for Fail {
@@ -82,7 +84,13 @@ impl Fail {
             Fail::Empty(s) => ErrorKind::EmptyData(s),
             Fail::Invalid(s) => ErrorKind::InvalidInput(s),
             Fail::Draw(s) => ErrorKind::Draw(s),
+            Fail::Font(face) => ErrorKind::Font(font_problem(face)),
         };
         ReportError::new(path, kind)
     }
+}
+
+/// The message of a [`Fail::Font`]: the face of the embedded font that is not a valid font.
+pub(crate) fn font_problem(face: &str) -> String {
+    format!("embedded DejaVu Sans {face} is not a valid font")
 }

@@ -10,7 +10,7 @@ use plotters::coord::ranged1d::Ranged;
 use plotters::prelude::*;
 
 use crate::data::{Axis, Corner};
-use crate::error::{ErrorKind, Fail, ReportError};
+use crate::error::{ErrorKind, Fail, ReportError, font_problem};
 use crate::style::{FONT_FAMILY, Metrics, Style};
 
 /// A figure that can draw itself on any plotters backend. Private so plotters stays out of the
@@ -35,25 +35,23 @@ pub(crate) trait Draw {
 /// `FontUnavailable`, and with the default font feature it would need fontconfig and system fonts,
 /// which a bare compute node does not have. Registered also as "sans-serif" so any plotters
 /// default text (which asks for "sans-serif") resolves to the same font.
-pub(crate) fn ensure_font() -> Result<(), String> {
-    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
-    REGISTERED
-        .get_or_init(|| {
-            let faces: [(FontStyle, &str, &'static [u8]); 4] = [
-                (FontStyle::Normal, "regular", dejavu::sans::regular()),
-                (FontStyle::Bold, "bold", dejavu::sans::bold()),
-                (FontStyle::Oblique, "oblique", dejavu::sans::oblique()),
-                (FontStyle::Italic, "italic", dejavu::sans::oblique()),
-            ];
-            for family in [FONT_FAMILY, "sans-serif"] {
-                for (style, what, bytes) in faces {
-                    plotters::style::register_font(family, style, bytes)
-                        .map_err(|_| format!("embedded DejaVu Sans {what} is not a valid font"))?;
-                }
+pub(crate) fn ensure_font() -> Result<(), Fail> {
+    static REGISTERED: OnceLock<Result<(), &'static str>> = OnceLock::new();
+    let registered = *REGISTERED.get_or_init(|| {
+        let faces: [(FontStyle, &str, &'static [u8]); 4] = [
+            (FontStyle::Normal, "regular", dejavu::sans::regular()),
+            (FontStyle::Bold, "bold", dejavu::sans::bold()),
+            (FontStyle::Oblique, "oblique", dejavu::sans::oblique()),
+            (FontStyle::Italic, "italic", dejavu::sans::oblique()),
+        ];
+        for family in [FONT_FAMILY, "sans-serif"] {
+            for (style, what, bytes) in faces {
+                plotters::style::register_font(family, style, bytes).map_err(|_| what)?;
             }
-            Ok(())
-        })
-        .clone()
+        }
+        Ok(())
+    });
+    registered.map_err(Fail::Font)
 }
 
 /// Checks that a figure name is a plain file stem, so `dir/name.png` stays inside `dir`.
@@ -76,7 +74,11 @@ fn check_name(dir: &Path, name: &str) -> Result<(), ReportError> {
 
 /// Renders into an RGB buffer (3 bytes per pixel, row-major) at the PNG size.
 pub(crate) fn render_rgb<P: Draw>(plot: &P, style: &Style) -> Result<(Vec<u8>, (u32, u32)), Fail> {
-    ensure_font().map_err(Fail::Draw)?;
+    // Met here (outside `write_figure`), a font failure has always read as a drawing failure.
+    ensure_font().map_err(|e| match e {
+        Fail::Font(face) => Fail::Draw(font_problem(face)),
+        other => other,
+    })?;
     plot.check()?;
     let style = plot.style(style);
     let size = style.png_size;
@@ -121,22 +123,22 @@ pub(crate) fn write_figure<P: Draw>(
     check_name(dir, name)?;
     let png = dir.join(format!("{name}.png"));
     let svg = dir.join(format!("{name}.svg"));
-    ensure_font().map_err(|e| ReportError::new(&png, ErrorKind::Font(e)))?;
+    ensure_font().map_err(|e| e.at(&png))?;
     plot.check().map_err(|e| e.at(&png))?;
     std::fs::create_dir_all(dir).map_err(|e| ReportError::new(&png, ErrorKind::Io(e)))?;
 
     let (pixels, size) = render_rgb(plot, style).map_err(|e| e.at(&png))?;
     let png_partial = dir.join(format!("{name}.partial.png"));
-    let encoded = (|| -> Result<(), String> {
+    let encoded = (|| -> Result<(), Fail> {
         let mut backend = BitMapBackend::new(&png_partial, size);
         backend
             .blit_bitmap((0, 0), size, &pixels)
-            .map_err(|e| e.to_string())?;
-        backend.present().map_err(|e| e.to_string())
+            .map_err(|e| Fail::Draw(e.to_string()))?;
+        backend.present().map_err(|e| Fail::Draw(e.to_string()))
     })();
     if let Err(e) = encoded {
         let _ = std::fs::remove_file(&png_partial);
-        return Err(ReportError::new(&png, ErrorKind::Draw(e)));
+        return Err(e.at(&png));
     }
     rename(&png_partial, &png)?;
 
