@@ -16,6 +16,9 @@
 //!   exceeds 1 cm/s times the time (a translation-gait probability; issue 4 brings the full
 //!   gait classifier).
 
+pub mod error;
+
+pub use error::Error;
 use linkbots_sim::scene::{Scene, Scheme};
 use linkbots_sim::{Plan, Track, run_batch};
 use std::time::Instant;
@@ -208,7 +211,7 @@ fn run_setting(
     dt: f64,
     substeps: u64,
     noise_substeps: usize,
-) -> Result<(Vec<Option<PerRun>>, f64), String> {
+) -> Result<(Vec<Option<PerRun>>, f64), Error> {
     let mut scene = study.scene.clone();
     scene.integrator.scheme = scheme;
     scene.integrator.dt = dt;
@@ -217,18 +220,16 @@ fn run_setting(
     let mut plan = Plan::compile(&scene);
     let lim = plan.stability_limit();
     if dt >= lim.dt_max {
-        return Err(format!(
-            "dt = {dt} s is above the stability limit {:.4e} s ({}) of {}",
-            lim.dt_max,
-            lim.effect,
-            scheme.name()
-        ));
+        return Err(Error::Unstable {
+            dt,
+            dt_max: lim.dt_max,
+            effect: lim.effect,
+            scheme,
+        });
     }
     let every = (FRAME / dt).round() as u64;
     if ((every as f64) * dt - FRAME).abs() > 1e-9 {
-        return Err(format!(
-            "dt = {dt} s does not divide the frame interval {FRAME} s"
-        ));
+        return Err(Error::Frame { dt, frame: FRAME });
     }
     let reps: Vec<u64> = (0..study.replicas).collect();
     // Timing uses the production noise (one draw per slot and step): summing fine increments
@@ -237,7 +238,7 @@ fn run_setting(
     let mut times = Vec::new();
     for k in 0..=study.repeats {
         let t0 = Instant::now();
-        run_batch(&plan, study.seed + 1, &reps, every).map_err(|e| e.to_string())?;
+        run_batch(&plan, study.seed + 1, &reps, every)?;
         if k > 0 {
             times.push(t0.elapsed().as_secs_f64());
         }
@@ -245,7 +246,7 @@ fn run_setting(
     times.sort_by(f64::total_cmp);
     let wall = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
     plan.noise_substeps = noise_substeps;
-    let tracks = run_batch(&plan, study.seed, &reps, every).map_err(|e| e.to_string())?;
+    let tracks = run_batch(&plan, study.seed, &reps, every)?;
     let stats = tracks
         .iter()
         .map(|t| {
@@ -258,7 +259,7 @@ fn run_setting(
 }
 
 /// Runs the study.
-pub fn run(study: &Study) -> Result<Outcome, String> {
+pub fn run(study: &Study) -> Result<Outcome, Error> {
     let (reference, reference_wall_s) =
         run_setting(study, Scheme::Consistent, study.reference_dt, 1, 1)?;
     let ref_col = |k: usize| -> Vec<f64> { reference.iter().flatten().map(|s| s[k]).collect() };
@@ -268,10 +269,10 @@ pub fn run(study: &Study) -> Result<Outcome, String> {
         let coupled = s.scheme != Scheme::Paper;
         let c = (s.dt / study.reference_dt).round() as usize;
         if coupled && ((c as f64) * study.reference_dt - s.dt).abs() > 1e-12 {
-            return Err(format!(
-                "dt = {} s is not a multiple of the reference dt {} s",
-                s.dt, study.reference_dt
-            ));
+            return Err(Error::NotMultiple {
+                dt: s.dt,
+                reference_dt: study.reference_dt,
+            });
         }
         let (stats, wall_s) = run_setting(
             study,
