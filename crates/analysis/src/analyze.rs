@@ -12,6 +12,7 @@
 //! | full-chain tracks | shape modes (SVD) |
 //! | always | reaching the event boundary (KM) |
 
+use crate::error::{Error, NotApplicable};
 use crate::fit::{bootstrap_se, fit_abp};
 use crate::gait::{Gait, GaitParams, classify as classify_gait};
 use crate::msd::{log_lags, mean_se_across, per_track_msd};
@@ -252,18 +253,22 @@ fn round_sig(v: f64) -> f64 {
 
 /// Analyses one point. Errors (one line, naming the file) for an explicitly requested analysis
 /// that does not apply, and for MSD lags the runs are too short for.
-pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
+pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, Error> {
     let file = p.path.display().to_string();
+    let na = |why: NotApplicable| Error::NotApplicable {
+        file: p.path.clone(),
+        why,
+    };
     let wants = |a: Analysis| o.only.is_empty() || o.only.contains(&a);
     let explicit = |a: Analysis| o.only.contains(&a);
     let g = geometry(p);
     let mut out = PointOut::default();
     let dtf = p.frame_dt();
     if dtf.is_nan() || dtf <= 0.0 || p.frames < 2 {
-        return Err(format!(
-            "{file}: runs have {} frame(s): nothing to analyse",
-            p.frames
-        ));
+        return Err(Error::Frames {
+            file: p.path.clone(),
+            frames: p.frames,
+        });
     }
     let ok: Vec<bool> = p.status.iter().map(|&s| s == 0).collect();
     let n_ok = ok.iter().filter(|&&b| b).count();
@@ -314,23 +319,25 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
             Some(l) => {
                 let k = (l / dtf).round() as usize;
                 if k > max_frames || l.is_nan() || l <= 0.0 {
-                    return Err(format!(
-                        "{file}: runs are {:.3} s long ({} frames every {dtf} s): too short for a maximum MSD lag of {l} s (at most {:.3} s)",
-                        p.duration(),
-                        p.frames,
-                        max_frames as f64 * dtf
-                    ));
+                    return Err(Error::MaxLag {
+                        file: p.path.clone(),
+                        duration: p.duration(),
+                        frames: p.frames,
+                        dt: dtf,
+                        lag: l,
+                        longest: max_frames as f64 * dtf,
+                    });
                 }
                 k
             }
             None => (max_frames / 2).max(1),
         };
         if lo > hi {
-            return Err(format!(
-                "{file}: minimum MSD lag {} s is above the maximum {} s",
-                lo as f64 * dtf,
-                hi as f64 * dtf
-            ));
+            return Err(Error::LagOrder {
+                file: p.path.clone(),
+                min: lo as f64 * dtf,
+                max: hi as f64 * dtf,
+            });
         }
         let lags = log_lags(lo, hi, o.lags);
         let tracks: Vec<Vec<f64>> = (0..p.runs)
@@ -384,32 +391,28 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
     if wants(Analysis::Gait) {
         match g.gait_wall {
             None => {
-                let why = if p.walls.is_empty() {
-                    "the scene has no [[wall]]"
+                let e = na(if p.walls.is_empty() {
+                    NotApplicable::NoWall
                 } else {
-                    "the scene's first [[wall]] is an arc, not a straight segment"
-                };
-                let msg = format!(
-                    "{file}: {why}: gaits are defined by motion along a straight wall, no gait analysis"
-                );
+                    NotApplicable::ArcWall
+                });
                 if explicit(Analysis::Gait) {
-                    return Err(msg);
+                    return Err(e);
                 }
-                out.notes.push(msg);
+                out.notes.push(e.to_string());
             }
             Some((t, a)) => {
                 let need = o.gait.transient + o.gait.min_window;
                 if p.duration() < need {
-                    let msg = format!(
-                        "{file}: runs are {} s long: too short for gaits (transient {} s + window {} s)",
-                        p.duration(),
-                        o.gait.transient,
-                        o.gait.min_window
-                    );
+                    let e = na(NotApplicable::GaitRuns {
+                        duration: p.duration(),
+                        transient: o.gait.transient,
+                        window: o.gait.min_window,
+                    });
                     if explicit(Analysis::Gait) {
-                        return Err(msg);
+                        return Err(e);
                     }
-                    out.notes.push(msg);
+                    out.notes.push(e.to_string());
                 } else {
                     gaits(p, o, &ok, t, a, &mut runs, &mut out);
                 }
@@ -426,9 +429,8 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
 
     if wants(Analysis::Transport) {
         if p.objects == 0 {
-            let msg = format!("{file}: the scene has no [[object]]: no transport analysis");
             if explicit(Analysis::Transport) {
-                return Err(msg);
+                return Err(na(NotApplicable::NoObject));
             }
         } else {
             transport(p, o, &ok, &mut runs, &mut out);
@@ -474,13 +476,11 @@ pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, String> {
             }
         }
         if !done {
-            let msg = format!(
-                "{file}: no usable full-chain tracks (sweep full_tracks = 0, or chain 0 has fewer than 3 bots): no shape modes"
-            );
+            let e = na(NotApplicable::NoShapeTracks);
             if explicit(Analysis::Shape) {
-                return Err(msg);
+                return Err(e);
             }
-            out.notes.push(msg);
+            out.notes.push(e.to_string());
         }
     }
     out.runs = runs;

@@ -1,5 +1,7 @@
 //! Reading the CSV form of the tables (as polars writes them) and of the labelled set.
 
+use crate::error::Error;
+
 /// Splits one CSV line into cells: comma-separated, quotes around cells that contain commas or
 /// quotes, a doubled quote inside quotes for a quote. An empty cell is a null.
 pub fn split_line(line: &str) -> Vec<String> {
@@ -23,24 +25,27 @@ pub fn split_line(line: &str) -> Vec<String> {
 }
 
 /// A whole CSV file as header and rows of cells; `Err` names the file.
-pub fn read(path: &std::path::Path) -> Result<(Vec<String>, Vec<Vec<String>>), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{}: cannot read ({e})", path.display()))?;
+pub fn read(path: &std::path::Path) -> Result<(Vec<String>, Vec<Vec<String>>), Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
     let header = lines
         .next()
         .map(split_line)
-        .ok_or_else(|| format!("{}: empty file, expected a header line", path.display()))?;
+        .ok_or_else(|| Error::EmptyCsv {
+            path: path.to_path_buf(),
+        })?;
     let rows: Vec<Vec<String>> = lines.map(split_line).collect();
     for (i, r) in rows.iter().enumerate() {
         if r.len() != header.len() {
-            return Err(format!(
-                "{}: line {}: {} cells, the header has {}",
-                path.display(),
-                i + 2,
-                r.len(),
-                header.len()
-            ));
+            return Err(Error::Cells {
+                path: path.to_path_buf(),
+                line: i + 2,
+                cells: r.len(),
+                header: header.len(),
+            });
         }
     }
     Ok((header, rows))

@@ -8,6 +8,7 @@
 //! 1/msd^2 (relative errors), because log-spaced lags span decades and absolute residuals would
 //! let the longest lags decide everything.
 
+use crate::error::{Error, MsdProblem};
 use crate::msd::abp_msd;
 
 /// The fitted parameters and their standard errors (from the weighted Jacobian at the optimum,
@@ -74,8 +75,8 @@ fn linear(t: &[f64], y: &[f64], w: &[f64], d_r: f64) -> (f64, f64, f64) {
 }
 
 /// Fits the ABP MSD to `(lag s, msd cm^2, se)` points; `se` may be empty (relative weights).
-/// Returns an error text when fewer than three usable points remain.
-pub fn fit_abp(lag: &[f64], msd: &[f64], se: &[f64]) -> Result<AbpFit, String> {
+/// Returns [`Error::FitPoints`] when fewer than three usable points remain.
+pub fn fit_abp(lag: &[f64], msd: &[f64], se: &[f64]) -> Result<AbpFit, Error> {
     let mut t = Vec::new();
     let mut y = Vec::new();
     let mut w = Vec::new();
@@ -94,10 +95,7 @@ pub fn fit_abp(lag: &[f64], msd: &[f64], se: &[f64]) -> Result<AbpFit, String> {
         w.push(1.0 / (s * s));
     }
     if t.len() < 3 {
-        return Err(format!(
-            "need at least 3 points with lag > 0 and msd > 0 to fit D_t, D_r and v0, got {}",
-            t.len()
-        ));
+        return Err(Error::FitPoints { got: t.len() });
     }
     let cost = |ln_dr: f64| linear(&t, &y, &w, ln_dr.exp()).2;
     let (lo, hi) = (DR_MIN.ln(), DR_MAX.ln());
@@ -252,13 +250,20 @@ pub type MsdCurve = (Vec<f64>, Vec<f64>, Vec<f64>);
 /// Reads a `(lag, msd[, se])` CSV: a header naming the columns (`lag`, `msd`, optional `se`, in
 /// any order; other columns ignored) or no header (then columns 1, 2 and optional 3). `#` lines
 /// and blank lines are skipped. Every error names the file and line.
-pub fn read_msd_csv(path: &std::path::Path) -> Result<MsdCurve, String> {
-    let shown = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{shown}: cannot read ({e})"))?;
+pub fn read_msd_csv(path: &std::path::Path) -> Result<MsdCurve, Error> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let mut cols: Option<(usize, usize, Option<usize>)> = None;
     let (mut lag, mut msd, mut se) = (Vec::new(), Vec::new(), Vec::new());
     for (i, line) in text.lines().enumerate() {
         let ln = i + 1;
+        let bad = |problem: MsdProblem| Error::MsdLine {
+            path: path.to_path_buf(),
+            line: ln,
+            problem,
+        };
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
@@ -271,9 +276,7 @@ pub fn read_msd_csv(path: &std::path::Path) -> Result<MsdCurve, String> {
             if fields.iter().all(|f| f.parse::<f64>().is_err()) {
                 let find = |n: &str| fields.iter().position(|f| f.eq_ignore_ascii_case(n));
                 let (Some(l), Some(m)) = (find("lag"), find("msd")) else {
-                    return Err(format!(
-                        "{shown}:{ln}: header {line:?} must name columns `lag` and `msd` (optional `se`)"
-                    ));
+                    return Err(bad(MsdProblem::Header(line.to_string())));
                 };
                 cols = Some((l, m, find("se")));
                 continue;
@@ -281,27 +284,31 @@ pub fn read_msd_csv(path: &std::path::Path) -> Result<MsdCurve, String> {
             cols = Some((0, 1, (fields.len() > 2).then_some(2)));
         }
         let Some((l, m, s)) = cols else { continue };
-        let num = |k: usize, what: &str| -> Result<f64, String> {
+        let num = |k: usize, column: &'static str| -> Result<f64, Error> {
             let f = fields.get(k).ok_or_else(|| {
-                format!(
-                    "{shown}:{ln}: missing column {what} (line has {} fields)",
-                    fields.len()
-                )
+                bad(MsdProblem::Missing {
+                    column,
+                    fields: fields.len(),
+                })
             })?;
-            let v: f64 = f
-                .parse()
-                .map_err(|_| format!("{shown}:{ln}: {what} = {f:?} is not a number"))?;
+            let v: f64 = f.parse().map_err(|_| {
+                bad(MsdProblem::NotANumber {
+                    column,
+                    value: f.to_string(),
+                })
+            })?;
             if !v.is_finite() {
-                return Err(format!("{shown}:{ln}: {what} = {f} is not finite"));
+                return Err(bad(MsdProblem::NotFinite {
+                    column,
+                    value: f.to_string(),
+                }));
             }
             Ok(v)
         };
         let lv = num(l, "lag")?;
         let mv = num(m, "msd")?;
         if lv < 0.0 || mv < 0.0 {
-            return Err(format!(
-                "{shown}:{ln}: lag and msd must be >= 0 (got {lv}, {mv})"
-            ));
+            return Err(bad(MsdProblem::Negative { lag: lv, msd: mv }));
         }
         lag.push(lv);
         msd.push(mv);
@@ -310,10 +317,10 @@ pub fn read_msd_csv(path: &std::path::Path) -> Result<MsdCurve, String> {
         }
     }
     if lag.len() < 3 {
-        return Err(format!(
-            "{shown}: {} data line(s); need at least 3 (lag, msd) rows to fit D_t, D_r and v0",
-            lag.len()
-        ));
+        return Err(Error::MsdRows {
+            path: path.to_path_buf(),
+            rows: lag.len(),
+        });
     }
     Ok((lag, msd, se))
 }

@@ -9,9 +9,10 @@
 //! agreement.
 
 use crate::csv;
+use crate::error::Error;
 use crate::stats::wilson;
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// One labelled run.
 #[derive(Debug, Clone, PartialEq)]
@@ -78,9 +79,14 @@ impl Classifier {
     }
 
     /// The classifier's label of one row of the runs table (`col` gives a cell by name;
-    /// `""` is null).
-    pub fn machine(self, col: &dyn Fn(&str) -> Option<String>) -> Result<String, String> {
-        let cell = |name: &str| col(name).ok_or_else(|| format!("no column {name:?}"));
+    /// `""` is null). `Err` is [`Error::Cell`], naming the column the row lacks, for the caller
+    /// to attach the table's file to.
+    pub fn machine(self, col: &dyn Fn(&str) -> Option<String>) -> Result<String, Error> {
+        let cell = |name: &str| {
+            col(name).ok_or_else(|| Error::Cell {
+                column: name.to_string(),
+            })
+        };
         let has = |name: &str| cell(name).map(|v| !v.is_empty());
         Ok(match self {
             Classifier::Gait | Classifier::Transport => {
@@ -123,13 +129,16 @@ impl Classifier {
 }
 
 /// Reads `labels.csv` (columns id, sweep, point, seed_index, drawn, label, confidence, reason).
-pub fn read_labels(path: &Path) -> Result<Vec<Label>, String> {
+pub fn read_labels(path: &Path) -> Result<Vec<Label>, Error> {
     let (header, rows) = csv::read(path)?;
     let at = |name: &str| {
         header
             .iter()
             .position(|h| h == name)
-            .ok_or_else(|| format!("{}: no column {name:?}", path.display()))
+            .ok_or_else(|| Error::Column {
+                table: path.to_path_buf(),
+                column: name.to_string(),
+            })
     };
     let (id, sw, pt, sd, dr, lb, cf, rs) = (
         at("id")?,
@@ -144,14 +153,12 @@ pub fn read_labels(path: &Path) -> Result<Vec<Label>, String> {
     rows.iter()
         .enumerate()
         .map(|(i, r)| {
-            let int = |k: usize, what: &str| {
-                r[k].parse::<i64>().map_err(|_| {
-                    format!(
-                        "{}: line {}: {what} {:?} is not an integer",
-                        path.display(),
-                        i + 2,
-                        r[k]
-                    )
+            let int = |k: usize, field: &'static str| {
+                r[k].parse::<i64>().map_err(|_| Error::Label {
+                    file: path.to_path_buf(),
+                    line: i + 2,
+                    field,
+                    value: r[k].clone(),
                 })
             };
             Ok(Label {
@@ -276,12 +283,16 @@ impl Confusion {
 pub fn agreement(
     labels: &[Label],
     tables: &Path,
-) -> Result<BTreeMap<Classifier, Confusion>, String> {
+) -> Result<BTreeMap<Classifier, Confusion>, Error> {
     let mut out: BTreeMap<Classifier, Confusion> = BTreeMap::new();
     let mut cache: BTreeMap<String, (Vec<String>, Vec<Vec<String>>)> = BTreeMap::new();
     for l in labels {
-        let k = Classifier::of_sweep(&l.sweep)
-            .ok_or_else(|| format!("label {}: no classifier for sweep {:?}", l.id, l.sweep))?;
+        let k = Classifier::of_sweep(&l.sweep).ok_or_else(|| Error::NoClassifier {
+            label: l.id.clone(),
+            sweep: l.sweep.clone(),
+        })?;
+        // Named as `<tables>/<sweep>/runs.csv` in messages, exactly as given.
+        let table = PathBuf::from(format!("{}/{}/runs.csv", tables.display(), l.sweep));
         if !cache.contains_key(&l.sweep) {
             let path = tables.join(&l.sweep).join("runs.csv");
             cache.insert(l.sweep.clone(), csv::read(&path)?);
@@ -289,26 +300,25 @@ pub fn agreement(
         let (header, rows) = &cache[&l.sweep];
         let col = |name: &str| header.iter().position(|h| h == name);
         let (pc, sc) = (
-            col("point").ok_or("runs table without a point column")?,
-            col("seed_index").ok_or("runs table without a seed_index column")?,
+            col("point").ok_or(Error::RunsKey { column: "point" })?,
+            col("seed_index").ok_or(Error::RunsKey {
+                column: "seed_index",
+            })?,
         );
         let row = rows
             .iter()
             .find(|r| r[pc] == l.point.to_string() && r[sc] == l.seed.to_string())
-            .ok_or_else(|| {
-                format!(
-                    "label {}: no run (point {}, seed {}) in {}/{}/runs.csv",
-                    l.id,
-                    l.point,
-                    l.seed,
-                    tables.display(),
-                    l.sweep
-                )
+            .ok_or_else(|| Error::NoRun {
+                label: l.id.clone(),
+                point: l.point,
+                seed: l.seed,
+                table: table.clone(),
             })?;
         let cell = |name: &str| col(name).map(|i| row[i].clone());
-        let machine = k
-            .machine(&cell)
-            .map_err(|e| format!("{}/{}/runs.csv: {e}", tables.display(), l.sweep))?;
+        let machine = k.machine(&cell).map_err(|e| match e {
+            Error::Cell { column } => Error::Column { table, column },
+            other => other,
+        })?;
         let c = out.entry(k).or_default();
         if l.label == "other" {
             c.other += 1;
@@ -349,22 +359,31 @@ mod tests {
         let gap =
             |v: &'static str| move |name: &str| (name == "gap_outcome").then(|| v.to_string());
         assert_eq!(
-            Classifier::GapPassage.machine(&gap("blocked")),
-            Ok("blocked".into())
+            Classifier::GapPassage
+                .machine(&gap("blocked"))
+                .ok()
+                .as_deref(),
+            Some("blocked")
         );
         let two = |v: &'static str| {
             move |name: &str| (name == "two_chain_outcome").then(|| v.to_string())
         };
         let k = Classifier::TwoLinkbots;
         assert_eq!(
-            k.machine(&two("chain 0 only")),
-            Ok("only N = 15 through".into())
+            k.machine(&two("chain 0 only")).ok().as_deref(),
+            Some("only N = 15 through")
         );
         assert_eq!(
-            k.machine(&two("chain 1 only")),
-            Ok("only N = 7 through".into())
+            k.machine(&two("chain 1 only")).ok().as_deref(),
+            Some("only N = 7 through")
         );
-        assert_eq!(k.machine(&two("neither")), Ok("neither through".into()));
-        assert!(k.machine(&gap("blocked")).is_err());
+        assert_eq!(
+            k.machine(&two("neither")).ok().as_deref(),
+            Some("neither through")
+        );
+        assert!(matches!(
+            k.machine(&gap("blocked")),
+            Err(crate::error::Error::Cell { column }) if column == "two_chain_outcome"
+        ));
     }
 }

@@ -4,11 +4,12 @@
 //! Kaplan-Meier survival, transport classes of mobile objects, and shape modes by SVD (faer).
 //! Tables are built with polars and written as Parquet and CSV (`docs/analysis.md`).
 //!
-//! Library code prints nothing: notes come back in [`Report`], errors as one line naming the
-//! file and the problem.
+//! Library code prints nothing: notes come back in [`Report`], errors as an [`Error`] whose
+//! fields name the file and the problem and whose `Display` is one line.
 
 pub mod analyze;
 pub mod csv;
+pub mod error;
 pub mod fft;
 pub mod fit;
 pub mod gait;
@@ -24,4 +25,5 @@ pub mod tables;
 pub mod transport;
 
 pub use analyze::{Analysis, Options};
+pub use error::Error;
 pub use tables::{Report, analyze_dir};

@@ -2,6 +2,7 @@
 //! parsed scene, read through the ensemble's point-file reader
 //! (`linkbots_ensemble::pointfile::read_point`), the one place that knows the file's datasets.
 
+use crate::error::{Error, NotEnsemble};
 use linkbots_ensemble::pointfile::{PointFile, read_point};
 use linkbots_h5::Attr;
 use linkbots_sim::scene::Scene;
@@ -247,10 +248,9 @@ fn scene_geometry(doc: &Table) -> (Vec<Wall>, Vec<(String, f64)>) {
 /// Reads one point file through the ensemble's point-file reader (which checks every dataset
 /// of the schema against the sizes in the file) and parses its scene once. Errors are one line
 /// naming the file and the problem.
-pub fn load(path: &Path) -> Result<PointData, String> {
+pub fn load(path: &Path) -> Result<PointData, Error> {
     let shown = path.display().to_string();
-    let bad = |m: String| format!("{shown}: {m}");
-    let pf = read_point(path).map_err(|e| e.to_string())?;
+    let pf = read_point(path)?;
     let attr_f64 = |group: &str, key: &str| match pf.attr(group, key) {
         Some(Attr::F64(v)) => v,
         Some(Attr::I64(v)) => v as f64,
@@ -275,13 +275,17 @@ pub fn load(path: &Path) -> Result<PointData, String> {
         .map(|k| (k.to_string(), attr_f64("parameters", k)))
         .collect();
     let alpha_c = attr_f64("parameters", "linkbot0.alpha_c");
-    let doc: Table = pf
-        .scene_text
-        .parse()
-        .map_err(|e| bad(format!("attribute scene_text is not a TOML scene ({e})")))?;
+    let doc: Table = pf.scene_text.parse().map_err(|source| Error::SceneToml {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let (walls, object_shapes) = scene_geometry(&doc);
-    let scene = linkbots_scene::parse(&pf.scene_text, &shown, "point")
-        .map_err(|e| bad(format!("attribute scene_text: {e}")))?;
+    let scene = linkbots_scene::parse(&pf.scene_text, &shown, "point").map_err(|source| {
+        Error::SceneAttribute {
+            path: path.to_path_buf(),
+            source,
+        }
+    })?;
     let PointFile {
         index,
         name,
@@ -330,9 +334,11 @@ pub fn load(path: &Path) -> Result<PointData, String> {
 
 /// The point files of an ensemble directory, in point order; an error naming the directory when
 /// it is not an ensemble (no `sweep.lock`, no point files) or only has unmerged blocks.
-pub fn point_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let shown = dir.display();
-    let rd = std::fs::read_dir(dir).map_err(|e| format!("{shown}: cannot read directory ({e})"))?;
+pub fn point_files(dir: &Path) -> Result<Vec<PathBuf>, Error> {
+    let rd = std::fs::read_dir(dir).map_err(|source| Error::ReadDir {
+        path: dir.to_path_buf(),
+        source,
+    })?;
     let mut files: Vec<PathBuf> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
@@ -345,18 +351,15 @@ pub fn point_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
     if files.is_empty() {
         let has_lock = dir.join(linkbots_ensemble::store::LOCK).exists();
         let has_parts = dir.join("parts").is_dir();
-        return Err(if has_parts {
-            format!(
-                "{shown}: no point-NNNN.h5 files yet, only blocks under parts/: finish the ensemble (or run `linkbots ensemble merge {shown}`)"
-            )
-        } else if has_lock {
-            format!(
-                "{shown}: has a sweep.lock but no point-NNNN.h5 files: the ensemble has not finished a point"
-            )
-        } else {
-            format!(
-                "{shown}: not an ensemble directory (no sweep.lock and no point-NNNN.h5 files; make one with `linkbots ensemble run SWEEP.toml --out {shown}`)"
-            )
+        return Err(Error::NotAnEnsemble {
+            dir: dir.to_path_buf(),
+            why: if has_parts {
+                NotEnsemble::Unmerged
+            } else if has_lock {
+                NotEnsemble::Unfinished
+            } else {
+                NotEnsemble::Nothing
+            },
         });
     }
     Ok(files)

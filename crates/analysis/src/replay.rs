@@ -6,6 +6,7 @@
 //! this against recorded tracks). `linkbots inspect` draws from it; a movie or viewer command
 //! should too.
 
+use crate::error::{DatasetProblem, Error};
 use linkbots_h5::{Attr, H5Reader};
 use linkbots_sim::{Plan, Scene, run_one};
 use std::path::Path;
@@ -46,43 +47,56 @@ impl FullRun {
     }
 }
 
-fn int_attr(r: &H5Reader, name: &str, shown: &str) -> Result<i64, String> {
+fn int_attr(r: &H5Reader, name: &str, path: &Path) -> Result<i64, Error> {
     match r.attr("", name) {
         Ok(Attr::I64(v)) => Ok(v),
-        _ => Err(format!(
-            "{shown}: no integer attribute {name:?}: not an ensemble point file"
-        )),
+        _ => Err(Error::NotAPointFile {
+            path: path.to_path_buf(),
+            attribute: name.to_string(),
+            integer: true,
+        }),
     }
 }
 
 /// Loads seed index `seed` of the point file `path`: its recorded full tracks when the file has
 /// them and `resimulate` is false, otherwise a new simulation of the run.
-pub fn load_run(path: &Path, seed: u64, resimulate: bool) -> Result<FullRun, String> {
+pub fn load_run(path: &Path, seed: u64, resimulate: bool) -> Result<FullRun, Error> {
     let shown = path.display().to_string();
-    let r = H5Reader::open(path).map_err(|e| format!("{shown}: cannot read as HDF5 ({e})"))?;
+    let r = H5Reader::open(path).map_err(|source| Error::Hdf5 {
+        path: path.to_path_buf(),
+        source: Box::new(source),
+    })?;
     let Ok(Attr::Str(text)) = r.attr("", "scene_text") else {
-        return Err(format!(
-            "{shown}: no scene_text attribute: not an ensemble point file"
-        ));
+        return Err(Error::NotAPointFile {
+            path: path.to_path_buf(),
+            attribute: "scene_text".into(),
+            integer: false,
+        });
     };
-    let scene =
-        linkbots_scene::parse(&text, &shown, "inspect").map_err(|e| format!("{shown}: {e}"))?;
-    let seeds = int_attr(&r, "seed_count", &shown)?;
+    let scene = linkbots_scene::parse(&text, &shown, "inspect").map_err(|source| Error::Scene {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let seeds = int_attr(&r, "seed_count", path)?;
     if seed as i64 >= seeds {
-        return Err(format!(
-            "{shown}: seed index {seed} out of range: the point has seeds 0..{}",
-            seeds - 1
-        ));
+        return Err(Error::SeedRange {
+            path: path.to_path_buf(),
+            seed,
+            seeds,
+        });
     }
-    let full = int_attr(&r, "full_tracks", &shown)?.min(seeds);
+    let full = int_attr(&r, "full_tracks", path)?.min(seeds);
     if (seed as i64) < full && !resimulate {
-        return recorded(&r, &shown, scene, seed);
+        return recorded(&r, path, scene, seed);
     }
-    let base = int_attr(&r, "base_seed", &shown)? as u64;
-    let every = int_attr(&r, "record_every", &shown)? as u64;
+    let base = int_attr(&r, "base_seed", path)? as u64;
+    let every = int_attr(&r, "record_every", path)? as u64;
     let plan = Plan::compile(&scene);
-    let t = run_one(&plan, base, seed, every)
-        .map_err(|e| format!("{shown}: seed {seed}: {}", e.message))?;
+    let t = run_one(&plan, base, seed, every).map_err(|source| Error::Resimulate {
+        path: path.to_path_buf(),
+        seed,
+        source,
+    })?;
     let (nb, no) = (scene.bot_count(), scene.objects.len());
     let frames = t.frames();
     // The ensemble writes every frame of the run, NaN after a failure; so does this.
@@ -124,9 +138,15 @@ pub fn load_run(path: &Path, seed: u64, resimulate: bool) -> Result<FullRun, Str
     Ok(run)
 }
 
-fn recorded(r: &H5Reader, shown: &str, scene: Scene, seed: u64) -> Result<FullRun, String> {
-    let bad = |p: &str, m: String| format!("{shown}: dataset /{p}: {m}");
-    let (_, time) = r.f64s("time").map_err(|e| bad("time", e.to_string()))?;
+fn recorded(r: &H5Reader, path: &Path, scene: Scene, seed: u64) -> Result<FullRun, Error> {
+    let bad = |p: &str, problem: DatasetProblem| Error::Dataset {
+        path: path.to_path_buf(),
+        dataset: p.to_string(),
+        problem,
+    };
+    let (_, time) = r
+        .f64s("time")
+        .map_err(|e| bad("time", DatasetProblem::Read(Box::new(e))))?;
     let frames = time.len();
     let s = seed as usize;
     let (nb, no) = (scene.bot_count(), scene.objects.len());
@@ -137,14 +157,21 @@ fn recorded(r: &H5Reader, shown: &str, scene: Scene, seed: u64) -> Result<FullRu
             format!("full/linkbot{i}/position"),
             format!("full/linkbot{i}/heading"),
         );
-        let (shape, pos) = r.f64s(&pp).map_err(|e| bad(&pp, e.to_string()))?;
+        let (shape, pos) = r
+            .f64s(&pp)
+            .map_err(|e| bad(&pp, DatasetProblem::Read(Box::new(e))))?;
         if shape.len() != 4 || shape[0] <= s || shape[1] != frames || shape[2] != ch.n {
             return Err(bad(
                 &pp,
-                format!("shape {shape:?}, expected [>{s}, {frames}, {}, 2]", ch.n),
+                DatasetProblem::Shape {
+                    shape,
+                    expected: Some([s, frames, ch.n]),
+                },
             ));
         }
-        let (_, head) = r.f64s(&hp).map_err(|e| bad(&hp, e.to_string()))?;
+        let (_, head) = r
+            .f64s(&hp)
+            .map_err(|e| bad(&hp, DatasetProblem::Read(Box::new(e))))?;
         for f in 0..frames {
             for k in 0..ch.n {
                 let j = (s * frames + f) * ch.n + k;
@@ -157,9 +184,15 @@ fn recorded(r: &H5Reader, shown: &str, scene: Scene, seed: u64) -> Result<FullRu
     if no > 0 {
         let (shape, v) = r
             .f64s("objects/value")
-            .map_err(|e| bad("objects/value", e.to_string()))?;
+            .map_err(|e| bad("objects/value", DatasetProblem::Read(Box::new(e))))?;
         if shape.len() != 4 || shape[0] <= s || shape[1] != frames || shape[2] != no {
-            return Err(bad("objects/value", format!("shape {shape:?}")));
+            return Err(bad(
+                "objects/value",
+                DatasetProblem::Shape {
+                    shape,
+                    expected: None,
+                },
+            ));
         }
         for (f, objs) in objects.iter_mut().enumerate() {
             for o in 0..no {

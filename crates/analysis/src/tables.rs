@@ -2,6 +2,7 @@
 //! points), and writing each as Parquet and CSV.
 
 use crate::analyze::{Options, PointOut, Row, V, analyze_point};
+use crate::error::Error;
 use crate::point::{load, point_files};
 use crate::stats::wilson;
 use polars::prelude::*;
@@ -150,20 +151,27 @@ fn write(
     dir: &Path,
     name: &str,
     written: &mut Vec<PathBuf>,
-) -> Result<(), String> {
+) -> Result<(), Error> {
     for ext in ["parquet", "csv"] {
         let p = dir.join(format!("{name}.{ext}"));
         let tmp = dir.join(format!("{name}.{ext}.partial"));
-        let mut file = std::fs::File::create(&tmp)
-            .map_err(|e| format!("{}: cannot create ({e})", tmp.display()))?;
+        let mut file = std::fs::File::create(&tmp).map_err(|source| Error::Create {
+            path: tmp.clone(),
+            source,
+        })?;
         let res = if ext == "csv" {
             CsvWriter::new(&mut file).finish(df).map(|_| ())
         } else {
             ParquetWriter::new(&mut file).finish(df).map(|_| ())
         };
-        res.map_err(|e| format!("{}: cannot write ({e})", p.display()))?;
-        std::fs::rename(&tmp, &p)
-            .map_err(|e| format!("{}: cannot rename into place ({e})", p.display()))?;
+        res.map_err(|source| Error::Write {
+            path: p.clone(),
+            source,
+        })?;
+        std::fs::rename(&tmp, &p).map_err(|source| Error::Rename {
+            path: p.clone(),
+            source,
+        })?;
         written.push(p);
     }
     Ok(())
@@ -172,7 +180,7 @@ fn write(
 /// Analyses every point file of the ensemble in `dir` and writes the tables into `out`:
 /// `runs`, `points`, `msd`, `survival`, `shape_modes` and (with gaits) `phase`, each `.parquet`
 /// and `.csv`. Every error is one line naming the file and the problem.
-pub fn analyze_dir(dir: &Path, out: &Path, o: &Options) -> Result<Report, String> {
+pub fn analyze_dir(dir: &Path, out: &Path, o: &Options) -> Result<Report, Error> {
     let files = point_files(dir)?;
     let mut all: Vec<PointOut> = Vec::new();
     let mut runs = 0;
@@ -181,10 +189,12 @@ pub fn analyze_dir(dir: &Path, out: &Path, o: &Options) -> Result<Report, String
         runs += p.runs;
         all.push(analyze_point(&p, o)?);
     }
-    std::fs::create_dir_all(out)
-        .map_err(|e| format!("{}: cannot create directory ({e})", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|source| Error::CreateDir {
+        path: out.to_path_buf(),
+        source,
+    })?;
     let mut written = Vec::new();
-    let pl = |e: PolarsError| format!("building tables: {e}");
+    let pl = Error::Tables;
     let mut points = frame(&all.iter().map(|a| a.point.clone()).collect::<Vec<_>>()).map_err(pl)?;
     let cat = |pick: &dyn Fn(&PointOut) -> &Vec<Row>| -> Vec<Row> {
         all.iter().flat_map(|a| pick(a).iter().cloned()).collect()

@@ -1,6 +1,7 @@
 //! `linkbots check` and `linkbots baseline update`: run the ensemble, compare with the baseline,
 //! print the verdict.
 
+use crate::error::{Error, Stale};
 use crate::hypothesis::{fisher_exact, holm, normal_p, z_means, z_proportions};
 use crate::measure::{Measured, SeedSet, SweepRun, identify, measure};
 use crate::perturb::Perturbation;
@@ -210,43 +211,44 @@ pub fn compare(base: &[Measured], now: &[Measured], alpha: f64) -> Vec<Row> {
 
 /// Refuses a baseline that was not made by this spec and these sweeps and scenes, with a
 /// message saying what changed and what to run.
-fn validate(spec: &Spec, b: &Baseline, file: &str) -> Result<(), String> {
-    let regen = "if the change is intended, run `linkbots baseline update --reason \"...\"` (and commit data/baseline)";
+fn validate(spec: &Spec, b: &Baseline, file: &str) -> Result<(), Error> {
+    let stale = |why: Stale| Error::Stale {
+        file: file.to_string(),
+        why,
+    };
     if b.spec_fingerprint != spec.fingerprint() {
-        return Err(format!(
-            "{file}: made for another version of the check spec {} (its statistics, alpha or seed design changed: fingerprint {} in the baseline, {} now): {regen}",
-            spec.path.display(),
-            b.spec_fingerprint,
-            spec.fingerprint()
-        ));
+        return Err(stale(Stale::Spec {
+            spec: spec.path.clone(),
+            stored: b.spec_fingerprint.clone(),
+            now: spec.fingerprint(),
+        }));
     }
     let names: Vec<&str> = spec.stats.iter().map(|s| s.name.as_str()).collect();
     let stored: Vec<&str> = b.stat.iter().map(|s| s.name.as_str()).collect();
     if names != stored {
-        return Err(format!(
-            "{file}: its statistics ({}) are not the spec's ({}): {regen}",
-            stored.join(", "),
-            names.join(", ")
-        ));
+        return Err(stale(Stale::Stats {
+            stored: stored.iter().map(|s| s.to_string()).collect(),
+            now: names.iter().map(|s| s.to_string()).collect(),
+        }));
     }
     for id in identify(spec)? {
         let Some(rec) = b.sweep.iter().find(|s| s.file == id.file) else {
-            return Err(format!(
-                "{file}: has no record of sweep {}: {regen}",
-                id.file
-            ));
+            return Err(stale(Stale::NoSweep { sweep: id.file }));
         };
         if rec.scene_fingerprint != id.scene_fingerprint {
-            return Err(format!(
-                "{file}: made with a different version of the scene {} (fingerprint {} in the baseline, {} now), used by sweep {}: {regen}",
-                id.scene_file, rec.scene_fingerprint, id.scene_fingerprint, id.file
-            ));
+            return Err(stale(Stale::Scene {
+                scene: id.scene_file,
+                stored: rec.scene_fingerprint.clone(),
+                now: id.scene_fingerprint,
+                sweep: id.file,
+            }));
         }
         if rec.sweep_fingerprint != id.sweep_fingerprint {
-            return Err(format!(
-                "{file}: made with a different version of the sweep {} (fingerprint {} in the baseline, {} now): {regen}",
-                id.file, rec.sweep_fingerprint, id.sweep_fingerprint
-            ));
+            return Err(stale(Stale::Sweep {
+                sweep: id.file,
+                stored: rec.sweep_fingerprint.clone(),
+                now: id.sweep_fingerprint,
+            }));
         }
     }
     Ok(())
@@ -254,7 +256,7 @@ fn validate(spec: &Spec, b: &Baseline, file: &str) -> Result<(), String> {
 
 /// `linkbots check`: runs the check ensemble with the check seed set and compares it with the
 /// baseline. `note` receives progress lines. The verdict is in the report (`passed`).
-pub fn run_check(o: &CheckOptions, note: &dyn Fn(&str)) -> Result<CheckReport, String> {
+pub fn run_check(o: &CheckOptions, note: &dyn Fn(&str)) -> Result<CheckReport, Error> {
     let t0 = Instant::now();
     let spec = Spec::load(&o.spec)?;
     let file = store::file_of(&o.baseline).display().to_string();
@@ -263,12 +265,15 @@ pub fn run_check(o: &CheckOptions, note: &dyn Fn(&str)) -> Result<CheckReport, S
     let base_seed = spec
         .check_base_seed
         .checked_add(o.seeds_offset)
-        .ok_or_else(|| format!("--seeds-offset {}: too large", o.seeds_offset))?;
+        .ok_or(Error::SeedsOffset {
+            offset: o.seeds_offset,
+        })?;
     if let Some(s) = b.sweep.iter().find(|s| s.base_seed == base_seed) {
-        return Err(format!(
-            "--seeds-offset {}: engine seed {base_seed} is the baseline's (sweep {}): the check's seeds must be disjoint from the baseline's; pick another offset",
-            o.seeds_offset, s.file
-        ));
+        return Err(Error::SeedsClash {
+            offset: o.seeds_offset,
+            seed: base_seed,
+            sweep: s.file.clone(),
+        });
     }
     let mut notes = Vec::new();
     if b.code_version != o.code_version {
@@ -314,7 +319,7 @@ pub fn run_check(o: &CheckOptions, note: &dyn Fn(&str)) -> Result<CheckReport, S
 
 /// `linkbots baseline update`: runs the ensemble with the baseline's seed set and writes the
 /// baseline (keeping the history of the previous file when it can be read).
-pub fn run_update(o: &UpdateOptions, note: &dyn Fn(&str)) -> Result<(PathBuf, Baseline), String> {
+pub fn run_update(o: &UpdateOptions, note: &dyn Fn(&str)) -> Result<(PathBuf, Baseline), Error> {
     let spec = Spec::load(&o.spec)?;
     let seeds = SeedSet {
         base_seed: spec.baseline_base_seed,

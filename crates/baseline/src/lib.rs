@@ -19,10 +19,11 @@
 //! [`perturb`] applies a physical change to every scene of the ensemble (`--perturb`, a hidden
 //! option): it is how the check's power is measured without editing engine code.
 //!
-//! The library prints nothing: progress goes to a callback, errors come back as one line that
-//! names the file and says what to run.
+//! The library prints nothing: progress goes to a callback, errors come back as an [`Error`]
+//! whose `Display` is one line that names the file and says what to run.
 
 pub mod check;
+pub mod error;
 pub mod hypothesis;
 pub mod measure;
 pub mod perturb;
@@ -30,6 +31,7 @@ pub mod spec;
 pub mod store;
 
 pub use check::{CheckOptions, CheckReport, UpdateOptions, run_check, run_update};
+pub use error::Error;
 
 /// Fingerprint of `parts` as hex: the workspace's one stable hash (the one sweep fingerprints
 /// use), every part followed by a 0xff byte, as stored in existing baselines.

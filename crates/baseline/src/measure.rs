@@ -1,6 +1,7 @@
 //! Running the check ensemble with one seed set and measuring every statistic of the spec with
 //! the analysis crate (`linkbots_analysis::analyze::analyze_point`, `msd::ensemble_msd`).
 
+use crate::error::Error;
 use crate::perturb::{Perturbation, apply};
 use crate::spec::{Measure, Spec, Stat};
 use linkbots_analysis::analyze::{Analysis, Options as AnalysisOptions, V, analyze_point};
@@ -71,16 +72,16 @@ pub struct SeedSet {
 }
 
 /// Loads every sweep of the spec as written and returns their identities.
-pub fn identify(spec: &Spec) -> Result<Vec<SweepId>, String> {
+pub fn identify(spec: &Spec) -> Result<Vec<SweepId>, Error> {
     spec.sweeps
         .iter()
         .map(|rel| load_sweep(spec, rel).map(|(_, id)| id))
         .collect()
 }
 
-fn load_sweep(spec: &Spec, rel: &str) -> Result<(linkbots_ensemble::Sweep, SweepId), String> {
+fn load_sweep(spec: &Spec, rel: &str) -> Result<(linkbots_ensemble::Sweep, SweepId), Error> {
     let path = spec.sweep_path(rel);
-    let sweep = linkbots_ensemble::sweep::load(&path, None).map_err(|e| e.to_string())?;
+    let sweep = linkbots_ensemble::sweep::load(&path, None)?;
     let id = SweepId {
         file: rel.to_string(),
         sweep_fingerprint: sweep.fingerprint(),
@@ -123,7 +124,7 @@ pub fn measure(
     perturb: &[Perturbation],
     threads: Option<usize>,
     note: &dyn Fn(&str),
-) -> Result<(Vec<Measured>, Vec<SweepRun>), String> {
+) -> Result<(Vec<Measured>, Vec<SweepRun>), Error> {
     let mut values: Vec<Option<Measured>> = vec![None; spec.stats.len()];
     let mut runs = Vec::new();
     for rel in &spec.sweeps {
@@ -136,13 +137,13 @@ pub fn measure(
         for &i in &mine {
             let s = &spec.stats[i];
             if s.point >= sweep.points.len() {
-                return Err(format!(
-                    "{}: stat {:?}: point {} does not exist ({file} has {} point(s))",
-                    spec.path.display(),
-                    s.name,
-                    s.point,
-                    sweep.points.len()
-                ));
+                return Err(Error::NoPoint {
+                    spec: spec.path.clone(),
+                    stat: s.name.clone(),
+                    point: s.point,
+                    file: file.clone(),
+                    points: sweep.points.len(),
+                });
             }
         }
         sweep.seeds = seeds.seeds.unwrap_or(sweep.seeds * seeds.factor);
@@ -160,8 +161,7 @@ pub fn measure(
             threads,
             shard: None,
         };
-        let summary =
-            linkbots_ensemble::run(&sweep, &dir.0, &opts, &|_| {}).map_err(|e| e.to_string())?;
+        let summary = linkbots_ensemble::run(&sweep, &dir.0, &opts, &|_| {})?;
         let mut points: Vec<usize> = mine.iter().map(|&i| spec.stats[i].point).collect();
         points.sort_unstable();
         points.dedup();
@@ -216,7 +216,9 @@ pub fn measure(
     }
     let mut out = Vec::with_capacity(values.len());
     for (i, v) in values.into_iter().enumerate() {
-        out.push(v.ok_or_else(|| format!("stat {:?} was not measured", spec.stats[i].name))?);
+        out.push(v.ok_or_else(|| Error::NotMeasured {
+            stat: spec.stats[i].name.clone(),
+        })?);
     }
     Ok((out, runs))
 }
@@ -232,17 +234,16 @@ fn col(row: &[(String, V)], name: &str) -> Option<f64> {
 }
 
 /// One statistic from the point's analysis row (or, for the MSD, its tracks).
-fn one(s: &Stat, data: &PointData, row: &[(String, V)], file: &str) -> Result<Measured, String> {
-    let missing = |c: &str| {
-        format!(
-            "{file}: stat {:?}: the analysis of point {} has no {c} (does measure {} fit this scene?)",
-            s.name,
-            s.point,
-            s.measure.text()
-        )
+fn one(s: &Stat, data: &PointData, row: &[(String, V)], file: &str) -> Result<Measured, Error> {
+    let missing = |c: &str| Error::NoColumn {
+        file: file.to_string(),
+        stat: s.name.clone(),
+        point: s.point,
+        column: c.to_string(),
+        measure: s.measure.text(),
     };
     let get = |c: &str| col(row, c).ok_or_else(|| missing(c));
-    let count = |k: &str, n: &str| -> Result<Measured, String> {
+    let count = |k: &str, n: &str| -> Result<Measured, Error> {
         let (k, n) = (get(k)?.max(0.0) as u64, get(n)?.max(0.0) as u64);
         let p = if n > 0 { k as f64 / n as f64 } else { f64::NAN };
         Ok(Measured {
@@ -253,7 +254,7 @@ fn one(s: &Stat, data: &PointData, row: &[(String, V)], file: &str) -> Result<Me
             k: Some(k),
         })
     };
-    let mean = |c: &str, n: f64| -> Result<Measured, String> {
+    let mean = |c: &str, n: f64| -> Result<Measured, Error> {
         Ok(Measured {
             name: s.name.clone(),
             value: get(c)?,
@@ -272,11 +273,13 @@ fn one(s: &Stat, data: &PointData, row: &[(String, V)], file: &str) -> Result<Me
             let dtf = data.frame_dt();
             let lag = (lag_s / dtf).round() as usize;
             if !(lag >= 1 && lag < data.frames) {
-                return Err(format!(
-                    "{file}: stat {:?}: MSD lag {lag_s} s is not between one frame ({dtf} s) and the run length ({} s)",
-                    s.name,
-                    data.duration()
-                ));
+                return Err(Error::MsdLag {
+                    file: file.to_string(),
+                    stat: s.name.clone(),
+                    lag_s: *lag_s,
+                    dt: dtf,
+                    duration: data.duration(),
+                });
             }
             let tracks: Vec<Vec<f64>> = (0..data.runs)
                 .filter(|&r| data.status.get(r) == Some(&0))

@@ -8,6 +8,7 @@
 //! taken before perturbing, so the check compares the perturbed runs with the baseline as if
 //! the code had changed.
 
+use crate::error::{Error, PerturbProblem};
 use linkbots_ensemble::sweep::{Point, set_path};
 use linkbots_sim::params::{Section, spec};
 use toml::{Table, Value};
@@ -36,15 +37,13 @@ pub struct Perturbation {
 
 impl Perturbation {
     /// Parses `PATH+X`, `PATH-X`, `PATH*X` or `PATH=TOML_VALUE`.
-    pub fn parse(s: &str) -> Result<Perturbation, String> {
+    pub fn parse(s: &str) -> Result<Perturbation, Error> {
         let end = s
             .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
             .unwrap_or(s.len());
         let (path, rest) = s.split_at(end);
-        let usage = || {
-            format!(
-                "--perturb {s:?}: expected PATH+X, PATH-X, PATH*X or PATH=VALUE, e.g. linkbot.0.theta_c+3, physics.d_r*2, linkbot.0.inverted=[\"left_end\"]"
-            )
+        let usage = || Error::PerturbUsage {
+            text: s.to_string(),
         };
         if path.is_empty() || path.starts_with('.') || path.ends_with('.') || rest.is_empty() {
             return Err(usage());
@@ -102,7 +101,7 @@ pub fn apply(
     perturbations: &[Perturbation],
     scene_file: &str,
     scene_name: &str,
-) -> Result<Vec<String>, String> {
+) -> Result<Vec<String>, Error> {
     let mut doc = point.scene_doc.clone();
     let mut applied = Vec::new();
     for p in perturbations {
@@ -118,18 +117,20 @@ pub fn apply(
                     Some(Value::Float(f)) => *f,
                     Some(Value::Integer(i)) => *i as f64,
                     Some(v) => {
-                        return Err(format!(
-                            "--perturb {}: {} is a {}, not a number",
-                            p.text,
-                            p.path,
-                            v.type_str()
-                        ));
+                        return Err(Error::Perturb {
+                            text: p.text.clone(),
+                            problem: PerturbProblem::NotANumber {
+                                path: p.path.clone(),
+                                found: v.type_str(),
+                            },
+                        });
                     }
-                    None => default_value(&p.path).ok_or_else(|| {
-                        format!(
-                            "--perturb {}: {scene_file} has no {} and it is not a parameter with a default",
-                            p.text, p.path
-                        )
+                    None => default_value(&p.path).ok_or_else(|| Error::Perturb {
+                        text: p.text.clone(),
+                        problem: PerturbProblem::Missing {
+                            scene_file: scene_file.to_string(),
+                            path: p.path.clone(),
+                        },
                     })?,
                 };
                 Value::Float(match op {
@@ -139,20 +140,21 @@ pub fn apply(
                 })
             }
         };
-        set_path(&mut doc, &p.path, new).map_err(|m| format!("--perturb {}: {m}", p.text))?;
+        set_path(&mut doc, &p.path, new).map_err(|m| Error::Perturb {
+            text: p.text.clone(),
+            problem: PerturbProblem::Set(m),
+        })?;
         applied.push(p.text.clone());
     }
     if applied.is_empty() {
         return Ok(applied);
     }
     let text = doc.to_string();
-    let scene = linkbots_scene::parse(&text, scene_file, scene_name).map_err(|e| {
-        format!(
-            "--perturb {}: the perturbed scene is rejected: {}: {}",
-            applied.join(" "),
-            e.field,
-            e.message
-        )
+    let scene = linkbots_scene::parse(&text, scene_file, scene_name).map_err(|source| {
+        Error::PerturbedScene {
+            applied: applied.clone(),
+            source,
+        }
     })?;
     point.scene_doc = doc;
     point.scene_text = text;

@@ -1,6 +1,7 @@
 //! The check specification (`pipelines/check/check.toml`): the family-wise rate, the seed sets
 //! and the list of statistics, each tied to a sweep file, a point and a measure.
 
+use crate::error::{Error, SpecProblem, StatProblem};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -96,36 +97,41 @@ struct RawStat {
     lag_s: Option<f64>,
 }
 
-const MEASURES: &str = "p_translation, p_oscillation, p_stationary, mean_speed, translation_speed, passage, channel_speed, p_push, p_pull, p_pass, p_wrap, p_enclosure, p_none, msd (with lag_s)";
+/// The measures a `[[stat]]` may name, as listed in the message for an unknown one.
+pub(crate) const MEASURES: &str = "p_translation, p_oscillation, p_stationary, mean_speed, translation_speed, passage, channel_speed, p_push, p_pull, p_pass, p_wrap, p_enclosure, p_none, msd (with lag_s)";
 
 impl Spec {
     /// Reads and validates a spec file.
-    pub fn load(path: &Path) -> Result<Spec, String> {
-        let shown = path.display();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{shown}: cannot read the check spec: {e}"))?;
-        let raw: RawSpec =
-            toml::from_str(&text).map_err(|e| format!("{shown}: {}", one_line(&e.to_string())))?;
+    pub fn load(path: &Path) -> Result<Spec, Error> {
+        let bad = |problem: SpecProblem| Error::Spec {
+            path: path.to_path_buf(),
+            problem,
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| bad(SpecProblem::Read(e)))?;
+        let raw: RawSpec = toml::from_str(&text).map_err(|e| bad(SpecProblem::Toml(e)))?;
         if !(raw.alpha > 0.0 && raw.alpha < 0.5) {
-            return Err(format!("{shown}: alpha = {}: allowed (0, 0.5)", raw.alpha));
+            return Err(bad(SpecProblem::Alpha(raw.alpha)));
         }
         if raw.baseline_seeds_factor == 0 {
-            return Err(format!("{shown}: baseline_seeds_factor: allowed >= 1"));
+            return Err(bad(SpecProblem::SeedsFactor));
         }
         if raw.check_base_seed == raw.baseline_base_seed {
-            return Err(format!(
-                "{shown}: check_base_seed = baseline_base_seed = {}: the check's seeds must be disjoint from the baseline's",
-                raw.check_base_seed
-            ));
+            return Err(bad(SpecProblem::SameSeeds(raw.check_base_seed)));
         }
         let mut stats = Vec::new();
         let mut sweeps: Vec<String> = Vec::new();
         for (i, s) in raw.stat.into_iter().enumerate() {
-            let bad = |m: String| format!("{shown}: stat[{i}] ({}): {m}", s.name);
+            let bad_stat = |problem: StatProblem| {
+                bad(SpecProblem::Stat {
+                    index: i,
+                    name: s.name.clone(),
+                    problem,
+                })
+            };
             let measure = match (s.measure.as_str(), s.lag_s) {
                 ("msd", Some(l)) if l.is_finite() && l > 0.0 => Measure::Msd(l),
-                ("msd", _) => return Err(bad("msd needs lag_s > 0 (s)".into())),
-                (_, Some(_)) => return Err(bad("lag_s is only for measure = \"msd\"".into())),
+                ("msd", _) => return Err(bad_stat(StatProblem::MsdLag)),
+                (_, Some(_)) => return Err(bad_stat(StatProblem::LagNotMsd)),
                 ("p_translation" | "p_oscillation" | "p_stationary", None) => {
                     Measure::Gait(s.measure[2..].to_string())
                 }
@@ -136,11 +142,11 @@ impl Spec {
                     Measure::Transport(s.measure[2..].to_string())
                 }
                 (m, None) => {
-                    return Err(bad(format!("unknown measure {m:?}; allowed: {MEASURES}")));
+                    return Err(bad_stat(StatProblem::UnknownMeasure(m.to_string())));
                 }
             };
             if stats.iter().any(|t: &Stat| t.name == s.name) {
-                return Err(bad("name used twice".into()));
+                return Err(bad_stat(StatProblem::DuplicateName));
             }
             if !sweeps.contains(&s.sweep) {
                 sweeps.push(s.sweep.clone());
@@ -153,7 +159,7 @@ impl Spec {
             });
         }
         if stats.is_empty() {
-            return Err(format!("{shown}: no [[stat]] entries"));
+            return Err(bad(SpecProblem::NoStats));
         }
         Ok(Spec {
             path: path.to_path_buf(),

@@ -4,6 +4,7 @@
 //! its ensemble size (and count for a probability), the seed set, the sweep and scene
 //! fingerprints, the code version, and why it was made (with the history of earlier updates).
 
+use crate::error::Error;
 use crate::measure::{Measured, SweepRun};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -124,42 +125,49 @@ pub fn file_of(path: &Path) -> PathBuf {
 pub const UPDATE_HINT: &str = "run `linkbots baseline update --reason \"...\"` to make one";
 
 /// Reads a baseline; a missing, malformed or other-format file is an error saying what to run.
-pub fn read(path: &Path) -> Result<Baseline, String> {
+pub fn read(path: &Path) -> Result<Baseline, Error> {
     let f = file_of(path);
-    let shown = f.display();
-    let text = std::fs::read_to_string(&f).map_err(|e| {
-        format!("{shown}: no baseline ({e}): {UPDATE_HINT} (or restore the committed one with `git checkout {shown}`)")
+    let text = std::fs::read_to_string(&f).map_err(|source| Error::NoBaseline {
+        path: f.clone(),
+        source,
     })?;
-    let b: Baseline = toml::from_str(&text).map_err(|e| {
-        format!(
-            "{shown}: malformed baseline ({}): {UPDATE_HINT} (or restore the committed one with `git checkout {shown}`)",
-            crate::spec::one_line(e.message())
-        )
+    let b: Baseline = toml::from_str(&text).map_err(|source| Error::MalformedBaseline {
+        path: f.clone(),
+        source,
     })?;
     if b.format != FORMAT {
-        return Err(format!(
-            "{shown}: baseline format {} (this linkbots reads format {FORMAT}): {UPDATE_HINT}",
-            b.format
-        ));
+        return Err(Error::BaselineFormat {
+            path: f,
+            format: b.format,
+        });
     }
     Ok(b)
 }
 
 /// Writes a baseline atomically (`.partial`, then rename), creating the directory.
-pub fn write(path: &Path, b: &Baseline) -> Result<PathBuf, String> {
+pub fn write(path: &Path, b: &Baseline) -> Result<PathBuf, Error> {
     let f = file_of(path);
     if let Some(d) = f.parent()
         && !d.as_os_str().is_empty()
     {
-        std::fs::create_dir_all(d).map_err(|e| format!("{}: cannot create: {e}", d.display()))?;
+        std::fs::create_dir_all(d).map_err(|source| Error::CreateDir {
+            path: d.to_path_buf(),
+            source,
+        })?;
     }
-    let body = toml::to_string(b).map_err(|e| format!("cannot serialise the baseline: {e}"))?;
+    let body = toml::to_string(b).map_err(Error::Serialise)?;
     let text = format!(
         "# Reference statistics of the CI check, written by `linkbots baseline update`; do not edit\n# by hand (docs/baseline.md). Regenerate with: linkbots baseline update --reason \"...\"\n\n{body}"
     );
     let tmp = f.with_extension("toml.partial");
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: cannot write: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, &f).map_err(|e| format!("{}: cannot write: {e}", f.display()))?;
+    std::fs::write(&tmp, text).map_err(|source| Error::Write {
+        path: tmp.clone(),
+        source,
+    })?;
+    std::fs::rename(&tmp, &f).map_err(|source| Error::Write {
+        path: f.clone(),
+        source,
+    })?;
     Ok(f)
 }
 

@@ -137,7 +137,7 @@ pub fn run(a: AnalyzeArgs) -> Result<(), String> {
     o.transport.hold_fraction = a.hold_fraction;
     o.transport.loop_ratio = a.loop_ratio;
     let out = a.out.clone().unwrap_or_else(|| a.dir.join("analysis"));
-    let rep = analyze_dir(&a.dir, &out, &o)?;
+    let rep = analyze_dir(&a.dir, &out, &o).map_err(|e| e.to_string())?;
     for n in &rep.notes {
         eprintln!("note: {n}");
     }
@@ -172,7 +172,7 @@ pub fn run(a: AnalyzeArgs) -> Result<(), String> {
 
 /// Runs `linkbots calibrate MSD.csv`: prints a `[physics]` snippet.
 pub fn calibrate(csv: &std::path::Path) -> Result<(), String> {
-    let (lag, msd, se) = read_msd_csv(csv)?;
+    let (lag, msd, se) = read_msd_csv(csv).map_err(|e| e.to_string())?;
     let fit = fit_abp(&lag, &msd, &se).map_err(|e| format!("{}: {e}", csv.display()))?;
     let weights = if se.is_empty() {
         "relative (no se column)"

@@ -81,7 +81,7 @@ fn audit_file(path: &Path) -> Result<(usize, Audit), String> {
 
 /// Runs the command: one line per point and a total; non-zero exit if any frame is violated.
 pub fn run(a: AuditArgs) -> Result<(), String> {
-    let files = linkbots_analysis::point::point_files(&a.dir)?;
+    let files = linkbots_analysis::point::point_files(&a.dir).map_err(|e| e.to_string())?;
     let mut total = Audit::default();
     println!("point | runs | frames | link-wall | link-object | link-link | worst stretch");
     for f in &files {

@@ -82,7 +82,8 @@ pub fn check(a: CheckArgs) -> Result<(), String> {
         .perturb
         .iter()
         .map(|s| Perturbation::parse(s))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
     let o = CheckOptions {
         spec: a.spec,
         baseline: a.baseline,
@@ -92,7 +93,7 @@ pub fn check(a: CheckArgs) -> Result<(), String> {
         threads: a.threads,
         code_version: code_version(),
     };
-    let r = run_check(&o, &note)?;
+    let r = run_check(&o, &note).map_err(|e| e.to_string())?;
     for n in &r.notes {
         eprintln!("{n}");
     }
@@ -138,7 +139,7 @@ pub fn baseline(a: BaselineArgs) -> Result<(), String> {
                 threads,
                 code_version: code_version(),
             };
-            let (path, b) = run_update(&o, &note)?;
+            let (path, b) = run_update(&o, &note).map_err(|e| e.to_string())?;
             println!(
                 "wrote {} ({} statistics, reason: {})",
                 path.display(),

@@ -66,7 +66,7 @@ pub fn run(a: InspectArgs) -> Result<(), String> {
             a.dir.display()
         ));
     }
-    let run = load_run(&file, a.seed, a.resimulate)?;
+    let run = load_run(&file, a.seed, a.resimulate).map_err(|e| e.to_string())?;
     let out = a.out.clone().unwrap_or_else(|| {
         a.dir
             .join("inspect")

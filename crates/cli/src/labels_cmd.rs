@@ -21,8 +21,8 @@ pub struct LabelsArgs {
 
 /// Runs the command.
 pub fn run(a: LabelsArgs) -> Result<(), String> {
-    let labels = read_labels(&a.labels)?;
-    let by = agreement(&labels, &a.tables)?;
+    let labels = read_labels(&a.labels).map_err(|e| e.to_string())?;
+    let by = agreement(&labels, &a.tables).map_err(|e| e.to_string())?;
     let mut md = format!(
         "Labelled runs: {} (`{}`), classifier tables from `{}`.\n",
         labels.len(),

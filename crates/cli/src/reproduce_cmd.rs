@@ -137,7 +137,8 @@ fn run_stage(
                 .first()
                 .ok_or_else(|| format!("stage \"{}\" (analyze) needs an output", st.name))?;
             let rep =
-                linkbots_analysis::analyze_dir(&dir, out, &linkbots_analysis::Options::default())?;
+                linkbots_analysis::analyze_dir(&dir, out, &linkbots_analysis::Options::default())
+                    .map_err(|e| e.to_string())?;
             // One line per distinct note: the same "does not apply" note comes once per point
             // file, which would bury the pipeline's progress lines.
             let mut seen: Vec<&str> = Vec::new();

@@ -33,7 +33,7 @@ pub enum Error {
     /// full-chain tracks, a labelled example of a class).
     Data(String),
     /// The analysis crate could not read a point file, the labelled set or a replay.
-    Analysis(String),
+    Analysis(linkbots_analysis::Error),
     /// Drawing failed.
     Render(linkbots_report::ReportError),
 }
@@ -55,7 +55,8 @@ impl fmt::Display for Error {
                 "{}: no column `{column}` (does the analysis apply to this ensemble?)",
                 path.display()
             ),
-            Error::Data(s) | Error::Analysis(s) => f.write_str(s),
+            Error::Data(s) => f.write_str(s),
+            Error::Analysis(e) => write!(f, "{e}"),
             Error::Render(e) => write!(f, "{e}"),
         }
     }
