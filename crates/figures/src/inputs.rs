@@ -43,18 +43,10 @@ pub struct Csv {
 }
 
 impl Csv {
-    /// Reads a table file; an error names the file.
+    /// Reads a table file (`linkbots_analysis::csv::read`: every row as wide as the header); an
+    /// error names the file.
     pub fn read(path: &Path) -> Result<Csv, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-        let header = lines
-            .next()
-            .map(linkbots_analysis::csv::split_line)
-            .ok_or_else(|| Error::Data(format!("{}: empty table", path.display())))?;
-        let rows = lines.map(linkbots_analysis::csv::split_line).collect();
+        let (header, rows) = linkbots_analysis::csv::read(path).map_err(Error::Analysis)?;
         Ok(Csv {
             path: path.to_path_buf(),
             header,
