@@ -249,8 +249,8 @@ pub enum PerturbProblem {
         /// The dotted path.
         path: String,
     },
-    /// The ensemble's document editor refused the path (its message).
-    Set(String),
+    /// The ensemble's document editor refused the path.
+    Set(linkbots_ensemble::sweep::EditError),
 }
 
 const REGEN: &str = "if the change is intended, run `linkbots baseline update --reason \"...\"` (and commit data/baseline)";
@@ -372,7 +372,7 @@ impl fmt::Display for Error {
                         f,
                         "{scene_file} has no {path} and it is not a parameter with a default"
                     ),
-                    PerturbProblem::Set(m) => f.write_str(m),
+                    PerturbProblem::Set(e) => write!(f, "{e}"),
                 }
             }
             Error::PerturbedScene { applied, source } => write!(
@@ -437,6 +437,10 @@ impl std::error::Error for Error {
             Error::MalformedBaseline { source, .. } => Some(source),
             Error::Serialise(e) => Some(e),
             Error::PerturbedScene { source, .. } => Some(source),
+            Error::Perturb {
+                problem: PerturbProblem::Set(e),
+                ..
+            } => Some(e),
             Error::Ensemble(e) => Some(e),
             Error::Analysis(e) => Some(e),
             _ => None,

@@ -8,10 +8,10 @@
 use crate::pointfile::{Dims, Records, STATUS_OK, file_spec, read_records};
 use crate::record::{BlockJob, CrossLine, plan_point, run_block};
 use crate::store::{
-    LOCK, block_path, claim, parts_dir, point_path, remove_lock_partials, remove_partial,
+    LOCK, block_path, claim, lock_err, parts_dir, point_path, remove_lock_partials, remove_partial,
 };
 use crate::sweep::Sweep;
-use crate::{Error, sweep};
+use crate::{Error, LockProblem, StaleFile, sweep};
 use linkbots_sim::Plan;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -98,6 +98,15 @@ fn full_rows(sweep: &Sweep, seeds: &[u64]) -> usize {
     seeds.iter().filter(|&&k| k < sweep.full_tracks).count()
 }
 
+/// `e` (reading a file of point `p` back) as the reason that file is not used.
+fn stale(point: usize, which: StaleFile, e: Error) -> Error {
+    Error::Stale {
+        point,
+        which,
+        source: Box::new(e),
+    }
+}
+
 /// Checks a finished point file; `Ok(true)` if it exists and is valid.
 fn point_done(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<bool, Error> {
     let path = point_path(dir, p);
@@ -113,11 +122,7 @@ fn point_done(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<boo
         full_rows(sweep, &all),
     )
     .map(|_| true)
-    .map_err(|e| {
-        Error::new(format!(
-            "{e}; the point file is not used: delete it to recompute point {p}"
-        ))
-    })
+    .map_err(|e| stale(p, StaleFile::Point, e))
 }
 
 /// Runs a sweep into `dir` (or the shard `opts.shard` of it), skipping everything already on
@@ -131,9 +136,7 @@ pub fn run(
     if let Some((i, n)) = opts.shard
         && (n == 0 || i >= n)
     {
-        return Err(Error::new(format!(
-            "--shard {i}/{n}: allowed: I/N with N >= 1 and 0 <= I < N"
-        )));
+        return Err(Error::Shard { index: i, count: n });
     }
     claim(dir, sweep)?;
     let fp = sweep.fingerprint();
@@ -167,11 +170,7 @@ pub fn run(
             let seeds = sweep.block_seeds(b);
             if path.exists() {
                 read_records(&path, &fp, &job.dims, seeds.len(), full_rows(sweep, &seeds))
-                    .map_err(|e| {
-                        Error::new(format!(
-                            "{e}; the block file is not used: delete it to rerun block {b} of point {p}"
-                        ))
-                    })?;
+                    .map_err(|e| stale(p, StaleFile::Block(b), e))?;
                 skipped += seeds.len() as u64;
             } else {
                 pending.push((p, b));
@@ -185,7 +184,10 @@ pub fn run(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.unwrap_or(0))
         .build()
-        .map_err(|e| Error::new(format!("cannot start {:?} threads: {e}", opts.threads)))?;
+        .map_err(|source| Error::Threads {
+            threads: opts.threads,
+            source,
+        })?;
     let done = AtomicU64::new(0);
     let work = AtomicU64::new(0);
     let t0 = Instant::now();
@@ -205,10 +207,13 @@ pub fn run(
             let (rec, w) = run_block(&bj, sweep.base_seed, &seeds);
             let path = block_path(dir, p, b);
             let pd = parts_dir(dir, p);
-            std::fs::create_dir_all(&pd)
-                .map_err(|e| Error::new(format!("{}: cannot create: {e}", pd.display())))?;
+            std::fs::create_dir_all(&pd).map_err(|source| Error::Io {
+                path: pd.clone(),
+                action: "cannot create",
+                source,
+            })?;
             let spec = file_spec(sweep, point, &job.plan, &job.dims, &rec, Some(b));
-            linkbots_h5::write_atomic(&path, &spec).map_err(|e| Error::new(e.to_string()))?;
+            linkbots_h5::write_atomic(&path, &spec).map_err(|e| Error::Write(Box::new(e)))?;
             let fails: Vec<FailedRun> = (0..rec.status.len())
                 .filter(|&l| rec.status[l] != STATUS_OK)
                 .map(|l| FailedRun {
@@ -263,17 +268,16 @@ pub fn run(
 fn merge_point(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<PathBuf, Error> {
     let fp = sweep.fingerprint();
     let nb = sweep.blocks_per_point();
-    let missing: Vec<String> = (0..nb)
+    let missing: Vec<PathBuf> = (0..nb)
         .map(|b| block_path(dir, p, b))
         .filter(|f| !f.exists())
-        .map(|f| f.display().to_string())
         .collect();
     if !missing.is_empty() {
-        return Err(Error::new(format!(
-            "point {p}: {} of {nb} block files missing (run the remaining shards first): {}",
-            missing.len(),
-            missing.join(", ")
-        )));
+        return Err(Error::MissingBlocks {
+            point: p,
+            blocks: nb,
+            missing,
+        });
     }
     let mut all: Option<Records> = None;
     for b in 0..nb {
@@ -285,22 +289,18 @@ fn merge_point(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<Pa
             seeds.len(),
             full_rows(sweep, &seeds),
         )
-        .map_err(|e| {
-            Error::new(format!(
-                "{e}; the block file is not used: delete it and rerun to recompute block {b} of point {p}"
-            ))
-        })?;
+        .map_err(|e| stale(p, StaleFile::MergedBlock(b), e))?;
         match &mut all {
             None => all = Some(rec),
             Some(a) => a.append(rec),
         }
     }
     let Some(rec) = all else {
-        return Err(Error::new(format!("point {p}: no blocks")));
+        return Err(Error::NoBlocks { point: p });
     };
     let out = point_path(dir, p);
     let spec = file_spec(sweep, &sweep.points[p], &job.plan, &job.dims, &rec, None);
-    linkbots_h5::write_atomic(&out, &spec).map_err(|e| Error::new(e.to_string()))?;
+    linkbots_h5::write_atomic(&out, &spec).map_err(|e| Error::Write(Box::new(e)))?;
     let _ = std::fs::remove_dir_all(parts_dir(dir, p));
     Ok(out)
 }
@@ -310,32 +310,27 @@ fn merge_point(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<Pa
 /// missing. Returns the point files written.
 pub fn merge(dir: &Path) -> Result<Vec<PathBuf>, Error> {
     let lock = dir.join(LOCK);
-    let text = std::fs::read_to_string(&lock).map_err(|e| {
-        Error::new(format!(
-            "{}: cannot read ({e}); is {} an ensemble output directory?",
-            lock.display(),
-            dir.display()
-        ))
-    })?;
+    let text =
+        std::fs::read_to_string(&lock).map_err(|e| lock_err(dir, LockProblem::NotOutputDir(e)))?;
     let t: toml::Table = text
         .parse()
-        .map_err(|_| Error::new(format!("{}: corrupt lock file (not TOML)", lock.display())))?;
+        .map_err(|_| lock_err(dir, LockProblem::NotToml))?;
     let (Some(toml::Value::String(path)), Some(toml::Value::Integer(seeds))) =
         (t.get("sweep_path"), t.get("seeds"))
     else {
-        return Err(Error::new(format!(
-            "{}: corrupt lock file (needs sweep_path and seeds)",
-            lock.display()
-        )));
+        return Err(lock_err(dir, LockProblem::NoSweep));
     };
     let sweep = sweep::load(Path::new(path), Some(*seeds as u64))?;
     let want = crate::store::lock_fingerprint(dir)?.unwrap_or_default();
     if sweep.fingerprint() != want {
-        return Err(Error::new(format!(
-            "{}: the sweep file {path} (or its scene) changed since the runs were made (fingerprint {} now, {want} in the lock); restore it to merge",
-            lock.display(),
-            sweep.fingerprint()
-        )));
+        return Err(lock_err(
+            dir,
+            LockProblem::Changed {
+                sweep_file: path.clone(),
+                now: sweep.fingerprint(),
+                locked: want,
+            },
+        ));
     }
     let jobs = jobs(&sweep);
     remove_lock_partials(dir);

@@ -13,6 +13,7 @@
 //! The crate prints nothing: progress goes to a callback, errors come back as [`Error`] with a
 //! message naming the file, the field and what is allowed.
 
+mod error;
 pub mod exec;
 pub mod pointfile;
 pub mod record;
@@ -20,24 +21,6 @@ pub mod slurm;
 pub mod store;
 pub mod sweep;
 
+pub use error::{Error, FileProblem, LockProblem, StaleFile};
 pub use exec::{FailedRun, Options, Progress, Summary, merge, run};
 pub use sweep::{BLOCK, Sweep, load};
-
-/// An ensemble error: one line for the user, naming the file and what is wrong.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Error(String);
-
-impl Error {
-    /// An error with this message.
-    pub fn new(msg: impl Into<String>) -> Self {
-        Error(msg.into())
-    }
-}
-
-impl std::fmt::Display for Error {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for Error {}

@@ -7,9 +7,9 @@
 //! the same block files, whichever process, thread count or shard produced them: that is what
 //! makes outputs bit-identical across `--threads`, resumes and shards.
 
-use crate::Error;
 use crate::pointfile::{Dims, datasets};
 use crate::sweep::Sweep;
+use crate::{Error, LockProblem};
 use std::path::{Path, PathBuf};
 use toml::Value;
 
@@ -76,44 +76,50 @@ pub fn lock_text(sweep: &Sweep) -> String {
     t
 }
 
+/// A problem with the lock of `dir`.
+pub(crate) fn lock_err(dir: &Path, problem: LockProblem) -> Error {
+    Error::Lock {
+        dir: dir.to_path_buf(),
+        problem: Box::new(problem),
+    }
+}
+
 /// The fingerprint recorded in an existing lock, if any.
 pub fn lock_fingerprint(dir: &Path) -> Result<Option<String>, Error> {
     let path = dir.join(LOCK);
     let text = match std::fs::read_to_string(&path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(Error::new(format!("{}: cannot read: {e}", path.display()))),
+        Err(e) => return Err(lock_err(dir, LockProblem::Read(e))),
     };
     let t: toml::Table = text
         .parse()
-        .map_err(|_| Error::new(format!("{}: corrupt lock file (not TOML)", path.display())))?;
+        .map_err(|_| lock_err(dir, LockProblem::NotToml))?;
     match t.get("fingerprint") {
         Some(Value::String(f)) => Ok(Some(f.clone())),
-        _ => Err(Error::new(format!(
-            "{}: corrupt lock file (no fingerprint)",
-            path.display()
-        ))),
+        _ => Err(lock_err(dir, LockProblem::NoFingerprint)),
     }
 }
 
 /// Creates `dir` and its lock, or checks that an existing lock belongs to this sweep.
 pub fn claim(dir: &Path, sweep: &Sweep) -> Result<(), Error> {
-    std::fs::create_dir_all(dir).map_err(|e| {
-        Error::new(format!(
-            "{}: cannot create output directory: {e}",
-            dir.display()
-        ))
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        action: "cannot create output directory",
+        source,
     })?;
     let fp = sweep.fingerprint();
     match lock_fingerprint(dir)? {
         Some(f) if f == fp => return Ok(()),
         Some(f) => {
-            return Err(Error::new(format!(
-                "{}: refusing to mix results: the directory holds sweep {f} ({}), this is sweep {fp} ({}); use another --out or delete the directory",
-                dir.display(),
-                dir.join(LOCK).display(),
-                sweep.file.display()
-            )));
+            return Err(lock_err(
+                dir,
+                LockProblem::OtherSweep {
+                    found: f,
+                    this: fp,
+                    sweep_file: sweep.file.clone(),
+                },
+            ));
         }
         None => {}
     }
@@ -124,10 +130,7 @@ pub fn claim(dir: &Path, sweep: &Sweep) -> Result<(), Error> {
         .and_then(|()| std::fs::rename(&tmp, &path))
         .map_err(|e| {
             let _ = std::fs::remove_file(&tmp);
-            Error::new(format!(
-                "{}: cannot write the lock file: {e}",
-                path.display()
-            ))
+            lock_err(dir, LockProblem::Write(e))
         })
 }
 

@@ -138,19 +138,27 @@ impl Sweep {
 
 /// Reads a sweep file, applies `seeds_override` (`--seeds`), resolves and validates every point.
 pub fn load(path: &Path, seeds_override: Option<u64>) -> Result<Sweep, Error> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::new(format!("{file}: cannot read sweep file: {e}")))?;
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        action: "cannot read sweep file",
+        source,
+    })?;
     parse(&text, path, seeds_override)
 }
 
 /// Parses sweep text; `path` locates the scene file and names the sweep in messages.
 pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Sweep, Error> {
     let file = path.display().to_string();
-    let err = |field: &str, msg: String| Error::new(format!("{file}: {field}: {msg}"));
-    let root: Table = text
-        .parse::<Table>()
-        .map_err(|e| err("(syntax)", e.message().to_string()))?;
+    let err = |field: &str, problem: String| sweep_err(&file, field, problem);
+    let edit = |field: &str, source: EditError| Error::Edit {
+        file: file.clone(),
+        field: field.to_string(),
+        source: Box::new(source),
+    };
+    let root: Table = text.parse::<Table>().map_err(|source| Error::SweepSyntax {
+        file: file.clone(),
+        source: Box::new(source),
+    })?;
     for k in root.keys() {
         if !TOP_KEYS.contains(&k.as_str()) {
             return Err(err(
@@ -181,12 +189,12 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
         .parent()
         .unwrap_or_else(|| Path::new(""))
         .join(&scene_rel);
-    let scene_file_text = std::fs::read_to_string(&scene_file).map_err(|e| {
-        err(
-            "scene",
-            format!("cannot read scene file {}: {e}", scene_file.display()),
-        )
-    })?;
+    let scene_file_text =
+        std::fs::read_to_string(&scene_file).map_err(|source| Error::SceneUnreadable {
+            file: file.clone(),
+            scene_file: scene_file.clone(),
+            source,
+        })?;
     let int = |key: &str, default: Option<i64>, lo: i64, hi: i64| -> Result<i64, Error> {
         let v = match (root.get(key), default) {
             (Some(Value::Integer(i)), _) => *i,
@@ -215,9 +223,7 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
     let mut seeds = int("seeds", None, 1, MAX_SEEDS as i64)? as u64;
     if let Some(s) = seeds_override {
         if s == 0 || s > MAX_SEEDS {
-            return Err(Error::new(format!(
-                "--seeds {s} is out of range; allowed: integers in [1, {MAX_SEEDS}]"
-            )));
+            return Err(Error::Seeds { given: s });
         }
         seeds = s;
     }
@@ -239,13 +245,13 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
     }
     let point_values = point_values(&root, &file)?;
 
-    let scene_doc: Table = scene_file_text.parse::<Table>().map_err(|e| {
-        Error::new(format!(
-            "{}: (syntax): {}",
-            scene_file.display(),
-            e.message()
-        ))
-    })?;
+    let scene_doc: Table =
+        scene_file_text
+            .parse::<Table>()
+            .map_err(|source| Error::SceneSyntax {
+                scene_file: scene_file.clone(),
+                source: Box::new(source),
+            })?;
     let scene_name = scene_file
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -253,19 +259,23 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
     let scene_shown = scene_file.display().to_string();
     let mut base = scene_doc.clone();
     for (key, p, v) in &base_edits {
-        set_path(&mut base, p, v.clone()).map_err(|m| err(key, m))?;
+        set_path(&mut base, p, v.clone()).map_err(|m| edit(key, m))?;
     }
     let check = |doc: &Table| -> Result<(String, Scene), SceneError> {
         let text = doc.to_string();
         let scene = linkbots_scene::parse(&text, &scene_shown, &scene_name)?;
         Ok((text, scene))
     };
-    check(&base).map_err(|e| {
+    check(&base).map_err(|source| {
         let which: Vec<&str> = base_edits.iter().map(|(k, _, _)| k.as_str()).collect();
         if which.is_empty() {
-            Error::new(format!("{}", e))
+            Error::Scene(source)
         } else {
-            err(&which.join(", "), scene_msg(&e))
+            Error::Settings {
+                file: file.clone(),
+                keys: which.join(", "),
+                source: Box::new(source),
+            }
         }
     })?;
     let mut points = Vec::with_capacity(point_values.len());
@@ -275,21 +285,21 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
             // Apply and check each value alone first, so an error names the parameter that
             // caused it rather than the whole point.
             let mut alone = base.clone();
-            set_path(&mut alone, p, v.clone()).map_err(|m| err(&format!("parameter {p}"), m))?;
-            check(&alone).map_err(|e| {
-                err(
-                    &format!("parameter {p} = {v}"),
-                    format!("rejected by the scene: {}", scene_msg(&e)),
-                )
+            set_path(&mut alone, p, v.clone()).map_err(|m| edit(&format!("parameter {p}"), m))?;
+            check(&alone).map_err(|source| Error::Rejected {
+                file: file.clone(),
+                field: format!("parameter {p} = {v}"),
+                source: Box::new(source),
             })?;
-            set_path(&mut doc, p, v.clone()).map_err(|m| err(&format!("parameter {p}"), m))?;
+            set_path(&mut doc, p, v.clone()).map_err(|m| edit(&format!("parameter {p}"), m))?;
         }
-        let (scene_text, scene) = check(&doc).map_err(|e| {
+        let (scene_text, scene) = check(&doc).map_err(|source| {
             let shown: Vec<String> = values.iter().map(|(p, v)| format!("{p} = {v}")).collect();
-            err(
-                &format!("point {index} ({})", shown.join(", ")),
-                format!("rejected by the scene: {}", scene_msg(&e)),
-            )
+            Error::Rejected {
+                file: file.clone(),
+                field: format!("point {index} ({})", shown.join(", ")),
+                source: Box::new(source),
+            }
         })?;
         points.push(Point {
             index,
@@ -313,10 +323,13 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
     })
 }
 
-/// A scene error without its line number: the line would refer to the re-serialised document,
-/// not to anything the user wrote.
-fn scene_msg(e: &SceneError) -> String {
-    format!("{}: {}: {}", e.file, e.field, e.message)
+/// A problem with `field` of the sweep file `file`.
+fn sweep_err(file: &str, field: &str, problem: String) -> Error {
+    Error::Sweep {
+        file: file.to_string(),
+        field: field.to_string(),
+        problem,
+    }
 }
 
 fn events(root: &Table, file: &str) -> Result<EventSpec, Error> {
@@ -325,12 +338,13 @@ fn events(root: &Table, file: &str) -> Result<EventSpec, Error> {
         return Ok(ev);
     };
     let Value::Table(t) = v else {
-        return Err(Error::new(format!(
-            "{file}: events: expected a table, found {}",
-            v.type_str()
-        )));
+        return Err(sweep_err(
+            file,
+            "events",
+            format!("expected a table, found {}", v.type_str()),
+        ));
     };
-    let err = |k: &str, m: String| Error::new(format!("{file}: events.{k}: {m}"));
+    let err = |k: &str, m: String| sweep_err(file, &format!("events.{k}"), m);
     for k in t.keys() {
         if !EVENT_KEYS.contains(&k.as_str()) {
             return Err(err(
@@ -424,9 +438,11 @@ fn flatten(prefix: &str, t: &Table, out: &mut Vec<(String, Value)>) {
 fn no_duplicates(items: &[(String, Value)], file: &str, what: &str) -> Result<(), Error> {
     for (i, (p, _)) in items.iter().enumerate() {
         if items[..i].iter().any(|(q, _)| q == p) {
-            return Err(Error::new(format!(
-                "{file}: {what}: parameter {p} is given twice"
-            )));
+            return Err(sweep_err(
+                file,
+                what,
+                format!("parameter {p} is given twice"),
+            ));
         }
     }
     Ok(())
@@ -439,35 +455,47 @@ type PointValues = Vec<(Option<String>, Vec<(String, Value)>)>;
 
 fn point_values(root: &Table, file: &str) -> Result<PointValues, Error> {
     match (root.get("grid"), root.get("point")) {
-        (Some(_), Some(_)) => Err(Error::new(format!(
-            "{file}: grid, point: give either a [grid] or a list of [[point]] tables, not both"
-        ))),
-        (None, None) => Err(Error::new(format!(
-            "{file}: grid: no sweep points; give a [grid] of parameter lists or [[point]] tables (an empty [[point]] runs the scene as it is)"
-        ))),
+        (Some(_), Some(_)) => Err(sweep_err(
+            file,
+            "grid, point",
+            "give either a [grid] or a list of [[point]] tables, not both".into(),
+        )),
+        (None, None) => Err(sweep_err(
+            file,
+            "grid",
+            "no sweep points; give a [grid] of parameter lists or [[point]] tables (an empty [[point]] runs the scene as it is)".into(),
+        )),
         (Some(Value::Table(g)), None) => {
             let mut axes = Vec::new();
             flatten("", g, &mut axes);
             no_duplicates(&axes, file, "grid")?;
             if axes.is_empty() {
-                return Err(Error::new(format!(
-                    "{file}: grid: empty grid; give at least one parameter with a list of values, e.g. linkbot.0.theta_c = [30, 40]"
-                )));
+                return Err(sweep_err(
+                    file,
+                    "grid",
+                    "empty grid; give at least one parameter with a list of values, e.g. linkbot.0.theta_c = [30, 40]".into(),
+                ));
             }
             let mut lists = Vec::new();
             for (p, v) in axes {
                 match v {
                     Value::Array(a) if !a.is_empty() => lists.push((p, a)),
                     Value::Array(_) => {
-                        return Err(Error::new(format!(
-                            "{file}: grid.{p}: empty list of values; give at least one value"
-                        )));
+                        return Err(sweep_err(
+                            file,
+                            &format!("grid.{p}"),
+                            "empty list of values; give at least one value".into(),
+                        ));
                     }
                     other => {
-                        return Err(Error::new(format!(
-                            "{file}: grid.{p}: expected a list of values, found {} (write [{other}] for a single value)",
-                            other.type_str()
-                        )));
+                        return Err(sweep_err(
+                            file,
+                            &format!("grid.{p}"),
+                            format!(
+                                "expected a list of values, found {} (write [{other}] for a single value)",
+                                other.type_str()
+                            ),
+                        ));
                     }
                 }
             }
@@ -485,30 +513,34 @@ fn point_values(root: &Table, file: &str) -> Result<PointValues, Error> {
             }
             Ok(points.into_iter().map(|p| (None, p)).collect())
         }
-        (Some(v), None) => Err(Error::new(format!(
-            "{file}: grid: expected a table of parameter lists, found {}",
-            v.type_str()
-        ))),
+        (Some(v), None) => Err(sweep_err(
+            file,
+            "grid",
+            format!("expected a table of parameter lists, found {}", v.type_str()),
+        )),
         (None, Some(Value::Array(items))) => {
             if items.is_empty() {
-                return Err(Error::new(format!("{file}: point: empty list of points")));
+                return Err(sweep_err(file, "point", "empty list of points".into()));
             }
             let mut points = Vec::new();
             for (i, it) in items.iter().enumerate() {
                 let Value::Table(t) = it else {
-                    return Err(Error::new(format!(
-                        "{file}: point[{i}]: expected a table, found {}",
-                        it.type_str()
-                    )));
+                    return Err(sweep_err(
+                        file,
+                        &format!("point[{i}]"),
+                        format!("expected a table, found {}", it.type_str()),
+                    ));
                 };
                 let mut t = t.clone();
                 let name = match t.remove("name") {
                     None => None,
                     Some(Value::String(s)) if !s.is_empty() => Some(s),
                     Some(v) => {
-                        return Err(Error::new(format!(
-                            "{file}: point[{i}].name: expected a non-empty string naming the point, found {v}"
-                        )));
+                        return Err(sweep_err(
+                            file,
+                            &format!("point[{i}].name"),
+                            format!("expected a non-empty string naming the point, found {v}"),
+                        ));
                     }
                 };
                 if let Some(n) = &name
@@ -516,9 +548,11 @@ fn point_values(root: &Table, file: &str) -> Result<PointValues, Error> {
                         .iter()
                         .any(|(m, _): &(Option<String>, _)| m.as_ref() == Some(n))
                 {
-                    return Err(Error::new(format!(
-                        "{file}: point[{i}].name: \"{n}\" names two points; names must be unique"
-                    )));
+                    return Err(sweep_err(
+                        file,
+                        &format!("point[{i}].name"),
+                        format!("\"{n}\" names two points; names must be unique"),
+                    ));
                 }
                 let mut vals = Vec::new();
                 flatten("", &t, &mut vals);
@@ -527,12 +561,99 @@ fn point_values(root: &Table, file: &str) -> Result<PointValues, Error> {
             }
             Ok(points)
         }
-        (None, Some(v)) => Err(Error::new(format!(
-            "{file}: point: expected [[point]] tables, found {}",
-            v.type_str()
-        ))),
+        (None, Some(v)) => Err(sweep_err(
+            file,
+            "point",
+            format!("expected [[point]] tables, found {}", v.type_str()),
+        )),
     }
 }
+
+/// Why [`set_path`] cannot set a dotted path in a scene document. Typed, so that callers
+/// (sweeps here, perturbations in the baseline crate) can keep it as the cause of their own
+/// error; the message names the part of the path at fault and what is allowed there.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EditError {
+    /// The path has an empty segment (`a..b`, a leading or trailing dot).
+    Malformed {
+        /// The dotted path.
+        path: String,
+    },
+    /// The path has no segment left to set (an editor invariant, not a user mistake).
+    NoSegment {
+        /// The dotted path.
+        path: String,
+    },
+    /// The path indexes a list the scene does not have.
+    NoList {
+        /// The list's dotted path.
+        list: String,
+        /// The index segment.
+        index: String,
+    },
+    /// A table on the way cannot be entered (an editor invariant, not a user mistake).
+    Unknown {
+        /// The dotted path.
+        path: String,
+    },
+    /// The segment after a list is not an index.
+    NotIndex {
+        /// The list's dotted path.
+        list: String,
+        /// Its length.
+        len: usize,
+        /// The segment found.
+        found: String,
+    },
+    /// The index is past the end of the list.
+    NoIndex {
+        /// The list's dotted path.
+        list: String,
+        /// Its length.
+        len: usize,
+        /// The index.
+        index: usize,
+    },
+    /// The path goes through a value that is neither a table nor a list.
+    NotContainer {
+        /// The value's dotted path.
+        at: String,
+        /// Its TOML type.
+        found: &'static str,
+    },
+}
+
+impl std::fmt::Display for EditError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EditError::Malformed { path } => write!(
+                f,
+                "malformed parameter path {path:?}; expected dotted keys like linkbot.0.theta_c"
+            ),
+            EditError::NoSegment { path } => write!(f, "malformed parameter path {path:?}"),
+            EditError::NoList { list, index } => write!(
+                f,
+                "unknown parameter path: the scene has no {list} list to index with {index}"
+            ),
+            EditError::Unknown { path } => write!(f, "unknown parameter path {path}"),
+            EditError::NotIndex { list, len, found } => write!(
+                f,
+                "unknown parameter path: {list} is a list; the next part must be an index 0..{len}, found {found:?}"
+            ),
+            EditError::NoIndex { list, len, index } => write!(
+                f,
+                "unknown parameter path: {list} has {len} entries, so index {index} does not exist (allowed: 0..={})",
+                len.saturating_sub(1)
+            ),
+            EditError::NotContainer { at, found } => write!(
+                f,
+                "unknown parameter path: {at} is a {found}, not a table or list"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for EditError {}
 
 /// Sets the value at a dotted path of a TOML document.
 ///
@@ -541,12 +662,10 @@ fn point_values(root: &Table, file: &str) -> Result<PointValues, Error> {
 /// parser to say, with its list of allowed keys. A numeric segment indexes an array (an array of
 /// tables such as `[[linkbot]]`, or a value array such as `position`); indexing past the end, or
 /// into something that does not exist, is an error here.
-pub fn set_path(doc: &mut Table, path: &str, value: Value) -> Result<(), String> {
+pub fn set_path(doc: &mut Table, path: &str, value: Value) -> Result<(), EditError> {
     let segs: Vec<&str> = path.split('.').collect();
     if segs.iter().any(|s| s.is_empty()) {
-        return Err(format!(
-            "malformed parameter path {path:?}; expected dotted keys like linkbot.0.theta_c"
-        ));
+        return Err(EditError::Malformed { path: path.into() });
     }
     let mut root = Value::Table(std::mem::take(doc));
     let r = set_in(&mut root, &segs, value, path, 0);
@@ -562,9 +681,9 @@ fn set_in(
     value: Value,
     path: &str,
     depth: usize,
-) -> Result<(), String> {
+) -> Result<(), EditError> {
     let Some((s, rest)) = segs.split_first() else {
-        return Err(format!("malformed parameter path {path:?}"));
+        return Err(EditError::NoSegment { path: path.into() });
     };
     let here = |d: usize| segs_prefix(path, d);
     match cur {
@@ -576,33 +695,31 @@ fn set_in(
             let next_is_index = rest[0].parse::<usize>().is_ok();
             if !t.contains_key(*s) {
                 if next_is_index {
-                    return Err(format!(
-                        "unknown parameter path: the scene has no {} list to index with {}",
-                        here(depth + 1),
-                        rest[0]
-                    ));
+                    return Err(EditError::NoList {
+                        list: here(depth + 1),
+                        index: rest[0].to_string(),
+                    });
                 }
                 t.insert((*s).to_string(), Value::Table(Table::new()));
             }
             match t.get_mut(*s) {
                 Some(child) => set_in(child, rest, value, path, depth + 1),
-                None => Err(format!("unknown parameter path {path}")),
+                None => Err(EditError::Unknown { path: path.into() }),
             }
         }
         Value::Array(a) => {
             let len = a.len();
-            let i: usize = s.parse().map_err(|_| {
-                format!(
-                    "unknown parameter path: {} is a list; the next part must be an index 0..{len}, found {s:?}",
-                    here(depth)
-                )
+            let i: usize = s.parse().map_err(|_| EditError::NotIndex {
+                list: here(depth),
+                len,
+                found: (*s).to_string(),
             })?;
             let Some(child) = a.get_mut(i) else {
-                return Err(format!(
-                    "unknown parameter path: {} has {len} entries, so index {i} does not exist (allowed: 0..={})",
-                    here(depth),
-                    len.saturating_sub(1)
-                ));
+                return Err(EditError::NoIndex {
+                    list: here(depth),
+                    len,
+                    index: i,
+                });
             };
             if rest.is_empty() {
                 *child = value;
@@ -610,11 +727,10 @@ fn set_in(
             }
             set_in(child, rest, value, path, depth + 1)
         }
-        other => Err(format!(
-            "unknown parameter path: {} is a {}, not a table or list",
-            here(depth),
-            other.type_str()
-        )),
+        other => Err(EditError::NotContainer {
+            at: here(depth),
+            found: other.type_str(),
+        }),
     }
 }
 
@@ -637,8 +753,8 @@ mod tests {
         assert!(s.contains("theta_c = 30"), "{s}");
         assert!(s.contains("v0 = 4.0"), "{s}");
         let e = set_path(&mut t, "linkbot.3.n", Value::Integer(5)).unwrap_err();
-        assert!(e.contains("1 entries"), "{e}");
+        assert!(e.to_string().contains("1 entries"), "{e}");
         let e = set_path(&mut t, "wall.0.gap", Value::Integer(5)).unwrap_err();
-        assert!(e.contains("no wall list"), "{e}");
+        assert!(e.to_string().contains("no wall list"), "{e}");
     }
 }

@@ -4,9 +4,17 @@
 //! checks every dataset against them). Errors name the file and the dataset.
 
 use super::layout::{Dims, Field, Kind, Records, datasets};
-use crate::Error;
+use crate::{Error, FileProblem};
 use linkbots_h5::{Attr, H5Reader};
 use std::path::{Path, PathBuf};
+
+/// Dataset `p` could not be read.
+fn dataset_err(p: &str, e: linkbots_h5::H5Error) -> FileProblem {
+    FileProblem::Dataset {
+        dataset: p.to_string(),
+        source: Box::new(e),
+    }
+}
 
 /// Every dataset of the table for `d`, `runs` and `full`, read into [`Records`]; a dataset of
 /// another shape than the table's is an error naming it.
@@ -15,32 +23,33 @@ fn read_datasets(
     d: &Dims,
     runs: usize,
     full: usize,
-    bad: &dyn Fn(String) -> Error,
+    bad: &dyn Fn(FileProblem) -> Error,
 ) -> Result<Records, Error> {
     let mut rec = Records::empty(d.chain_len.len());
     rec.full_runs = full;
     for spec in datasets(d, runs, full) {
         let p = spec.path.as_str();
-        let wrong = |got: &[usize]| {
-            bad(format!(
-                "dataset /{p} has shape {got:?}, expected {:?} (truncated or inconsistent file)",
-                spec.shape
-            ))
+        let wrong = |got: Vec<usize>| {
+            bad(FileProblem::Shape {
+                dataset: p.to_string(),
+                found: got,
+                expected: spec.shape.clone(),
+            })
         };
         match spec.kind {
             Kind::I64 => {
-                let (shape, v) = r.i64s(p).map_err(|e| bad(format!("dataset /{p}: {e}")))?;
+                let (shape, v) = r.i64s(p).map_err(|e| bad(dataset_err(p, e)))?;
                 if shape != spec.shape {
-                    return Err(wrong(&shape));
+                    return Err(wrong(shape));
                 }
                 if let Some(Field::I64(slot)) = rec.field(p) {
                     *slot = v;
                 }
             }
             Kind::F64 => {
-                let (shape, v) = r.f64s(p).map_err(|e| bad(format!("dataset /{p}: {e}")))?;
+                let (shape, v) = r.f64s(p).map_err(|e| bad(dataset_err(p, e)))?;
                 if shape != spec.shape {
-                    return Err(wrong(&shape));
+                    return Err(wrong(shape));
                 }
                 if let Some(Field::F64(slot)) = rec.field(p) {
                     *slot = v;
@@ -60,20 +69,21 @@ pub fn read_records(
     runs: usize,
     full: usize,
 ) -> Result<Records, Error> {
-    let shown = path.display();
-    let bad = |m: String| Error::new(format!("{shown}: {m}"));
-    let r = H5Reader::open(path).map_err(|e| bad(format!("cannot open ({e})")))?;
+    let bad = |problem: FileProblem| Error::File {
+        path: path.to_path_buf(),
+        problem: Box::new(problem),
+    };
+    let r = H5Reader::open(path).map_err(|e| bad(FileProblem::Open(Box::new(e))))?;
     match r.attr("", "sweep_fingerprint") {
         Ok(Attr::Str(f)) if f == fingerprint => {}
         Ok(Attr::Str(f)) => {
-            return Err(bad(format!(
-                "written by a different sweep (fingerprint {f}, this sweep {fingerprint})"
-            )));
+            return Err(bad(FileProblem::OtherSweep {
+                found: f,
+                expected: fingerprint.to_string(),
+            }));
         }
         _ => {
-            return Err(bad(
-                "no sweep_fingerprint attribute: not an ensemble file".into()
-            ));
+            return Err(bad(FileProblem::NoFingerprint));
         }
     }
     read_datasets(&r, d, runs, full, &bad)
@@ -112,22 +122,20 @@ impl PointFile {
 /// Reads one merged point file, taking its sizes from the file itself (the caller has only the
 /// path, not the sweep) and checking every dataset of the schema against them.
 pub fn read_point(path: &Path) -> Result<PointFile, Error> {
-    let shown = path.display().to_string();
-    let bad = |m: String| Error::new(format!("{shown}: {m}"));
-    let r = H5Reader::open(path).map_err(|e| bad(format!("cannot read as HDF5 ({e})")))?;
+    let bad = |problem: FileProblem| Error::File {
+        path: path.to_path_buf(),
+        problem: Box::new(problem),
+    };
+    let r = H5Reader::open(path).map_err(|e| bad(FileProblem::NotHdf5(Box::new(e))))?;
     let text = |name: &str| -> Result<String, Error> {
         match r.attr("", name) {
             Ok(Attr::Str(s)) => Ok(s),
-            _ => Err(bad(format!(
-                "no `{name}` attribute: not an ensemble point file (written by `linkbots ensemble`)"
-            ))),
+            _ => Err(bad(FileProblem::NoAttribute { name: name.into() })),
         }
     };
     let kind = text("kind")?;
     if kind != "point" {
-        return Err(bad(format!(
-            "kind = {kind:?}: expected a merged point file (\"point\")"
-        )));
+        return Err(bad(FileProblem::Kind { found: kind }));
     }
     let int = |name: &str| match r.attr("", name) {
         Ok(Attr::I64(i)) => Some(i),
@@ -137,34 +145,36 @@ pub fn read_point(path: &Path) -> Result<PointFile, Error> {
     let shape = |p: &str| -> Result<Vec<usize>, Error> {
         r.f64s(p)
             .map(|(s, _)| s)
-            .map_err(|e| bad(format!("dataset /{p}: {e}")))
+            .map_err(|e| bad(dataset_err(p, e)))
     };
     let ts = shape("time")?;
     let cs = shape("centre/value")?;
     if cs.len() != 4 || cs[3] != 3 || ts != [cs[1]] {
-        return Err(bad(format!(
-            "dataset /centre/value has shape {cs:?} with {} frames in /time; expected [runs, frames, chains, 3]",
-            ts.first().copied().unwrap_or(0)
-        )));
+        return Err(bad(FileProblem::CentreShape {
+            frames: ts.first().copied().unwrap_or(0),
+            found: cs,
+        }));
     }
     let (runs, frames, chains) = (cs[0], cs[1], cs[2]);
     if chains == 0 {
-        return Err(bad(
-            "dataset /centre/value has no chains: nothing to analyse".into(),
-        ));
+        return Err(bad(FileProblem::NoChains));
     }
     let cw = shape("events/centre_crossed_wall")?;
     if cw.len() != 3 || cw[..2] != [runs, chains] {
-        return Err(bad(format!(
-            "dataset /events/centre_crossed_wall has shape {cw:?}, expected [{runs}, {chains}, walls]"
-        )));
+        return Err(bad(FileProblem::Layout {
+            dataset: "events/centre_crossed_wall".into(),
+            found: cw,
+            expected: format!("[{runs}, {chains}, walls]"),
+        }));
     }
     let objects = if r.has("objects/value") {
         let os = shape("objects/value")?;
         if os.len() != 4 || os[..2] != [runs, frames] || os[3] != 3 {
-            return Err(bad(format!(
-                "dataset /objects/value has shape {os:?}, expected [{runs}, {frames}, objects, 3]"
-            )));
+            return Err(bad(FileProblem::Layout {
+                dataset: "objects/value".into(),
+                found: os,
+                expected: format!("[{runs}, {frames}, objects, 3]"),
+            }));
         }
         os[2]
     } else {
@@ -175,9 +185,11 @@ pub fn read_point(path: &Path) -> Result<PointFile, Error> {
         let p = format!("final/linkbot{c}/position");
         let fs = shape(&p)?;
         if fs.len() != 3 || fs[0] != runs || fs[2] != 2 {
-            return Err(bad(format!(
-                "dataset /{p} has shape {fs:?}, expected [{runs}, n, 2]"
-            )));
+            return Err(bad(FileProblem::Layout {
+                dataset: p,
+                found: fs,
+                expected: format!("[{runs}, n, 2]"),
+            }));
         }
         chain_len.push(fs[1]);
     }
@@ -204,9 +216,7 @@ pub fn read_point(path: &Path) -> Result<PointFile, Error> {
         dt,
     };
     let records = read_datasets(&r, &dims, runs, full, &bad)?;
-    let (_, time) = r
-        .f64s("time")
-        .map_err(|e| bad(format!("dataset /time: {e}")))?;
+    let (_, time) = r.f64s("time").map_err(|e| bad(dataset_err("time", e)))?;
     Ok(PointFile {
         path: path.to_path_buf(),
         index: int("point").unwrap_or(-1),
