@@ -204,12 +204,7 @@ impl H5Reader {
                         found: format!("{dtype} data"),
                     });
                 }
-                let shape = ds.shape().map_err(|e| self.backend(&shown, e))?;
-                let shape = shape
-                    .into_iter()
-                    .map(usize::try_from)
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(|e| self.backend_msg(&shown, format!("shape overflows usize: {e}")))?;
+                let shape = self.shape_of(&ds, &shown)?;
                 let values = read(&ds).map_err(|e| self.backend(&shown, e))?;
                 let n: usize = shape.iter().product();
                 if n != values.len() {
@@ -222,6 +217,15 @@ impl H5Reader {
             },
             || self.panicked(&shown),
         )
+    }
+
+    fn shape_of(&self, ds: &hdf5_pure::Dataset, shown: &str) -> Result<Vec<usize>, H5Error> {
+        let shape = ds.shape().map_err(|e| self.backend(shown, e))?;
+        shape
+            .into_iter()
+            .map(usize::try_from)
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| self.backend_msg(shown, format!("shape overflows usize: {e}")))
     }
 
     fn backend_msg(&self, object: &str, msg: String) -> H5Error {
@@ -245,6 +249,14 @@ impl H5Reader {
             &[DType::F64, DType::F32],
             hdf5_pure::Dataset::read_f64,
         )
+    }
+
+    /// The shape of a dataset, without reading (or decompressing) its values: for readers that
+    /// size themselves from the file before reading what they need.
+    pub fn shape(&self, dataset_path: &str) -> Result<Vec<usize>, H5Error> {
+        let shown = display_path(dataset_path);
+        let ds = self.dataset(dataset_path)?;
+        guarded(|| self.shape_of(&ds, &shown), || self.panicked(&shown))
     }
 
     /// Reads a signed-integer dataset: its shape and row-major values.

@@ -143,9 +143,8 @@ pub fn read_point(path: &Path) -> Result<PointFile, Error> {
         _ => None,
     };
     let shape = |p: &str| -> Result<Vec<usize>, Error> {
-        r.f64s(p)
-            .map(|(s, _)| s)
-            .map_err(|e| bad(dataset_err(p, e)))
+        // Sizes only: the values are read once, below, through the dataset table.
+        r.shape(p).map_err(|e| bad(dataset_err(p, e)))
     };
     let ts = shape("time")?;
     let cs = shape("centre/value")?;
