@@ -451,7 +451,10 @@ fn reader_errors_name_file_and_object() {
     // Shapes come without reading values, of any element type; a missing dataset is named.
     assert_eq!(r.shape("g/ints").unwrap(), vec![2]);
     assert_eq!(r.shape("g/f").unwrap(), vec![1]);
-    assert!(matches!(r.shape("g/missing"), Err(H5Error::NotFound { .. })));
+    assert!(matches!(
+        r.shape("g/missing"),
+        Err(H5Error::NotFound { .. })
+    ));
     let e = r.f64s("g/ints").unwrap_err();
     assert!(matches!(e, H5Error::TypeMismatch { .. }), "{e:?}");
     assert!(e.to_string().contains("/g/ints") && e.to_string().contains(&shown));
