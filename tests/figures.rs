@@ -1,8 +1,9 @@
 //! Snapshot tests of every figure's value, not its pixels.
 //!
 //! The fixture is the `quick` profile of `pipelines/paper.toml` (every ensemble at 16 seeds per
-//! point, every analysis), run in a scratch copy of the repository's pipeline inputs so the
-//! committed `runs/` and `reports/` are not touched. Each figure stage of the manifest is then
+//! point, every analysis), run with `--workdir` into a scratch directory: the sources are the
+//! repository's, and neither the committed `runs/` and `reports/` nor the profile's own
+//! `scratch/quick` are touched. Each figure stage of the manifest is then
 //! built with `linkbots figure NAME --input ... --digest` and its text form (caption, plot kind,
 //! titles, axes, labels and a summary of every list of numbers; `linkbots_figures::Figure::digest`)
 //! is compared with `tests/snapshots/figures/STEM.snap`. A change to the engine, a classifier or
@@ -18,19 +19,6 @@ mod common;
 
 use common::{bin, repo, stderr};
 use std::path::{Path, PathBuf};
-
-fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let p = e.unwrap().path();
-        let dest = to.join(p.file_name().unwrap());
-        if p.is_dir() {
-            copy_tree(&p, &dest);
-        } else if p.extension().is_none_or(|x| x != "lock") {
-            std::fs::copy(&p, &dest).unwrap();
-        }
-    }
-}
 
 /// A digest with measured quantities replaced by a placeholder.
 fn mask(digest: &str) -> String {
@@ -65,19 +53,14 @@ fn first_difference(want: &str, got: &str) -> String {
 
 #[test]
 fn every_figure_value_matches_its_snapshot() {
-    let root = std::env::temp_dir().join(format!("linkbots-figures-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
-    copy_tree(&repo("pipelines"), &root.join("pipelines"));
-    copy_tree(&repo("data/labels"), &root.join("data/labels"));
-    copy_tree(&repo("benches/results"), &root.join("benches/results"));
-    let manifest = root.join("pipelines/paper.toml");
+    let work = std::env::temp_dir().join(format!("linkbots-figures-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&work);
+    let manifest = repo("pipelines/paper.toml");
     let out = bin()
-        .args([
-            "reproduce",
-            manifest.to_str().unwrap(),
-            "--profile",
-            "quick",
-        ])
+        .arg("reproduce")
+        .arg(&manifest)
+        .args(["--profile", "quick", "--workdir"])
+        .arg(&work)
         .output()
         .unwrap();
     assert!(
@@ -101,8 +84,8 @@ fn every_figure_value_matches_its_snapshot() {
             .to_string();
         let mut cmd = bin();
         cmd.args(["figure", name, "--digest"]);
-        for i in &st.inputs {
-            cmd.arg("--input").arg(m.resolve(i));
+        for i in m.paths(st, Some(&work)).0 {
+            cmd.arg("--input").arg(i);
         }
         let o = cmd.output().unwrap();
         assert!(o.status.success(), "figure {stem}: {}", stderr(&o));
@@ -120,7 +103,7 @@ fn every_figure_value_matches_its_snapshot() {
             Err(_) => failures.push(format!("{stem}: no snapshot {}", file.display())),
         }
     }
-    let _ = std::fs::remove_dir_all(&root);
+    let _ = std::fs::remove_dir_all(&work);
     assert!(seen >= 25, "only {seen} figure stages in the manifest");
     assert!(
         failures.is_empty(),

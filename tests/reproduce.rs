@@ -1,12 +1,13 @@
 //! `linkbots reproduce` end to end on a tiny manifest: two small ensembles, an analysis and a
 //! figure. Proves what the pipeline promises a researcher: a second run does nothing, changing one
-//! sweep parameter reruns that sweep, its analysis and its figure and nothing else, and
-//! `--dry-run` runs nothing.
+//! sweep parameter reruns that sweep, its analysis and its figure and nothing else,
+//! `--dry-run` runs nothing, `--workdir` moves the outputs and the lock and `--only` runs a
+//! stage's chain only.
 #![allow(clippy::unwrap_used)]
 
 mod common;
 
-use common::repo;
+use common::{bin, fails_with, repo};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -131,4 +132,91 @@ fn dry_run_runs_nothing() {
     assert!(!dir.join("runs").exists(), "dry run wrote runs/");
     assert!(!dir.join("figures").exists(), "dry run wrote figures/");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn workdir_and_only_run_one_chain_elsewhere() {
+    let dir = workdir("only");
+    let out = dir.join("elsewhere");
+    let (ran, stdout) = reproduce(
+        &dir,
+        &["--only", "analyze/a", "--workdir", out.to_str().unwrap()],
+    );
+    assert_eq!(ran, ["ensemble/a", "analyze/a"], "{stdout}");
+    assert!(stdout.contains("2 of 2 stage(s) ran"), "{stdout}");
+    assert!(out.join("tables/a/points.csv").is_file());
+    assert!(out.join("pipeline.quick.lock").is_file());
+    assert!(!out.join("runs/b").exists(), "--only ran ensemble/b");
+    assert!(!dir.join("runs").exists() && !dir.join("tables").exists());
+    assert!(!dir.join("pipeline.quick.lock").exists());
+    // The figure reads the tables and runs of the work directory: only it runs.
+    let (ran, _) = reproduce(
+        &dir,
+        &["--only", "figure/msd", "--workdir", out.to_str().unwrap()],
+    );
+    assert_eq!(ran, ["figure/msd"]);
+    assert!(out.join("figures/msd.md").is_file());
+
+    let o = bin()
+        .arg("reproduce")
+        .arg(dir.join("pipeline.toml"))
+        .args(["--only", "figure/mds"])
+        .output()
+        .unwrap();
+    fails_with(&o, &["no stage \"figure/mds\"", "did you mean: figure/msd"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn dry_run_prints_where_each_profile_writes() {
+    let manifest = repo("pipelines/paper.toml");
+    let dry = |extra: &[&str]| {
+        let o = bin()
+            .arg("reproduce")
+            .arg(&manifest)
+            .arg("--dry-run")
+            .args(extra)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(
+            o.status.success(),
+            "{stdout}\n{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        stdout
+    };
+    // The quick profile writes to scratch/quick; sources still come from the repository.
+    let root = repo("pipelines/..");
+    let scratch = repo("pipelines/../scratch/quick");
+    let out = dry(&["--profile", "quick"]);
+    let want = [
+        format!("outputs to {}", scratch.display()),
+        format!("lock {}", scratch.join("paper.quick.lock").display()),
+        format!(
+            "{} -> {}",
+            root.join("pipelines/sweeps/free-bot.toml").display(),
+            scratch.join("runs/free-bot").display()
+        ),
+        format!(
+            "{} -> {}",
+            scratch.join("runs/free-bot").display(),
+            scratch.join("reports/tables/free-bot").display()
+        ),
+    ];
+    for w in &want {
+        assert!(out.contains(w.as_str()), "no {w:?} in:\n{out}");
+    }
+    // --workdir takes the paper profile elsewhere, lock included, without writing anything.
+    let tmp = std::env::temp_dir().join(format!(
+        "linkbots-reproduce-{}-dry-paper",
+        std::process::id()
+    ));
+    let out = dry(&["--profile", "paper", "--workdir", tmp.to_str().unwrap()]);
+    assert!(
+        out.contains(&format!("outputs to {}", tmp.display()))
+            && out.contains(&format!("lock {}", tmp.join("paper.paper.lock").display())),
+        "{out}"
+    );
+    assert!(!tmp.exists(), "a dry run created {}", tmp.display());
 }

@@ -96,6 +96,14 @@ enum Command {
         /// Print the stage graph and what would run; run nothing.
         #[arg(long)]
         dry_run: bool,
+        /// Write outputs (and read what stages make, and keep the lock) under DIR instead of the
+        /// profile's `workdir` or, without one, the manifest's root. Sources are still read from
+        /// the root.
+        #[arg(long, value_name = "DIR")]
+        workdir: Option<PathBuf>,
+        /// Run only this stage and the stale stages it depends on (repeatable).
+        #[arg(long = "only", value_name = "STAGE")]
+        only: Vec<String>,
     },
     /// Build one figure of the registry from input paths: write its PNG, SVG and caption, or
     /// print its value as text (`--digest`, what the figure snapshot tests compare).
@@ -302,7 +310,18 @@ fn run(cli: Cli) -> Result<(), String> {
             profile,
             jobs,
             dry_run,
-        } => reproduce_cmd::run(&manifest, &profile, jobs, dry_run),
+            workdir,
+            only,
+        } => reproduce_cmd::run(
+            &manifest,
+            &reproduce_cmd::Run {
+                profile: &profile,
+                jobs,
+                dry_run,
+                workdir: workdir.as_deref(),
+                only: &only,
+            },
+        ),
         Command::Accuracy {
             scene,
             replicas,

@@ -1,6 +1,6 @@
 //! `linkbots reproduce`: the pipeline manifest's stale stages, run with this binary's code.
 
-use linkbots_pipeline::{Action, Manifest, Options, Stage};
+use linkbots_pipeline::{Action, Options, Stage};
 use std::path::{Path, PathBuf};
 use toml::Value;
 
@@ -66,17 +66,18 @@ fn number(v: Option<Value>, st: &Stage, key: &str) -> Result<Option<f64>, String
     }
 }
 
+/// Runs one stage with the paths the pipeline resolved for this profile (`ins` in the stage's
+/// order, sources under the root and what stages make under the work directory).
 fn run_stage(
-    m: &Manifest,
     profile_name: &str,
     st: &Stage,
     profile: &toml::Table,
+    ins: &[PathBuf],
     outs: &[PathBuf],
 ) -> Result<(), String> {
     let input = |k: usize| -> Result<PathBuf, String> {
-        st.inputs
-            .get(k)
-            .map(|p| m.resolve(p))
+        ins.get(k)
+            .cloned()
             .ok_or_else(|| format!("stage \"{}\" ({}) needs input {}", st.name, st.kind, k + 1))
     };
     match st.kind.as_str() {
@@ -164,17 +165,15 @@ fn run_stage(
                     ));
                 }
             };
-            let inputs: Vec<PathBuf> = st.inputs.iter().map(|p| m.resolve(p)).collect();
-            crate::figures::make(&name, &inputs, outs, profile_name)
+            crate::figures::make(&name, ins, outs, profile_name)
                 .map_err(|e| format!("figure {name}: {e}"))
         }
         "index" => {
             // inputs: the figures' caption files (`.md`), in page order; output: the index page.
-            let inputs: Vec<PathBuf> = st.inputs.iter().map(|p| m.resolve(p)).collect();
             let out = outs
                 .first()
                 .ok_or_else(|| format!("stage \"{}\" (index) needs an output", st.name))?;
-            crate::figures::index(&inputs, out, profile_name)
+            crate::figures::index(ins, out, profile_name)
         }
         other => Err(format!(
             "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index",
@@ -183,9 +182,40 @@ fn run_stage(
     }
 }
 
-/// Runs (or, with `dry_run`, lists) the stale stages of a manifest.
-pub fn run(manifest: &Path, profile: &str, jobs: usize, dry_run: bool) -> Result<(), String> {
+/// What `linkbots reproduce` was asked to do, besides the manifest.
+pub struct Run<'a> {
+    /// Profile name.
+    pub profile: &'a str,
+    /// Stages run at once.
+    pub jobs: usize,
+    /// List the graph and what would run; run nothing.
+    pub dry_run: bool,
+    /// `--workdir`: replaces the profile's work directory.
+    pub workdir: Option<&'a Path>,
+    /// `--only`: these stages and what they depend on.
+    pub only: &'a [String],
+}
+
+/// Runs (or, with `dry_run`, lists) the stale stages of a manifest. First says where the profile
+/// reads sources, writes outputs and keeps its lock, so a log shows which copy of the study a run
+/// touched.
+pub fn run(manifest: &Path, args: &Run) -> Result<(), String> {
     let m = linkbots_pipeline::load(manifest).map_err(|e| e.to_string())?;
+    let &Run {
+        profile,
+        jobs,
+        dry_run,
+        workdir: asked,
+        only,
+    } = args;
+    let workdir = m.workdir(profile, asked);
+    let workdir = workdir.as_deref();
+    println!(
+        "profile {profile}: sources from {}, outputs to {}, lock {}",
+        m.root.display(),
+        workdir.unwrap_or(&m.root).display(),
+        m.lock_path(profile, workdir).display()
+    );
     if dry_run {
         println!("stage graph of {} (profile {profile}):", manifest.display());
         for i in m.order().map_err(|e| e.to_string())? {
@@ -195,12 +225,19 @@ pub fn run(manifest: &Path, profile: &str, jobs: usize, dry_run: bool) -> Result
                 .iter()
                 .map(|&u| m.stages[u].name.as_str())
                 .collect();
+            let (ins, outs) = m.paths(st, workdir);
+            let list = |v: &[PathBuf]| {
+                v.iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
             println!(
                 "  {} [{}]: {} -> {}{}",
                 st.name,
                 st.kind,
-                st.inputs.join(", "),
-                st.outputs.join(", "),
+                list(&ins),
+                list(&outs),
                 if up.is_empty() {
                     String::new()
                 } else {
@@ -213,10 +250,13 @@ pub fn run(manifest: &Path, profile: &str, jobs: usize, dry_run: bool) -> Result
         profile,
         jobs,
         dry_run,
+        workdir: asked,
+        only,
         code_version: &code_version,
     };
-    let exec =
-        |st: &Stage, prof: &toml::Table, outs: &[PathBuf]| run_stage(&m, profile, st, prof, outs);
+    let exec = |st: &Stage, prof: &toml::Table, ins: &[PathBuf], outs: &[PathBuf]| {
+        run_stage(profile, st, prof, ins, outs)
+    };
     let reports = linkbots_pipeline::reproduce(&m, &opts, &exec).map_err(|e| e.to_string())?;
     let mut ran = 0;
     for r in &reports {

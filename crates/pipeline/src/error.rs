@@ -41,6 +41,13 @@ pub enum Error {
         /// The profile's name.
         profile: String,
     },
+    /// A profile's `workdir` is not a string (a path).
+    WorkdirNotString {
+        /// The manifest file.
+        path: PathBuf,
+        /// The profile's name.
+        profile: String,
+    },
     /// No `[profile.NAME]` table at all.
     NoProfile {
         /// The manifest file.
@@ -134,6 +141,26 @@ pub enum Error {
         profile: String,
         /// The profiles the manifest defines.
         defined: Vec<String>,
+    },
+    /// A stage asked for (`--only`) is not in the manifest.
+    UnknownStage {
+        /// The manifest file.
+        path: PathBuf,
+        /// The name asked for.
+        stage: String,
+        /// Stage names close to it (may be empty).
+        close: Vec<String>,
+        /// Every stage name.
+        defined: Vec<String>,
+    },
+    /// The shared lock of before per-profile locks could not be renamed to the profile's lock.
+    AdoptLock {
+        /// The old shared lock.
+        from: PathBuf,
+        /// The profile's lock.
+        to: PathBuf,
+        /// Why.
+        source: std::io::Error,
     },
     /// The lock file exists but could not be read.
     ReadLock {
@@ -234,6 +261,11 @@ impl fmt::Display for Error {
                     path.display()
                 )
             }
+            WorkdirNotString { path, profile } => write!(
+                f,
+                "{}: profile \"{profile}\": workdir must be a path (a string)",
+                path.display()
+            ),
             NoProfile { path } => write!(
                 f,
                 "{}: no [profile.NAME] table: define at least one profile",
@@ -306,6 +338,30 @@ impl fmt::Display for Error {
                 f,
                 "{}: unknown profile \"{profile}\"; the manifest defines: {defined:?}",
                 path.display()
+            ),
+            UnknownStage {
+                path,
+                stage,
+                close,
+                defined,
+            } => {
+                let (what, names) = if close.is_empty() {
+                    ("the manifest defines", defined)
+                } else {
+                    ("did you mean", close)
+                };
+                write!(
+                    f,
+                    "{}: no stage \"{stage}\"; {what}: {}",
+                    path.display(),
+                    names.join(", ")
+                )
+            }
+            AdoptLock { from, to, source } => write!(
+                f,
+                "cannot rename the shared lock {} to {}: {source}",
+                from.display(),
+                to.display()
             ),
             ReadLock { path, source } => {
                 write!(f, "{}: cannot read lock file: {source}", path.display())

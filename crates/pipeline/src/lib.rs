@@ -8,6 +8,24 @@
 //! after every finished stage, so an interrupted run resumes where it stopped (as DVC does with
 //! `dvc.lock`). What a kind does is not known here: the caller passes an executor, which keeps
 //! this crate free of the engine, the analysis and the plots.
+//!
+//! # Where a profile writes, and its lock
+//!
+//! Stage paths are relative. Sources (inputs no stage writes: sweep files, scenes, labels) are
+//! always read from the manifest's `root`. Outputs, and inputs that another stage writes (or
+//! that lie inside a directory another stage writes), are under the profile's work directory:
+//! `workdir = "DIR"` in `[profile.NAME]` (relative to the manifest's directory, like `root`),
+//! replaced by [`Options::workdir`] (`linkbots reproduce --workdir DIR`); without either, the
+//! root. So a small profile can run beside the real study without overwriting it.
+//! [`Manifest::paths`] is the one mapping, used both for hashing and for the executor.
+//!
+//! Each profile has its own lock, `<stem>.<profile>.lock`: `<stem>` is the stem of the manifest's
+//! `lock` setting (default: the manifest file's stem, so `pipelines/paper.toml` gives
+//! `paper.paper.lock` and `paper.quick.lock`). It lies in the work directory when the run has
+//! one, else beside the `lock` setting (default: beside the manifest). A shared lock
+//! `<stem>.lock` left by an older version (one lock for every profile) is taken over, by
+//! renaming, by the first `paper` run that writes to the root, so the stages it recorded are not
+//! recomputed; a dry run reads it where it is.
 
 mod error;
 mod hash;
@@ -22,8 +40,10 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// Runs one stage: the stage, the profile's values, and the absolute output paths to write.
-pub type Executor<'a> = dyn Fn(&Stage, &toml::Table, &[PathBuf]) -> Result<(), String> + Sync + 'a;
+/// Runs one stage: the stage, the profile's values, the resolved paths of its inputs (in the
+/// stage's order) and of the outputs to write ([`Manifest::paths`]).
+pub type Executor<'a> =
+    dyn Fn(&Stage, &toml::Table, &[PathBuf], &[PathBuf]) -> Result<(), String> + Sync + 'a;
 
 /// What `reproduce` did or would do with a stage.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -101,6 +121,10 @@ pub struct Options<'a> {
     pub jobs: usize,
     /// Only report what would run.
     pub dry_run: bool,
+    /// Work directory replacing the profile's `workdir` (see the crate docs).
+    pub workdir: Option<&'a Path>,
+    /// Run only these stages and what they depend on ([`Manifest::select`]); empty: all.
+    pub only: &'a [String],
     /// Code version of each stage kind (e.g. a hash of the sources that implement it).
     pub code_version: &'a (dyn Fn(&str) -> String + Sync),
 }
@@ -114,9 +138,10 @@ fn outputs_hash(outs: &[PathBuf]) -> Option<String> {
     Some(hex(fnv1a(h.as_bytes())))
 }
 
-/// Runs every stale stage of `manifest` in dependency order and returns what happened, in
-/// topological order. Upstream outputs are hashed after they are (re)made, so a downstream stage
-/// reruns exactly when something it reads changed.
+/// Runs every stale stage of `manifest` (of those `opts.only` selects) in dependency order and
+/// returns what happened to each selected stage, in topological order. Upstream outputs are
+/// hashed after they are (re)made, so a downstream stage reruns exactly when something it reads
+/// changed.
 pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Report>, Error> {
     let profile = m
         .profiles
@@ -127,19 +152,39 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
             defined: m.profiles.keys().cloned().collect(),
         })?;
     let order = m.order()?;
-    let lock_path = m.lock_path();
-    let lock = Mutex::new(Lock::read(&lock_path)?);
+    let selected = m.select(opts.only)?;
+    let workdir = m.workdir(opts.profile, opts.workdir);
+    let workdir = workdir.as_deref();
+    let lock_path = m.lock_path(opts.profile, workdir);
+    let mut read_from = lock_path.clone();
+    if let Some(old) = m.legacy_lock(opts.profile, workdir)
+        && old.exists()
+        && !lock_path.exists()
+    {
+        if opts.dry_run {
+            read_from = old;
+        } else {
+            std::fs::rename(&old, &lock_path).map_err(|source| Error::AdoptLock {
+                from: old,
+                to: lock_path.clone(),
+                source,
+            })?;
+        }
+    }
+    let lock = Mutex::new(Lock::read(&read_from)?);
     let reports: Mutex<HashMap<usize, Report>> = Mutex::new(HashMap::new());
     let done: Mutex<Vec<bool>> = Mutex::new(vec![false; m.stages.len()]);
     let failed: Mutex<Option<Error>> = Mutex::new(None);
     let deps_of: Vec<Vec<usize>> = (0..m.stages.len()).map(|i| m.upstream(i)).collect();
-    let claimed: Mutex<Vec<bool>> = Mutex::new(vec![false; m.stages.len()]);
+    // Stages outside the selection start claimed, so no worker takes them; none of them is
+    // upstream of a selected stage.
+    let claimed: Mutex<Vec<bool>> = Mutex::new(selected.iter().map(|&s| !s).collect());
     let profile_text = toml::Value::Table(profile.clone()).to_string();
 
     // One stage: hash what it depends on, compare with the lock, run if stale.
     let process = |i: usize| -> Result<(), Error> {
         let st = &m.stages[i];
-        let outs: Vec<PathBuf> = st.outputs.iter().map(|o| m.resolve(o)).collect();
+        let (ins, outs) = m.paths(st, workdir);
         let mut deps = format!(
             "kind={}\nparams={}\nprofile={}\ncode={}\n",
             st.kind,
@@ -147,15 +192,16 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
             profile_text,
             (opts.code_version)(&st.kind)
         );
-        for inp in &st.inputs {
-            let p = m.resolve(inp);
-            let h = match hash_path(&p) {
+        // Inputs are named by their manifest path, not the resolved one, so the hash does not
+        // depend on where the run writes (and locks of before work directories stay valid).
+        for (inp, p) in st.inputs.iter().zip(&ins) {
+            let h = match hash_path(p) {
                 Ok(Some(h)) => h,
                 Ok(None) if opts.dry_run => "(not yet made)".into(),
                 Ok(None) => {
                     return Err(Error::MissingInput {
                         stage: st.name.clone(),
-                        input: p,
+                        input: p.clone(),
                     });
                 }
                 Err(e) => {
@@ -196,7 +242,7 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
                             })?;
                         }
                     }
-                    exec(st, profile, &outs).map_err(|message| Error::StageFailed {
+                    exec(st, profile, &ins, &outs).map_err(|message| Error::StageFailed {
                         stage: st.name.clone(),
                         message,
                     })?;

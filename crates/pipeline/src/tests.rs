@@ -54,20 +54,30 @@ fn setup(tag: &str) -> (PathBuf, Manifest) {
 }
 
 /// Concatenates the inputs into each output (directories get one file).
-fn fake(
-    m: &Manifest,
-    count: &AtomicUsize,
-    fail_on: Option<&str>,
-) -> impl Fn(&Stage, &toml::Table, &[PathBuf]) -> Result<(), String> + Sync {
-    let root = m.root.clone();
-    move |st, prof, outs| {
+fn fake<'a>(
+    count: &'a AtomicUsize,
+    fail_on: Option<&'a str>,
+) -> impl Fn(&Stage, &toml::Table, &[PathBuf], &[PathBuf]) -> Result<(), String> + Sync + 'a {
+    recording(count, fail_on, None)
+}
+
+/// [`fake`], also recording the input paths each stage was given.
+fn recording<'a>(
+    count: &'a AtomicUsize,
+    fail_on: Option<&'a str>,
+    read: Option<&'a Mutex<BTreeMap<String, Vec<PathBuf>>>>,
+) -> impl Fn(&Stage, &toml::Table, &[PathBuf], &[PathBuf]) -> Result<(), String> + Sync + 'a {
+    move |st, prof, ins, outs| {
         if fail_on == Some(st.name.as_str()) {
             return Err("interrupted".into());
         }
         count.fetch_add(1, Ordering::SeqCst);
+        if let Some(r) = read {
+            r.lock().unwrap().insert(st.name.clone(), ins.to_vec());
+        }
         let mut text = format!("{} {:?}", st.name, prof.get("seeds"));
-        for i in &st.inputs {
-            text.push_str(&hash_path(&root.join(i)).unwrap().unwrap());
+        for i in ins {
+            text.push_str(&hash_path(i).unwrap().unwrap());
         }
         for o in outs {
             if o.extension().is_none() {
@@ -96,6 +106,8 @@ fn opts(profile: &str) -> Options<'static> {
         profile: if profile == "quick" { "quick" } else { "paper" },
         jobs: 2,
         dry_run: false,
+        workdir: None,
+        only: &[],
         code_version: &|k: &str| format!("v1-{k}"),
     }
 }
@@ -104,23 +116,23 @@ fn opts(profile: &str) -> Options<'static> {
 fn second_run_does_nothing_and_one_change_reruns_only_its_descendants() {
     let (d, m) = setup("stale");
     let n = AtomicUsize::new(0);
-    let r = reproduce(&m, &opts("quick"), &fake(&m, &n, None)).unwrap();
+    let r = reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
     assert_eq!(ran(&r), vec!["analyze", "ens-a", "ens-b", "fig"]);
     // Topological order: ens-a before analyze before fig.
     let pos = |s: &str| r.iter().position(|x| x.stage == s).unwrap();
     assert!(pos("ens-a") < pos("analyze") && pos("analyze") < pos("fig"));
-    let r = reproduce(&m, &opts("quick"), &fake(&m, &n, None)).unwrap();
+    let r = reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
     assert!(ran(&r).is_empty(), "{r:?}");
     assert_eq!(n.load(Ordering::SeqCst), 4);
     std::fs::write(d.join("sweeps/a.toml"), "x = 3").unwrap();
-    let r = reproduce(&m, &opts("quick"), &fake(&m, &n, None)).unwrap();
+    let r = reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
     assert_eq!(ran(&r), vec!["analyze", "ens-a", "fig"]);
     // A deleted output reruns that stage (and, since its output changed, what reads it).
     std::fs::remove_file(d.join("figures/a.txt")).unwrap();
-    let r = reproduce(&m, &opts("quick"), &fake(&m, &n, None)).unwrap();
+    let r = reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
     assert_eq!(ran(&r), vec!["fig"]);
     // Another profile changes every stage's parameters.
-    let r = reproduce(&m, &opts("paper"), &fake(&m, &n, None)).unwrap();
+    let r = reproduce(&m, &opts("paper"), &fake(&n, None)).unwrap();
     assert_eq!(ran(&r).len(), 4);
 }
 
@@ -128,7 +140,7 @@ fn second_run_does_nothing_and_one_change_reruns_only_its_descendants() {
 fn code_version_change_reruns_that_kind_only() {
     let (_d, m) = setup("code");
     let n = AtomicUsize::new(0);
-    reproduce(&m, &opts("quick"), &fake(&m, &n, None)).unwrap();
+    reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
     let o = Options {
         code_version: &|k: &str| {
             if k == "figure" {
@@ -139,7 +151,7 @@ fn code_version_change_reruns_that_kind_only() {
         },
         ..opts("quick")
     };
-    let r = reproduce(&m, &o, &fake(&m, &n, None)).unwrap();
+    let r = reproduce(&m, &o, &fake(&n, None)).unwrap();
     assert_eq!(ran(&r), vec!["fig"]);
 }
 
@@ -153,7 +165,7 @@ fn interrupted_run_resumes_where_it_stopped() {
             jobs: 1,
             ..opts("quick")
         },
-        &fake(&m, &n, Some("analyze")),
+        &fake(&n, Some("analyze")),
     )
     .unwrap_err();
     assert!(
@@ -161,7 +173,7 @@ fn interrupted_run_resumes_where_it_stopped() {
         "{e}"
     );
     assert!(e.to_string().contains("stage \"analyze\" failed"), "{e}");
-    let r = reproduce(&m, &opts("quick"), &fake(&m, &n, None)).unwrap();
+    let r = reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
     let again = ran(&r);
     assert!(again.contains(&"analyze".to_string()) && again.contains(&"fig".to_string()));
     assert!(
@@ -180,12 +192,12 @@ fn dry_run_reports_without_running() {
             dry_run: true,
             ..opts("quick")
         },
-        &fake(&m, &n, None),
+        &fake(&n, None),
     )
     .unwrap();
     assert_eq!(ran(&r).len(), 4);
     assert_eq!(n.load(Ordering::SeqCst), 0);
-    assert!(!m.lock_path().exists());
+    assert!(!m.lock_path("quick", None).exists());
 }
 
 #[test]
@@ -228,7 +240,7 @@ fn bad_manifests_name_the_stage() {
             profile: "huge",
             ..opts("quick")
         },
-        &fake(&m, &n, None),
+        &fake(&n, None),
     )
     .unwrap_err();
     assert!(
@@ -313,4 +325,236 @@ fn manifest_messages_keep_their_text() {
         e.starts_with("/nonexistent/m.toml: cannot read manifest: "),
         "{e}"
     );
+}
+
+/// [`MANIFEST`] with the quick profile writing to `scratch/quick` beside `pipelines/`.
+fn with_workdir(d: &Path) -> Manifest {
+    let p = d.join("pipelines/paper.toml");
+    let text = MANIFEST.replace(
+        "[profile.quick]\n",
+        "[profile.quick]\nworkdir = \"../scratch/quick\"\n",
+    );
+    std::fs::write(&p, text).unwrap();
+    load(&p).unwrap()
+}
+
+#[test]
+fn each_profile_keeps_its_own_lock() {
+    let (d, _) = setup("locks");
+    let m = with_workdir(&d);
+    let n = AtomicUsize::new(0);
+    assert_eq!(
+        ran(&reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap()).len(),
+        4
+    );
+    assert_eq!(
+        ran(&reproduce(&m, &opts("paper"), &fake(&n, None)).unwrap()).len(),
+        4
+    );
+    let r = reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
+    assert!(ran(&r).is_empty(), "quick after paper: {r:?}");
+    assert_eq!(
+        m.lock_path("quick", m.workdir("quick", None).as_deref()),
+        d.join("pipelines/../scratch/quick/paper.quick.lock")
+    );
+    assert!(d.join("scratch/quick/paper.quick.lock").is_file());
+    assert!(d.join("pipelines/paper.paper.lock").is_file());
+    assert!(!d.join("pipelines/paper.lock").exists());
+    // The workdir is where, not what: it is not one of the profile's values.
+    assert!(!m.profiles["quick"].contains_key("workdir"));
+
+    // `lock = "PATH"` names the locks' stem and place.
+    let p = d.join("pipelines/paper.toml");
+    let m = parse(&format!("lock = \"state/run.lock\"\n{MANIFEST}"), &p).unwrap();
+    assert_eq!(
+        m.lock_path("quick", None),
+        d.join("pipelines/state/run.quick.lock")
+    );
+    assert_eq!(
+        m.lock_path("quick", Some(Path::new("/w"))),
+        Path::new("/w/run.quick.lock")
+    );
+    let e = parse(
+        &MANIFEST.replace("[profile.quick]\n", "[profile.quick]\nworkdir = 1\n"),
+        &p,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("profile \"quick\": workdir must be a path"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_workdir_takes_the_outputs_and_the_inputs_stages_make() {
+    let (d, _) = setup("workdir");
+    // A stage reading a file inside another stage's output directory, and a source.
+    let p = d.join("pipelines/paper.toml");
+    let extra = "\n[[stage]]\nname = \"peek\"\nkind = \"figure\"\n\
+                 inputs = [\"runs/a/data\", \"sweeps/b.toml\"]\noutputs = [\"figures/peek.txt\"]\n";
+    let text = MANIFEST.replace(
+        "[profile.quick]\n",
+        "[profile.quick]\nworkdir = \"../scratch/quick\"\n",
+    ) + extra;
+    std::fs::write(&p, &text).unwrap();
+    let m = load(&p).unwrap();
+    let n = AtomicUsize::new(0);
+    let read = Mutex::new(BTreeMap::new());
+    let r = reproduce(&m, &opts("quick"), &recording(&n, None, Some(&read))).unwrap();
+    assert_eq!(ran(&r).len(), 5);
+    let pos = |s: &str| r.iter().position(|x| x.stage == s).unwrap();
+    assert!(pos("ens-a") < pos("peek"), "{r:?}");
+    let w = d.join("pipelines/../scratch/quick");
+    let root = d.join("pipelines/..");
+    let read = read.into_inner().unwrap();
+    assert_eq!(read["ens-a"], [root.join("sweeps/a.toml")]);
+    assert_eq!(read["analyze"], [w.join("runs/a")]);
+    assert_eq!(read["fig"], [w.join("tables/a.csv")]);
+    assert_eq!(
+        read["peek"],
+        [w.join("runs/a/data"), root.join("sweeps/b.toml")]
+    );
+    for f in [
+        "runs/a/data",
+        "runs/b/data",
+        "tables/a.csv",
+        "figures/a.txt",
+        "figures/peek.txt",
+    ] {
+        assert!(
+            d.join("scratch/quick").join(f).is_file(),
+            "{f} not in workdir"
+        );
+    }
+    for f in ["runs", "tables", "figures"] {
+        assert!(!d.join(f).exists(), "{f} written to the root");
+    }
+    // A changed source reruns its chain in the workdir.
+    std::fs::write(d.join("sweeps/b.toml"), "x = 5").unwrap();
+    let r = reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
+    assert_eq!(ran(&r), ["ens-b", "peek"]);
+
+    // `Options::workdir` redirects a profile that writes to the root, with its lock.
+    let other = d.join("elsewhere");
+    let o = Options {
+        workdir: Some(&other),
+        ..opts("paper")
+    };
+    assert_eq!(ran(&reproduce(&m, &o, &fake(&n, None)).unwrap()).len(), 5);
+    assert!(other.join("figures/peek.txt").is_file());
+    assert!(other.join("paper.paper.lock").is_file());
+    assert!(!d.join("pipelines/paper.paper.lock").exists());
+    assert!(!d.join("runs").exists());
+
+    // A missing source still names the manifest, the stage and where it was looked for.
+    let e = parse(&text.replace("sweeps/b.toml", "sweeps/gone.toml"), &p)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(&p.display().to_string())
+            && e.contains("stage \"ens-b\"")
+            && e.contains(&root.join("sweeps/gone.toml").display().to_string()),
+        "{e}"
+    );
+}
+
+#[test]
+fn only_runs_the_named_stages_and_what_they_need() {
+    let (_d, m) = setup("only");
+    let n = AtomicUsize::new(0);
+    let only = ["analyze".to_string()];
+    let r = reproduce(
+        &m,
+        &Options {
+            only: &only,
+            ..opts("quick")
+        },
+        &fake(&n, None),
+    )
+    .unwrap();
+    assert_eq!(ran(&r), ["analyze", "ens-a"]);
+    assert_eq!(r.len(), 2, "unselected stages reported: {r:?}");
+    // Fresh upstream stages are reported, not rerun.
+    let only = ["fig".to_string(), "ens-a".to_string()];
+    let r = reproduce(
+        &m,
+        &Options {
+            only: &only,
+            ..opts("quick")
+        },
+        &fake(&n, None),
+    )
+    .unwrap();
+    assert_eq!(ran(&r), ["fig"]);
+    assert_eq!(r.len(), 3);
+    assert_eq!(n.load(Ordering::SeqCst), 3);
+
+    let unknown = |name: &str| {
+        let only = [name.to_string()];
+        reproduce(
+            &m,
+            &Options {
+                only: &only,
+                ..opts("quick")
+            },
+            &fake(&n, None),
+        )
+        .unwrap_err()
+    };
+    let e = unknown("anlyze");
+    assert!(
+        matches!(&e, Error::UnknownStage { close, .. } if close == &["analyze"]),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .ends_with("no stage \"anlyze\"; did you mean: analyze"),
+        "{e}"
+    );
+    let e = unknown("ens").to_string();
+    assert!(e.ends_with("did you mean: ens-a, ens-b"), "{e}");
+    let e = unknown("plot").to_string();
+    assert!(
+        e.ends_with("no stage \"plot\"; the manifest defines: fig, analyze, ens-a, ens-b"),
+        "{e}"
+    );
+}
+
+#[test]
+fn paper_takes_over_the_old_shared_lock() {
+    let (d, _) = setup("adopt");
+    let m = with_workdir(&d);
+    let n = AtomicUsize::new(0);
+    let (new, old) = (
+        d.join("pipelines/paper.paper.lock"),
+        d.join("pipelines/paper.lock"),
+    );
+    // What an older version left: the paper run's hashes in the shared lock.
+    reproduce(&m, &opts("paper"), &fake(&n, None)).unwrap();
+    std::fs::rename(&new, &old).unwrap();
+    // Other profiles, and paper writing elsewhere, leave it alone.
+    reproduce(&m, &opts("quick"), &fake(&n, None)).unwrap();
+    let elsewhere = d.join("elsewhere");
+    let o = Options {
+        workdir: Some(&elsewhere),
+        dry_run: true,
+        ..opts("paper")
+    };
+    assert_eq!(ran(&reproduce(&m, &o, &fake(&n, None)).unwrap()).len(), 4);
+    assert!(old.is_file() && !new.exists());
+    // A dry run reads it in place.
+    let o = Options {
+        dry_run: true,
+        ..opts("paper")
+    };
+    let r = reproduce(&m, &o, &fake(&n, None)).unwrap();
+    assert!(ran(&r).is_empty(), "{r:?}");
+    assert!(old.is_file() && !new.exists());
+    // A run takes it over: nothing is recomputed.
+    let before = n.load(Ordering::SeqCst);
+    let r = reproduce(&m, &opts("paper"), &fake(&n, None)).unwrap();
+    assert!(ran(&r).is_empty(), "{r:?}");
+    assert_eq!(n.load(Ordering::SeqCst), before);
+    assert!(new.is_file() && !old.exists());
 }
