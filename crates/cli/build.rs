@@ -21,6 +21,7 @@ fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
 fn main() {
     for krate in [
         "sim", "scene", "h5", "ensemble", "accuracy", "analysis", "report", "figures", "pipeline",
+        "stats", "claims",
     ] {
         let dir = Path::new("..").join(krate);
         println!("cargo::rerun-if-changed={}", dir.join("src").display());

@@ -19,22 +19,10 @@ pub fn mean_se(v: &[f64]) -> (f64, f64) {
     (mean, (var / n).sqrt())
 }
 
-/// Wilson score 95 % interval for `k` successes out of `n`: `(p_hat, lo, hi)`.
-///
-/// Why Wilson and not p +- 1.96 sqrt(p(1-p)/n): the normal interval collapses to zero width at
-/// p = 0 or 1 and leaves [0, 1] for small n, exactly the regime of rare gaits and rare escapes.
-/// With n = 0 everything is NaN (no information).
+/// Wilson score 95 % interval for `k` successes out of `n`: `(p_hat, lo, hi)`
+/// ([`linkbots_stats::wilson`] at z = 1.96, the level of every table's `_lo`/`_hi` columns).
 pub fn wilson(k: usize, n: usize) -> (f64, f64, f64) {
-    if n == 0 {
-        return (f64::NAN, f64::NAN, f64::NAN);
-    }
-    let (k, n) = (k as f64, n as f64);
-    let p = k / n;
-    let z2 = Z95 * Z95;
-    let denom = 1.0 + z2 / n;
-    let centre = (p + z2 / (2.0 * n)) / denom;
-    let half = Z95 / denom * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
-    (p, (centre - half).max(0.0), (centre + half).min(1.0))
+    linkbots_stats::wilson(k, n, Z95)
 }
 
 /// One step of a Kaplan-Meier curve: at `time`, `events` of the `at_risk` runs had the event

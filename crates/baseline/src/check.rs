@@ -2,11 +2,11 @@
 //! print the verdict.
 
 use crate::error::{Error, Stale};
-use crate::hypothesis::{fisher_exact, holm, normal_p, z_means, z_proportions};
 use crate::measure::{Measured, SeedSet, SweepRun, identify, measure};
 use crate::perturb::Perturbation;
 use crate::spec::Spec;
 use crate::store::{self, Baseline, History, StatRecord};
+use linkbots_stats::{fisher_exact, holm, normal_p, z_means, z_proportions};
 use std::path::PathBuf;
 use std::time::Instant;
 

@@ -12,7 +12,7 @@
 //!    computes every statistic with the analysis crate's Rust API.
 //! 3. [`store`]: the baseline file (`data/baseline/baseline.toml`): values, SEs, counts, seeds,
 //!    fingerprints of the sweeps and scenes, code version and why it was last updated.
-//! 4. [`hypothesis`]: two-sample tests (Fisher's exact test for probabilities, a z test for
+//! 4. `linkbots_stats`: two-sample tests (Fisher's exact test for probabilities, a z test for
 //!    means) and Holm's step-down correction for the family-wise false-alarm rate.
 //! 5. [`check`]: check versus baseline, the table and the verdict.
 //!
@@ -24,7 +24,6 @@
 
 pub mod check;
 pub mod error;
-pub mod hypothesis;
 pub mod measure;
 pub mod perturb;
 pub mod spec;

@@ -5,6 +5,7 @@ mod analyze_cmd;
 mod audit_cmd;
 mod bench;
 mod check_cmd;
+mod claims_cmd;
 mod ensemble_cmd;
 mod figures;
 mod inspect_cmd;
@@ -169,6 +170,9 @@ enum Command {
     /// Re-run the CI-sized check ensemble with seeds disjoint from the baseline's and compare
     /// every statistic with data/baseline (Holm-corrected tests); fails on a difference.
     Check(check_cmd::CheckArgs),
+    /// Evaluate the paper's claims (pipelines/claims.toml) over the analysis tables: writes
+    /// reports/claims.md and the CSVs, or prints some claims' rows (`--only`).
+    Claims(claims_cmd::ClaimsArgs),
     /// Regenerate the stored baseline of `linkbots check` (`baseline update --reason "..."`).
     Baseline(check_cmd::BaselineArgs),
     /// Fit D_t, D_r and v0 to a measured MSD curve (CSV: lag, msd[, se]) and print them as a
@@ -351,6 +355,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Calibrate { csv } => analyze_cmd::calibrate(&csv),
         Command::Check(a) => check_cmd::check(a),
         Command::Baseline(a) => check_cmd::baseline(a),
+        Command::Claims(a) => claims_cmd::run(a),
     }
 }
 

@@ -18,7 +18,12 @@ fn code_version(kind: &str) -> String {
             env!("LINKBOTS_CODE_SCENE"),
             env!("LINKBOTS_CODE_ACCURACY"),
         ],
-        "analyze" => &[env!("LINKBOTS_CODE_ANALYSIS"), env!("LINKBOTS_CODE_H5")],
+        "analyze" => &[
+            env!("LINKBOTS_CODE_ANALYSIS"),
+            env!("LINKBOTS_CODE_H5"),
+            env!("LINKBOTS_CODE_ENSEMBLE"),
+            env!("LINKBOTS_CODE_STATS"),
+        ],
         // The figure registry lives in this binary (figures.rs), so its own hash is part of the
         // version: editing a caption or a figure reruns the figures, not the ensembles.
         "figure" => &[
@@ -28,6 +33,11 @@ fn code_version(kind: &str) -> String {
             FIGURES_CODE,
         ],
         "index" => &[FIGURES_CODE],
+        "claims" => &[
+            env!("LINKBOTS_CODE_CLAIMS"),
+            env!("LINKBOTS_CODE_STATS"),
+            env!("LINKBOTS_CODE_ANALYSIS"),
+        ],
         _ => &["unknown"],
     };
     parts.join("-")
@@ -94,6 +104,9 @@ fn run_stage(
             }
             let seeds =
                 number(param(st, profile_name, profile, "seeds"), st, "seeds")?.map(|s| s as u64);
+            if let Some(scheme) = param(st, profile_name, profile, "scheme") {
+                set_scheme(&mut doc, scheme);
+            }
             let edited = doc.to_string();
             let sweep = linkbots_ensemble::sweep::parse(&edited, &path, seeds)
                 .map_err(|e| e.to_string())?;
@@ -175,8 +188,14 @@ fn run_stage(
                 .ok_or_else(|| format!("stage \"{}\" (index) needs an output", st.name))?;
             crate::figures::index(ins, out, profile_name)
         }
+        "claims" => {
+            // inputs: the claims file, then every tables directory it reads (one parent: the
+            // tables root); `compare` inputs after `tables = N` entries are another reading's
+            // tables (e.g. the literal scheme). outputs: the page and the CSV.
+            crate::claims_cmd::stage(st, ins, outs, profile_name)
+        }
         other => Err(format!(
-            "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index",
+            "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index, claims",
             st.name
         )),
     }
@@ -194,6 +213,29 @@ pub struct Run<'a> {
     pub workdir: Option<&'a Path>,
     /// `--only`: these stages and what they depend on.
     pub only: &'a [String],
+}
+
+/// An ensemble stage's `scheme = "paper"`: every point of the sweep runs that integrator
+/// scheme (the literal reading of the paper, docs/model.md), as a one-value grid axis or a key
+/// of each listed point. The sweep file stays the one source of the scene and its parameters.
+fn set_scheme(doc: &mut toml::Table, scheme: Value) {
+    let set = |t: &mut toml::Table, v: Value| {
+        let it = t
+            .entry("integrator")
+            .or_insert_with(|| Value::Table(toml::Table::new()));
+        if let Value::Table(it) = it {
+            it.insert("scheme".into(), v);
+        }
+    };
+    if let Some(Value::Table(grid)) = doc.get_mut("grid") {
+        set(grid, Value::Array(vec![scheme]));
+    } else if let Some(Value::Array(points)) = doc.get_mut("point") {
+        for p in points.iter_mut() {
+            if let Value::Table(t) = p {
+                set(t, scheme.clone());
+            }
+        }
+    }
 }
 
 /// Runs (or, with `dry_run`, lists) the stale stages of a manifest. First says where the profile

@@ -251,6 +251,8 @@ pub(super) fn end_states(p: &PointData, g: &Geometry, nw: usize, ends: &[f64], r
             }
             if !openings.is_empty() {
                 runs[r].push(s("gap_outcome", "failed"));
+                runs[r].push(f("gap_offset_cm", f64::NAN));
+                runs[r].push(f("gap_aligned", f64::NAN));
             }
             if p.chains == 2 {
                 runs[r].push(s("two_chain_outcome", "failed"));
@@ -278,6 +280,10 @@ pub(super) fn end_states(p: &PointData, g: &Geometry, nw: usize, ends: &[f64], r
                 (false, false) => "slid away",
             };
             runs[r].push(s("gap_outcome", outcome));
+            let offset = approach_offset(p, r, &openings, d);
+            runs[r].push(f("gap_offset_cm", offset.map_or(f64::NAN, |(o, _)| o)));
+            let aligned = offset.map_or(f64::NAN, |(o, gap)| f64::from(o.abs() <= (gap - d) / 2.0));
+            runs[r].push(f("gap_aligned", aligned));
         }
         if p.chains == 2 {
             let outcome = match (t[0], t[1]) {
@@ -289,6 +295,29 @@ pub(super) fn end_states(p: &PointData, g: &Geometry, nw: usize, ends: &[f64], r
             runs[r].push(s("two_chain_outcome", outcome));
         }
     }
+}
+
+/// Where the centre bot of chain 0 meets a wall with a gap (Fig 3A: "the alignment ... or
+/// misalignment of the center bot with the gap"): at the first frame its centre is within a
+/// bot diameter of a gapped wall's line, its signed distance along the wall from the middle of
+/// that wall's opening, with the opening's width. `None` when it never comes that close.
+fn approach_offset(
+    p: &PointData,
+    r: usize,
+    openings: &[([f64; 2], [f64; 2], f64)],
+    d: f64,
+) -> Option<(f64, f64)> {
+    (0..p.frames).find_map(|k| {
+        let q = p.centre_at(r, k, 0);
+        if !q[0].is_finite() {
+            return None;
+        }
+        openings.iter().find_map(|(m, u, gap)| {
+            let (rx, ry) = (q[0] - m[0], q[1] - m[1]);
+            let across = rx * u[1] - ry * u[0];
+            (across.abs() <= d).then(|| (rx * u[0] + ry * u[1], *gap))
+        })
+    })
 }
 
 /// `barrier_outcome` at walls without a gap (broken walls, Fig 3C): `passed` (a passage time),

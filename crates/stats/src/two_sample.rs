@@ -1,41 +1,11 @@
-//! Two-sample tests and the family-wise correction.
+//! Two-sample tests: a difference of two means or of two proportions.
 //!
 //! - Probabilities (k of n runs): **Fisher's exact test**, two-sided (the p-value sums every
-//!   table with the same margins that is at most as likely as the observed one). Why exact: the
-//!   interesting probabilities are often near 0 or 1 (a gait that almost never happens), where
-//!   the two-proportion z test's normal approximation is anti-conservative. Being discrete, it is
-//!   conservative: the false-alarm rate is at most the nominal one.
+//!   table with the same margins that is at most as likely as the observed one). Being
+//!   discrete, it is conservative: the false-alarm rate is at most the nominal one.
 //! - Means over runs (speeds, MSD): a **two-sample z test**, z = (now - base) / sqrt(se_b^2 +
 //!   se_n^2); the SEs are across independent runs and the samples have hundreds of runs, so the
 //!   normal approximation holds (central limit theorem).
-//! - The family: **Holm's step-down** procedure at level alpha. It keeps the probability of
-//!   one or more false alarms at most alpha under any dependence between the statistics (several
-//!   come from the same runs), like Bonferroni, and rejects at least as often.
-
-/// Complementary error function (Numerical Recipes `erfcc`, Chebyshev fit, relative error
-/// < 1.2e-7 everywhere): enough for p-values compared with thresholds of order 1e-3.
-pub fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let poly = -z * z - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98
-                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
-    let r = t * poly.exp();
-    if x >= 0.0 { r } else { 2.0 - r }
-}
-
-/// Two-sided p-value of a standard normal z.
-pub fn normal_p(z: f64) -> f64 {
-    if z.is_nan() {
-        return f64::NAN;
-    }
-    erfc(z.abs() / std::f64::consts::SQRT_2).min(1.0)
-}
 
 /// z of a difference of two means with independent standard errors; 0 when both SEs are 0 and
 /// the means agree, infinite when they are 0 and the means differ.
@@ -91,33 +61,9 @@ pub fn fisher_exact(k1: u64, n1: u64, k2: u64, n2: u64) -> f64 {
     p.min(1.0)
 }
 
-/// Holm-adjusted p-values (same order as `p`): reject statistic i at family-wise level alpha
-/// iff `adjusted[i] <= alpha`. NaN p-values count as 1.
-pub fn holm(p: &[f64]) -> Vec<f64> {
-    let m = p.len();
-    let mut idx: Vec<usize> = (0..m).collect();
-    let val = |i: usize| if p[i].is_nan() { 1.0 } else { p[i] };
-    idx.sort_by(|&a, &b| val(a).total_cmp(&val(b)).then(a.cmp(&b)));
-    let mut out = vec![1.0; m];
-    let mut running: f64 = 0.0;
-    for (rank, &i) in idx.iter().enumerate() {
-        let adj = ((m - rank) as f64 * val(i)).min(1.0);
-        running = running.max(adj);
-        out[i] = running;
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn normal_p_known_values() {
-        assert!((normal_p(1.959_963_985) - 0.05).abs() < 1e-6);
-        assert!((normal_p(-2.575_829_3) - 0.01).abs() < 1e-6);
-        assert!((normal_p(0.0) - 1.0).abs() < 1e-6);
-    }
 
     #[test]
     fn fisher_matches_the_tea_tasting_table() {
@@ -126,16 +72,6 @@ mod tests {
         // 10/10 against 0/10: p = 2 / C(20, 10) = 1.0825e-5.
         assert!((fisher_exact(10, 10, 0, 10) - 1.082_509e-5).abs() < 1e-9);
         assert!((fisher_exact(0, 100, 0, 100) - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn holm_step_down() {
-        // m = 4: sorted 0.01, 0.02, 0.03, 0.5 -> 0.04, 0.06, 0.06, 0.5.
-        let a = holm(&[0.03, 0.01, 0.5, 0.02]);
-        let want = [0.06, 0.04, 0.5, 0.06];
-        for (x, w) in a.iter().zip(want) {
-            assert!((x - w).abs() < 1e-12, "{a:?}");
-        }
     }
 
     #[test]

@@ -1,0 +1,165 @@
+//! The report: `reports/claims.md` (one row per claim, the paper's words beside the verdict)
+//! and `reports/claims.csv` (every number, for scripts and the CI comparison).
+
+use crate::error::Error;
+use crate::{Evaluated, Evaluation};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// A column of the report: a label (the model reading, e.g. `default` or `literal`) and its
+/// evaluation of the same claims.
+pub struct Column<'a> {
+    /// The label.
+    pub label: &'a str,
+    /// Where its tables came from and how many seeds (one line, for the header).
+    pub source: &'a str,
+    /// The evaluation.
+    pub evaluation: &'a Evaluation,
+}
+
+fn num(x: f64) -> String {
+    if !x.is_finite() {
+        return "-".into();
+    }
+    let a = x.abs();
+    if a != 0.0 && !(1e-3..1e4).contains(&a) {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+fn cell(e: &Evaluated) -> String {
+    let o = &e.outcome;
+    let interval = if o.interval.0.is_finite() {
+        format!(" [{}, {}]", num(o.interval.0), num(o.interval.1))
+    } else {
+        String::new()
+    };
+    format!(
+        "{}{interval}, n = {} | {} / {} | **{}**",
+        num(o.estimate),
+        o.n,
+        num(e.p_support_holm),
+        num(e.p_contra_holm),
+        e.verdict.word()
+    )
+}
+
+fn escape(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+/// The markdown page: a summary per column, then one row per claim of the first column with
+/// the other columns' verdicts beside it.
+pub fn markdown(columns: &[Column], generated_by: &str) -> String {
+    let mut s = String::from("# The paper's claims, tested\n\n");
+    let _ = writeln!(
+        s,
+        "{generated_by}; do not edit by hand. The claims, their thresholds and margins are pre-registered in `pipelines/claims.toml`; the tests, their error rates and every later change to a claim are in `docs/claims.md`.\n"
+    );
+    for c in columns {
+        let (r, x, u) = c.evaluation.counts();
+        let _ = writeln!(
+            s,
+            "- **{}** ({}): {} claims: **{r} reproduced, {x} contradicted, {u} not resolved** (Holm, family-wise error rate {} for each verdict).",
+            c.label,
+            c.source,
+            c.evaluation.claims.len(),
+            c.evaluation.alpha
+        );
+    }
+    s.push_str("\nEach row: the claim and the paper's words; the statistic; its estimate with a two-sided 1 - alpha interval (for equivalences the 1 - 2 alpha interval of the least favourable comparison; none for a trend's z) and the runs it uses; the Holm-adjusted p-values against the claim (support) and for it (contradiction); the verdict.\n\n");
+    let first = match columns.first() {
+        Some(c) => c,
+        None => return s,
+    };
+    let mut head = String::from("| claim | paper | statistic |");
+    let mut rule = String::from("|---|---|---|");
+    for c in columns {
+        let _ = write!(
+            head,
+            " {0}: estimate | {0}: p support / contra | {0}: verdict |",
+            c.label
+        );
+        rule.push_str("---|---|---|");
+    }
+    let _ = writeln!(s, "{head}\n{rule}");
+    for (i, e) in first.evaluation.claims.iter().enumerate() {
+        let c = &e.claim;
+        let _ = write!(
+            s,
+            "| `{}` ([figure](figures/{}.png)) | {}: \"{}\" | {} |",
+            c.id,
+            c.figure,
+            escape(&c.panel),
+            escape(&c.quote),
+            escape(&e.outcome.statistic)
+        );
+        for col in columns {
+            match col.evaluation.claims.iter().find(|x| x.claim.id == c.id) {
+                Some(x) => {
+                    let _ = write!(s, " {} |", cell(x));
+                }
+                None => s.push_str(" - | - | not evaluated |"),
+            }
+        }
+        s.push('\n');
+        let _ = i;
+    }
+    s.push_str("\n## Details\n\n");
+    for e in &first.evaluation.claims {
+        let _ = writeln!(
+            s,
+            "- `{}`: {} Numbers: {}.",
+            e.claim.id,
+            escape(&e.claim.why),
+            escape(&e.outcome.detail)
+        );
+    }
+    s
+}
+
+/// The CSV of one evaluation: every claim's numbers.
+pub fn csv(e: &Evaluation) -> String {
+    let mut s = String::from(
+        "id,statistic,estimate,lo,hi,n,p_support,p_contra,p_support_holm,p_contra_holm,verdict\n",
+    );
+    for x in &e.claims {
+        let o = &x.outcome;
+        let q = |t: &str| format!("\"{}\"", t.replace('"', "\"\""));
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            x.claim.id,
+            q(&o.statistic),
+            o.estimate,
+            o.interval.0,
+            o.interval.1,
+            o.n,
+            o.p_support,
+            o.p_contra,
+            x.p_support_holm,
+            x.p_contra_holm,
+            x.verdict.word()
+        );
+    }
+    s
+}
+
+/// Writes `text` to `path` through a temporary file, so a failed write leaves the old report.
+pub fn write(path: &Path, text: &str) -> Result<(), Error> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|source| Error::Write {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+    }
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, text)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|source| Error::Write {
+            path: path.to_path_buf(),
+            source,
+        })
+}

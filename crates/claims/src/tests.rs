@@ -1,0 +1,444 @@
+//! Synthetic tables built to give each verdict of each kind of claim, the error rate of the
+//! tests under their null hypotheses, and the errors a bad claims file gets.
+
+use crate::{Verdict, evaluate, parse};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// A scratch tables root, removed on drop.
+struct Root(PathBuf);
+
+impl Root {
+    fn new(tag: &str) -> Root {
+        let p = std::env::temp_dir().join(format!("linkbots-claims-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).expect("scratch dir");
+        Root(p)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    /// A table whose points have one parameter `x` and whose runs have an `outcome` (yes/no
+    /// from counts) and a `speed` (given values): `points` = (x, yes, no, speeds).
+    fn table(&self, name: &str, points: &[(f64, usize, usize, Vec<f64>)]) {
+        let dir = self.0.join(name);
+        std::fs::create_dir_all(&dir).expect("table dir");
+        let mut p = String::from("point,point_name,x,runs\n");
+        let mut r = String::from("point,seed_index,status,outcome,speed,gait\n");
+        for (i, (x, yes, no, speeds)) in points.iter().enumerate() {
+            let n = (yes + no).max(speeds.len());
+            let _ = writeln!(p, "{i},p{i},{x},{n}");
+            for s in 0..n {
+                let outcome = if s < *yes {
+                    "yes"
+                } else if s < yes + no {
+                    "no"
+                } else {
+                    ""
+                };
+                let speed = speeds.get(s).map_or(String::new(), |v| v.to_string());
+                let gait = if s % 3 == 0 {
+                    "translation"
+                } else {
+                    "stationary"
+                };
+                let _ = writeln!(r, "{i},{s},0,{outcome},{speed},{gait}");
+            }
+        }
+        std::fs::write(dir.join("points.csv"), p).expect("points");
+        std::fs::write(dir.join("runs.csv"), r).expect("runs");
+    }
+
+    fn file(&self, table: &str, name: &str, text: &str) {
+        let dir = self.0.join(table);
+        std::fs::create_dir_all(&dir).expect("table dir");
+        std::fs::write(dir.join(name), text).expect("file");
+    }
+}
+
+impl Drop for Root {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+const HEAD: &str = "quote = \"q\"\npanel = \"Fig 0\"\nfigure = \"f\"\nwhy = \"w\"\n";
+
+fn verdicts(root: &Root, claims: &str) -> Vec<(String, Verdict)> {
+    let text = format!("alpha = 0.05\n{claims}");
+    let spec = parse(&text, Path::new("claims.toml")).expect("spec parses");
+    let e = evaluate(&spec, root.path(), &[]).expect("evaluates");
+    e.claims
+        .into_iter()
+        .map(|c| (c.claim.id, c.verdict))
+        .collect()
+}
+
+fn want(got: &[(String, Verdict)], expected: &[(&str, Verdict)]) {
+    for (id, v) in expected {
+        let g = got.iter().find(|(i, _)| i == id).map(|x| x.1);
+        assert_eq!(g, Some(*v), "claim {id}: {got:?}");
+    }
+}
+
+fn noisy(n: usize, mean: f64, spread: f64, seed: u64) -> Vec<f64> {
+    // A deterministic, roughly uniform spread around `mean` (xorshift64).
+    let mut s = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    (0..n)
+        .map(|_| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            mean + spread * ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+        })
+        .collect()
+}
+
+#[test]
+fn probability_gives_each_verdict() {
+    let root = Root::new("prob");
+    root.table("high", &[(1.0, 900, 100, vec![])]);
+    root.table("low", &[(1.0, 100, 900, vec![])]);
+    root.table("near", &[(1.0, 27, 23, vec![])]);
+    let c = |id: &str, t: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"probability\"\ntable = \"{t}\"\nselect = {{}}\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
+        )
+    };
+    let got = verdicts(&root, &(c("r", "high") + &c("x", "low") + &c("u", "near")));
+    want(
+        &got,
+        &[
+            ("r", Verdict::Reproduced),
+            ("x", Verdict::Contradicted),
+            ("u", Verdict::NotResolved),
+        ],
+    );
+}
+
+#[test]
+fn probability_combines_points_each_and_any() {
+    let root = Root::new("combine");
+    // One point far above 0.5, one far below.
+    root.table("mixed", &[(1.0, 950, 50, vec![]), (2.0, 50, 950, vec![])]);
+    let c = |id: &str, combine: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"probability\"\ntable = \"mixed\"\nselect = {{ x = [1, 2] }}\nevent = [\"outcome == yes\"]\nabove = 0.5\ncombine = \"{combine}\"\n"
+        )
+    };
+    let got = verdicts(
+        &root,
+        &(c("each", "each") + &c("any", "any") + &c("pooled", "pooled")),
+    );
+    want(
+        &got,
+        &[
+            ("each", Verdict::Contradicted),
+            ("any", Verdict::Reproduced),
+            ("pooled", Verdict::NotResolved),
+        ],
+    );
+}
+
+#[test]
+fn ordering_gives_each_verdict() {
+    let root = Root::new("order");
+    root.table(
+        "t",
+        &[
+            (1.0, 300, 200, noisy(500, 5.0, 1.0, 1)),
+            (2.0, 150, 350, noisy(500, 4.0, 1.0, 2)),
+            (3.0, 300, 200, noisy(500, 5.0, 1.0, 3)),
+        ],
+    );
+    let c = |id: &str, a: f64, b: f64, what: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"ordering\"\na = {{ table = \"t\", select = {{ x = {a} }} }}\nb = {{ table = \"t\", select = {{ x = {b} }} }}\n{what}\n"
+        )
+    };
+    let ev = "event = [\"outcome == yes\"]";
+    let val = "value = \"speed\"";
+    let claims = c("r", 1.0, 2.0, ev)
+        + &c("x", 2.0, 1.0, ev)
+        + &c("u", 1.0, 3.0, ev)
+        + &c("rv", 1.0, 2.0, val)
+        + &c("xv", 2.0, 3.0, val)
+        + &c("uv", 1.0, 3.0, val);
+    let got = verdicts(&root, &claims);
+    want(
+        &got,
+        &[
+            ("r", Verdict::Reproduced),
+            ("x", Verdict::Contradicted),
+            ("u", Verdict::NotResolved),
+            ("rv", Verdict::Reproduced),
+            ("xv", Verdict::Contradicted),
+            ("uv", Verdict::NotResolved),
+        ],
+    );
+}
+
+#[test]
+fn trend_gives_each_verdict() {
+    let root = Root::new("trend");
+    root.table(
+        "rising",
+        &[
+            (1.0, 20, 80, vec![]),
+            (2.0, 50, 50, vec![]),
+            (3.0, 80, 20, vec![]),
+        ],
+    );
+    root.table(
+        "flat",
+        &[
+            (1.0, 50, 50, vec![]),
+            (2.0, 50, 50, vec![]),
+            (3.0, 50, 50, vec![]),
+        ],
+    );
+    root.table(
+        "speeds",
+        &[
+            (15.0, 0, 0, noisy(200, 7.0, 1.0, 4)),
+            (45.0, 0, 0, noisy(200, 5.0, 1.0, 5)),
+            (75.0, 0, 0, noisy(200, 3.0, 1.0, 6)),
+        ],
+    );
+    let c = |id: &str, t: &str, dir: &str, what: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"trend\"\ntable = \"{t}\"\nselect = {{}}\nalong = \"x\"\n{what}\ndirection = \"{dir}\"\n"
+        )
+    };
+    let ev = "event = [\"outcome == yes\"]";
+    let claims = c("r", "rising", "increasing", ev)
+        + &c("x", "rising", "decreasing", ev)
+        + &c("u", "flat", "increasing", ev)
+        + &c("rv", "speeds", "decreasing", "value = \"speed\"");
+    let got = verdicts(&root, &claims);
+    want(
+        &got,
+        &[
+            ("r", Verdict::Reproduced),
+            ("x", Verdict::Contradicted),
+            ("u", Verdict::NotResolved),
+            ("rv", Verdict::Reproduced),
+        ],
+    );
+}
+
+/// Only each point's first mode of a kind counts (the later, smaller flapping modes here fall).
+#[test]
+fn trend_of_a_shape_mode_uses_the_weighted_slope() {
+    let root = Root::new("mode");
+    root.table(
+        "m",
+        &[
+            (15.0, 1, 0, vec![]),
+            (45.0, 1, 0, vec![]),
+            (75.0, 1, 0, vec![]),
+        ],
+    );
+    root.file(
+        "m",
+        "shape_modes.csv",
+        "point,mode,kind,per_run_amplitude_cm,per_run_amplitude_se\n0,0,flapping,1.0,0.05\n0,1,breathing,9.0,0.05\n1,0,flapping,1.5,0.05\n1,1,breathing,5.0,0.05\n2,0,flapping,2.0,0.05\n2,1,breathing,1.0,0.05\n0,2,flapping,0.9,0.001\n1,2,flapping,0.5,0.001\n2,2,flapping,0.1,0.001\n",
+    );
+    let c = |id: &str, kind: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"trend\"\ntable = \"m\"\nselect = {{}}\nalong = \"x\"\nmode = \"{kind}\"\ndirection = \"increasing\"\n"
+        )
+    };
+    let got = verdicts(&root, &(c("flap", "flapping") + &c("breath", "breathing")));
+    want(
+        &got,
+        &[
+            ("flap", Verdict::Reproduced),
+            ("breath", Verdict::Contradicted),
+        ],
+    );
+}
+
+#[test]
+fn equivalence_gives_each_verdict() {
+    let root = Root::new("equiv");
+    root.table(
+        "e",
+        &[
+            (7.0, 1000, 1000, vec![]),
+            (9.0, 1020, 980, vec![]),
+            (11.0, 1800, 200, vec![]),
+            (13.0, 30, 20, vec![]),
+        ],
+    );
+    let c = |id: &str, levels: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"equivalence\"\ntables = [\"e\"]\nselect = {{ x = {levels} }}\nacross = \"x\"\nreference = 7\nevent = [\"outcome == yes\"]\nmargin = 0.1\n"
+        )
+    };
+    let got = verdicts(
+        &root,
+        &(c("r", "[7, 9]") + &c("x", "[7, 11]") + &c("u", "[7, 13]")),
+    );
+    want(
+        &got,
+        &[
+            ("r", Verdict::Reproduced),
+            ("x", Verdict::Contradicted),
+            ("u", Verdict::NotResolved),
+        ],
+    );
+}
+
+#[test]
+fn range_of_the_msd_exponent_gives_each_verdict() {
+    let root = Root::new("range");
+    for (t, slope, rel) in [
+        ("ballistic", 2.0, 0.01),
+        ("diffusive", 1.0, 0.01),
+        ("noisy", 1.9, 0.5),
+    ] {
+        root.table(t, &[(1.0, 1, 0, vec![])]);
+        let mut msd = String::from("point,lag_frames,lag_s,msd,msd_se,runs\n");
+        for (k, lag) in [0.01f64, 0.05].iter().enumerate() {
+            let m = 64.0 * lag.powf(slope);
+            let _ = writeln!(msd, "0,{},{lag},{m},{},1000", k + 1, rel * m);
+        }
+        root.file(t, "msd.csv", &msd);
+    }
+    let c = |id: &str, t: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"range\"\ntable = \"{t}\"\nselect = {{}}\nstatistic = {{ msd_exponent = [0.01, 0.05] }}\nrange = [1.75, 2.25]\n"
+        )
+    };
+    let got = verdicts(
+        &root,
+        &(c("r", "ballistic") + &c("x", "diffusive") + &c("u", "noisy")),
+    );
+    want(
+        &got,
+        &[
+            ("r", Verdict::Reproduced),
+            ("x", Verdict::Contradicted),
+            ("u", Verdict::NotResolved),
+        ],
+    );
+}
+
+/// Under each test's null hypothesis at its boundary, "reproduced" comes at most alpha of the
+/// time: 400 replicate tables of a probability exactly at the threshold and of no trend.
+#[test]
+fn false_reproduction_rate_is_at_most_alpha() {
+    let (reps, n) = (400, 200usize);
+    let mut s = 0x1234_5678_9abc_def1u64;
+    let mut uniform = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut prob_hits, mut trend_hits) = (0, 0);
+    for _ in 0..reps {
+        let k = (0..n).filter(|_| uniform() < 0.3).count() as u64;
+        if linkbots_stats::binomial_at_least(k, n as u64, 0.3) <= 0.05 {
+            prob_hits += 1;
+        }
+        let groups: Vec<Vec<f64>> = (0..3)
+            .map(|_| {
+                (0..n)
+                    .map(|_| if uniform() < 0.4 { 1.0 } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        if linkbots_stats::jonckheere(&groups).p(true) <= 0.05 {
+            trend_hits += 1;
+        }
+    }
+    // alpha = 0.05 of 400 is 20; 3 binomial SEs above it is 33.
+    assert!(prob_hits <= 33, "{prob_hits}");
+    assert!(trend_hits <= 33, "{trend_hits}");
+    // ... and the trend test is not dead: it rejects at a nominal rate, not never.
+    assert!(trend_hits >= 8, "{trend_hits}");
+}
+
+#[test]
+fn bad_claims_get_errors_that_name_the_claim_and_field() {
+    let root = Root::new("errors");
+    root.table("t", &[(1.0, 10, 10, vec![])]);
+    let run = |claim: &str| -> String {
+        let text = format!("alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}{claim}");
+        match parse(&text, Path::new("claims.toml")) {
+            Err(e) => e.to_string(),
+            Ok(spec) => match evaluate(&spec, root.path(), &[]) {
+                Err(e) => e.to_string(),
+                Ok(_) => "ok".into(),
+            },
+        }
+    };
+    let e = run("kind = \"probability\"\ntable = \"t\"\nevent = [\"nope == 1\"]\nabove = 0.5\n");
+    assert!(
+        e.contains("c1") && e.contains("nope") && e.contains("runs.csv"),
+        "{e}"
+    );
+    let e = run(
+        "kind = \"probability\"\ntable = \"t\"\nselect = { x = 5 }\nevent = [\"outcome == yes\"]\nabove = 0.5\n",
+    );
+    assert!(e.contains("no point matches"), "{e}");
+    let e = run("kind = \"guess\"\ntable = \"t\"\n");
+    assert!(
+        e.contains("kind") && e.contains("probability, ordering"),
+        "{e}"
+    );
+    let e =
+        run("kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 1.5\n");
+    assert!(e.contains("(0, 1)"), "{e}");
+    let e = run("kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome yes\"]\nabove = 0.5\n");
+    assert!(e.contains("event") && e.contains("not a condition"), "{e}");
+    let e = run(
+        "kind = \"probability\"\ntable = \"missing\"\nevent = [\"outcome == yes\"]\nabove = 0.5\n",
+    );
+    assert!(e.contains("missing") && e.contains("points.csv"), "{e}");
+    let e = run(
+        "kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 0.5\ntypo = 1\n",
+    );
+    assert!(e.contains("typo"), "{e}");
+    let spec = parse(
+        &format!("alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 0.5\n"),
+        Path::new("claims.toml"),
+    )
+    .expect("parses");
+    let e = evaluate(&spec, root.path(), &["c2".into()]).expect_err("unknown id");
+    assert!(e.to_string().contains("c2") && e.to_string().contains("c1"));
+}
+
+#[test]
+fn the_report_has_a_row_per_claim_and_the_counts() {
+    let root = Root::new("report");
+    root.table("t", &[(1.0, 900, 100, vec![])]);
+    let text = format!(
+        "alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
+    );
+    let spec = parse(&text, Path::new("claims.toml")).expect("parses");
+    let e = evaluate(&spec, root.path(), &[]).expect("evaluates");
+    let md = crate::report::markdown(
+        &[crate::report::Column {
+            label: "default",
+            source: "test tables",
+            evaluation: &e,
+        }],
+        "Generated by a test",
+    );
+    assert!(
+        md.contains("1 reproduced, 0 contradicted, 0 not resolved"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| `c1` ([figure](figures/f.png)) | Fig 0: \"q\""),
+        "{md}"
+    );
+    let csv = crate::report::csv(&e);
+    assert_eq!(csv.lines().count(), 2);
+    assert!(csv.contains(",reproduced"));
+}
