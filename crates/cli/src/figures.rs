@@ -26,6 +26,9 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
     ("gait-traces", "Fig 2C ii", gaits::gait_traces),
     ("gait-phase", "Fig 2C iii", gaits::gait_phase),
     ("gait-n-l", "Fig 2C iii (N, L)", gaits::gait_n_l),
+    ("gait-n", "Figs S5, S7 (N = 3-31)", gaits::gait_n),
+    ("gait-theta-s", "Fig S6", gaits::gait_theta_s),
+    ("no-constraint", "Fig S2", gaits::no_constraint),
     ("gap-trajectories", "Fig 3A", gap::gap_trajectories),
     ("gap-passage", "Fig 3A", gap::gap_passage),
     (
@@ -53,6 +56,11 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
     ),
     ("curved-leaving", "Fig 3D", curved::curved_leaving),
     ("transport", "Fig 4A", transport::transport),
+    (
+        "transport-size",
+        "Fig 4A (d_obj 1.5-15 cm)",
+        transport::transport_size,
+    ),
     (
         "transport-snapshots",
         "Fig 4A",

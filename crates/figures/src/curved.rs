@@ -140,21 +140,31 @@ pub fn curved_leaving(c: &Inputs) -> Result<Figure, Error> {
             ens.len()
         )));
     }
-    let designs = ens[0].len();
-    let mut series = Vec::new();
-    for k in 0..designs {
-        let mut x = Vec::new();
-        let mut y = Vec::new();
-        let mut lo = Vec::new();
-        let mut hi = Vec::new();
-        for (t, e) in tables.iter().zip(&ens) {
-            let Some(p) = e.get(k) else { continue };
-            x.push(arc_radius(p) / p.d());
-            y.push(t.points.num(k, "leave_surface_prob"));
-            lo.push(t.points.num(k, "leave_surface_prob_lo"));
-            hi.push(t.points.num(k, "leave_surface_prob_hi"));
+    // One series per design, over every (table, ensemble) pair and every point in it: a table
+    // may hold one radius (curved-r2) or several (curved-radius).
+    let mut by_design: Vec<(String, Vec<[f64; 4]>)> = Vec::new();
+    let mut points = 0;
+    for (t, e) in tables.iter().zip(&ens) {
+        for (k, p) in e.iter().enumerate() {
+            points += 1;
+            let name = design(p);
+            let row = [
+                arc_radius(p) / p.d(),
+                t.points.num(k, "leave_surface_prob"),
+                t.points.num(k, "leave_surface_prob_lo"),
+                t.points.num(k, "leave_surface_prob_hi"),
+            ];
+            match by_design.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, v)) => v.push(row),
+                None => by_design.push((name, vec![row])),
+            }
         }
-        series.push(ErrorSeries::new(design(&ens[0][k]), x, y, lo, hi));
+    }
+    let mut series = Vec::new();
+    for (name, mut rows) in by_design {
+        rows.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        let col = |i: usize| rows.iter().map(|r| r[i]).collect::<Vec<f64>>();
+        series.push(ErrorSeries::new(name, col(0), col(1), col(2), col(3)));
     }
     dodge(&mut series);
     let runs = tables.iter().map(Tables::runs_per_point).min().unwrap_or(0);
@@ -174,7 +184,7 @@ pub fn curved_leaving(c: &Inputs) -> Result<Figure, Error> {
                   the run (Kaplan-Meier from first touch, 95 % intervals; series shifted slightly along x \
          so the whiskers do not overlap), against the obstacle radius in bot diameters, for the \
          three designs. {}",
-            size_note(runs, designs * tables.len(), true)
+            size_note(runs, points, true)
         ),
     ))
 }

@@ -187,3 +187,102 @@ pub fn gait_n_l(c: &Inputs) -> Result<Figure, Error> {
         ),
     ))
 }
+
+/// Gait probabilities over two point columns of one table, as phase-diagram cells.
+fn gait_cells(t: &Tables, x: &str, y: &str) -> Result<Vec<PhaseCell>, Error> {
+    t.points.need(x)?;
+    t.points.need(y)?;
+    Ok((0..t.points.rows.len())
+        .map(|r| PhaseCell {
+            x: t.points.num(r, x),
+            y: t.points.num(r, y),
+            probabilities: GAITS
+                .iter()
+                .map(|g| t.points.num(r, &format!("p_{g}")))
+                .collect(),
+        })
+        .collect())
+}
+
+/// Fig S6: the side notch angle theta_s acting like alpha_s. Inputs: `[tables/gaits-theta-s]`.
+pub fn gait_theta_s(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    let cells = gait_cells(&t, "linkbot0.theta_s", "linkbot0.alpha_s")?;
+    let runs = t.runs_per_point();
+    let tc = t.points.num(0, "linkbot0.theta_c");
+    let plot = phase_plot(
+        format!(
+            "Gait probabilities vs θs, θc = {} ({runs} runs per cell)",
+            deg(tc)
+        ),
+        Axis::new("side notch angle θs", "deg"),
+        Axis::new("side spread αs", "deg"),
+        cells,
+    );
+    Ok(Figure::new(
+        plot,
+        format!(
+            "θs acts like αs: gait probabilities at a wall along the side notch angle θs \
+             at θc = {}, N = {}: a larger θs frees the side bots' rotation as a larger αs does \
+             (Fig 2C iii). {}",
+            deg(tc),
+            fmt_num(t.points.num(0, "linkbot0.n")),
+            size_note(runs, t.points.rows.len(), true)
+        ),
+    ))
+}
+
+/// Fig S5 over Table 1's whole range of N. Inputs: `[tables/gaits-n]`.
+pub fn gait_n(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    let cells = gait_cells(&t, "linkbot0.n", "linkbot0.alpha_s")?;
+    let runs = t.runs_per_point();
+    let [tc, a] = ["linkbot0.theta_c", "linkbot0.alpha_s"].map(|k| t.points.num(0, k));
+    let plot = phase_plot(
+        format!(
+            "Gait probabilities vs N = 3-31, θc = {}, αs = {} ({runs} runs per cell)",
+            deg(tc),
+            deg(a)
+        ),
+        Axis::dimensionless("bots per chain N"),
+        Axis::new("side spread αs", "deg"),
+        cells,
+    );
+    Ok(Figure::new(
+        plot,
+        format!(
+            "A weak effect of N: gait probabilities at a wall over Table 1's range of \
+             chain lengths N = 3-31 (θc = {}, θs = {}, αs = {}, the wall scene's link length). {}",
+            deg(tc),
+            deg(t.points.num(0, "linkbot0.theta_s")),
+            deg(a),
+            size_note(runs, t.points.rows.len(), true)
+        ),
+    ))
+}
+
+/// Fig S2: links at 180 deg against a constrained design. Inputs: `[tables/no-constraint]`.
+pub fn no_constraint(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    let cells = gait_cells(&t, "linkbot0.theta_c", "linkbot0.theta_s")?;
+    let runs = t.runs_per_point();
+    let plot = phase_plot(
+        format!("Gaits with and without angular constraints ({runs} runs per cell)"),
+        Axis::new("centre notch angle θc", "deg"),
+        Axis::new("side notch angle θs", "deg"),
+        cells,
+    );
+    Ok(Figure::new(
+        plot,
+        format!(
+            "No angular constraint: gait probabilities at a wall of the chain whose links \
+             impose no angular constraint (θc = θs = 180°) beside a constrained design (θc = {}, \
+             θs = {}), N = {}, αs = {}. {}",
+            deg(t.points.num(1, "linkbot0.theta_c")),
+            deg(t.points.num(1, "linkbot0.theta_s")),
+            fmt_num(t.points.num(0, "linkbot0.n")),
+            deg(t.points.num(0, "linkbot0.alpha_s")),
+            size_note(runs, t.points.rows.len(), true)
+        ),
+    ))
+}

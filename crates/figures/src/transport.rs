@@ -13,10 +13,25 @@ use linkbots_report::{
 /// Inputs: `[tables/transport]`.
 pub fn transport(c: &Inputs) -> Result<Figure, Error> {
     let t = Tables::read(c.input(0)?)?;
+    transport_of(&t, "Transport of a disc", "")
+}
+
+/// Table 1's object sizes, 1.5-15 cm. Inputs: `[tables/transport-size]`.
+pub fn transport_size(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    transport_of(
+        &t,
+        "Transport of discs of 1.5-15 cm",
+        "Over Table 1's object diameters d_obj = 1.5-15 cm: ",
+    )
+}
+
+/// The transport classes of every point of a table as stacked bars.
+fn transport_of(t: &Tables, title: &str, lead: &str) -> Result<Figure, Error> {
     t.points.need("p_push")?;
     let classes = ["push", "pull", "pass", "wrap", "none"];
     let d = t.points.num(0, "physics.d");
-    let mut conds = class_conditions(&t, &classes, |r| {
+    let mut conds = class_conditions(t, &classes, |r| {
         format!(
             "N{} α{} d{}",
             fmt_num(t.points.num(r, "linkbot0.n")),
@@ -50,7 +65,7 @@ pub fn transport(c: &Inputs) -> Result<Figure, Error> {
     bottom_whiskers(&mut sorted);
     let runs = t.runs_per_point();
     let fig = StackedProbabilities {
-        title: format!("Transport of a disc ({runs} runs per condition)"),
+        title: format!("{title} ({runs} runs per condition)"),
         x: Axis::dimensionless("chain N, side spread αs (deg), disc diameter d_obj / d"),
         y: prob_axis(),
         outcomes: classes.iter().map(|s| s.to_string()).collect(),
@@ -59,7 +74,7 @@ pub fn transport(c: &Inputs) -> Result<Figure, Error> {
     Ok(Figure::new(
         Plot::StackedProbabilities(fig),
         format!(
-            "Transport class of a mobile disc (push, pull, pass, wrap, or no contact) over the chain \
+            "{lead}Transport class of a mobile disc (push, pull, pass, wrap, or no contact) over the chain \
          length N, the side spread αs and the disc diameter d_obj (in bot diameters d = {} cm), \
                   θc = {}; whiskers: Wilson 95 % interval of push. Classes use the centre bot only \
          (`docs/analysis.md`, Transport). {}",
