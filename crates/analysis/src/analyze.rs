@@ -254,7 +254,12 @@ fn round_sig(v: f64) -> f64 {
 /// Analyses one point. Errors (one line, naming the file) for an explicitly requested analysis
 /// that does not apply, and for MSD lags the runs are too short for.
 pub fn analyze_point(p: &PointData, o: &Options) -> Result<PointOut, Error> {
-    let file = p.path.display().to_string();
+    // The point file's name within its ensemble directory, not its path: the tables must not
+    // depend on where the study lives (the paper profile regenerates them bit for bit).
+    let file = p.path.file_name().map_or_else(
+        || p.path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
     let na = |why: NotApplicable| Error::NotApplicable {
         file: p.path.clone(),
         why,
