@@ -360,7 +360,7 @@ impl fmt::Display for Error {
             ),
             Error::PerturbUsage { text } => write!(
                 f,
-                "--perturb {text:?}: expected PATH+X, PATH-X, PATH*X or PATH=VALUE, e.g. linkbot.0.theta_c+3, physics.d_r*2, linkbot.0.inverted=[\"left_end\"]"
+                "--perturb {text:?}: expected PATH+X, PATH-X, PATH*X or PATH=VALUE, e.g. linkbot.0.theta_c+3, linkbot.*.alpha_s+3 (every link-bot), physics.d_r*2, linkbot.0.inverted=[\"left_end\"]"
             ),
             Error::Perturb { text, problem } => {
                 write!(f, "--perturb {text}: ")?;

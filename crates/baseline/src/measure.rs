@@ -1,10 +1,14 @@
 //! Running the check ensemble with one seed set and measuring every statistic of the spec with
-//! the analysis crate (`linkbots_analysis::analyze::analyze_point`, `msd::ensemble_msd`).
+//! the analysis crate (`linkbots_analysis::analyze::analyze_point`, `msd::ensemble_msd`): from
+//! the point row (gaits, passage, channel speed, transport, leaving a curved surface, shape
+//! modes), the run rows (the two-chain end states) or the tracks (MSD).
 
 use crate::error::Error;
 use crate::perturb::{Perturbation, apply};
-use crate::spec::{Measure, Spec, Stat};
-use linkbots_analysis::analyze::{Analysis, Options as AnalysisOptions, V, analyze_point};
+use crate::spec::{Measure, Spec, Stat, two_chain_label};
+use linkbots_analysis::analyze::{
+    Analysis, Options as AnalysisOptions, PointOut, V, analyze_point,
+};
 use linkbots_analysis::msd::ensemble_msd;
 use linkbots_analysis::point::{PointData, load};
 use linkbots_ensemble::store::point_path;
@@ -146,8 +150,10 @@ pub fn measure(
                 });
             }
         }
+        let written = sweep.seeds;
         sweep.seeds = seeds.seeds.unwrap_or(sweep.seeds * seeds.factor);
         sweep.base_seed = seeds.base_seed;
+        sweep.full_tracks = scaled_full_tracks(sweep.full_tracks, written, sweep.seeds);
         let scene_file = sweep.scene_file.display().to_string();
         let scene_name = sweep
             .scene_file
@@ -176,8 +182,13 @@ pub fn measure(
             for &i in &here {
                 let a = match spec.stats[i].measure {
                     Measure::Gait(_) | Measure::GaitMean(_) => Some(Analysis::Gait),
-                    Measure::Passage | Measure::ChannelSpeed => Some(Analysis::Escape),
+                    Measure::Passage
+                    | Measure::ChannelSpeed
+                    | Measure::TwoChain(_)
+                    | Measure::LeaveSurface
+                    | Measure::ArcLength => Some(Analysis::Escape),
                     Measure::Transport(_) => Some(Analysis::Transport),
+                    Measure::ShapeAmplitude(_) => Some(Analysis::Shape),
                     Measure::Msd(_) => None,
                 };
                 if let Some(a) = a
@@ -186,17 +197,17 @@ pub fn measure(
                     only.push(a);
                 }
             }
-            let row = if only.is_empty() {
-                Vec::new()
+            let out = if only.is_empty() {
+                PointOut::default()
             } else {
                 let o = AnalysisOptions {
                     only,
                     ..AnalysisOptions::default()
                 };
-                analyze_point(&data, &o)?.point
+                analyze_point(&data, &o)?
             };
             for i in here {
-                values[i] = Some(one(&spec.stats[i], &data, &row, &file)?);
+                values[i] = Some(one(&spec.stats[i], &data, &out, &file)?);
             }
         }
         let r = SweepRun {
@@ -223,6 +234,19 @@ pub fn measure(
     Ok((out, runs))
 }
 
+/// The full-chain tracks of a sweep run with `now` seeds instead of the `written` ones: the same
+/// fraction of the runs (rounded up), so a sweep that keeps every run's tracks (`full_tracks =
+/// seeds`, what the shape-mode statistics need) keeps them for every run of the baseline's 4x
+/// larger and the tests' reduced seed sets too.
+pub fn scaled_full_tracks(full_tracks: u64, written: u64, now: u64) -> u64 {
+    if written == 0 {
+        return full_tracks;
+    }
+    let scaled =
+        (u128::from(full_tracks.min(written)) * u128::from(now)).div_ceil(u128::from(written));
+    u64::try_from(scaled).unwrap_or(u64::MAX)
+}
+
 fn col(row: &[(String, V)], name: &str) -> Option<f64> {
     row.iter()
         .find(|(k, _)| k == name)
@@ -233,8 +257,22 @@ fn col(row: &[(String, V)], name: &str) -> Option<f64> {
         })
 }
 
-/// One statistic from the point's analysis row (or, for the MSD, its tracks).
-fn one(s: &Stat, data: &PointData, row: &[(String, V)], file: &str) -> Result<Measured, Error> {
+/// k of n runs, with the binomial SE.
+fn proportion(name: &str, k: u64, n: u64) -> Measured {
+    let p = if n > 0 { k as f64 / n as f64 } else { f64::NAN };
+    Measured {
+        name: name.to_string(),
+        value: p,
+        se: (p * (1.0 - p) / n as f64).sqrt(),
+        n,
+        k: Some(k),
+    }
+}
+
+/// One statistic from the point's analysis row, its run rows (the two-chain end states) or, for
+/// the MSD, its tracks.
+fn one(s: &Stat, data: &PointData, out: &PointOut, file: &str) -> Result<Measured, Error> {
+    let row = &out.point;
     let missing = |c: &str| Error::NoColumn {
         file: file.to_string(),
         stat: s.name.clone(),
@@ -245,30 +283,50 @@ fn one(s: &Stat, data: &PointData, row: &[(String, V)], file: &str) -> Result<Me
     let get = |c: &str| col(row, c).ok_or_else(|| missing(c));
     let count = |k: &str, n: &str| -> Result<Measured, Error> {
         let (k, n) = (get(k)?.max(0.0) as u64, get(n)?.max(0.0) as u64);
-        let p = if n > 0 { k as f64 / n as f64 } else { f64::NAN };
-        Ok(Measured {
-            name: s.name.clone(),
-            value: p,
-            se: (p * (1.0 - p) / n as f64).sqrt(),
-            n,
-            k: Some(k),
-        })
+        Ok(proportion(&s.name, k, n))
     };
-    let mean = |c: &str, n: f64| -> Result<Measured, Error> {
+    let mean_se = |c: &str, se: &str, n: f64| -> Result<Measured, Error> {
         Ok(Measured {
             name: s.name.clone(),
             value: get(c)?,
-            se: get(&format!("{c}_se"))?,
+            se: get(se)?,
             n: n.max(0.0) as u64,
             k: None,
         })
     };
+    let mean = |c: &str, n: f64| mean_se(c, &format!("{c}_se"), n);
     match &s.measure {
         Measure::Gait(g) => count(&format!("n_{g}"), "gait_classified"),
         Measure::GaitMean(c) => mean(c, get("gait_classified")?),
         Measure::Passage => count("passage_events", "passage_runs"),
         Measure::ChannelSpeed => mean("channel_speed", get("ok_runs")?),
         Measure::Transport(c) => count(&format!("n_{c}"), "transport_runs"),
+        Measure::TwoChain(key) => {
+            let label = two_chain_label(key);
+            let outcomes: Vec<&str> = out
+                .runs
+                .iter()
+                .filter_map(|r| {
+                    r.iter().find_map(|(k, v)| match v {
+                        V::S(t) if k == "two_chain_outcome" => Some(t.as_str()),
+                        _ => None,
+                    })
+                })
+                .collect();
+            if outcomes.is_empty() {
+                return Err(missing("two_chain_outcome"));
+            }
+            let n = outcomes.iter().filter(|&&o| o != "failed").count() as u64;
+            let k = outcomes.iter().filter(|&&o| o == label).count() as u64;
+            Ok(proportion(&s.name, k, n))
+        }
+        Measure::LeaveSurface => count("leave_surface_events", "leave_surface_runs"),
+        Measure::ArcLength => mean("arc_length_before_leaving_cm", get("leave_surface_events")?),
+        Measure::ShapeAmplitude(kind) => mean_se(
+            &format!("{kind}_amplitude_cm"),
+            &format!("{kind}_amplitude_se"),
+            get("shape_runs")?,
+        ),
         Measure::Msd(lag_s) => {
             let dtf = data.frame_dt();
             let lag = (lag_s / dtf).round() as usize;
@@ -307,4 +365,19 @@ fn one(s: &Stat, data: &PointData, row: &[(String, V)], file: &str) -> Result<Me
 /// The default spec location relative to the repository root.
 pub fn default_spec() -> &'static Path {
     Path::new("pipelines/check/check.toml")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn full_tracks_keep_their_fraction_of_the_runs() {
+        assert_eq!(scaled_full_tracks(512, 512, 2048), 2048);
+        assert_eq!(scaled_full_tracks(512, 512, 256), 256);
+        assert_eq!(scaled_full_tracks(0, 1024, 4096), 0);
+        assert_eq!(scaled_full_tracks(2, 1000, 4000), 8);
+        assert_eq!(scaled_full_tracks(1, 1000, 10), 1);
+        assert_eq!(scaled_full_tracks(5000, 1024, 4096), 4096);
+    }
 }

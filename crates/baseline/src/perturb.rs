@@ -4,6 +4,8 @@
 //! without editing engine code, so a perturbation edits the resolved scene of every sweep point
 //! after the sweep applied its values, exactly as a changed default or a changed kernel would
 //! change the physics: `linkbot.0.theta_c+3`, `physics.d_r*2`, `linkbot.0.inverted=["left_end"]`.
+//! A `*` segment stands for every entry of the list or table there (`linkbot.*.alpha_s+3`: every
+//! link-bot of the scene, as a changed default would; `wall.*.arc.radius*1.05`: every arc wall).
 //! The edited scene goes through the scene crate's validation like any scene. Fingerprints are
 //! taken before perturbing, so the check compares the perturbed runs with the baseline as if
 //! the code had changed.
@@ -36,10 +38,19 @@ pub struct Perturbation {
 }
 
 impl Perturbation {
-    /// Parses `PATH+X`, `PATH-X`, `PATH*X` or `PATH=TOML_VALUE`.
+    /// Parses `PATH+X`, `PATH-X`, `PATH*X` or `PATH=TOML_VALUE`; a segment of PATH may be `*`
+    /// (every entry there), told from the `*` operator by the dots around it.
     pub fn parse(s: &str) -> Result<Perturbation, Error> {
-        let end = s
-            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
+        let b = s.as_bytes();
+        let end = (0..b.len())
+            .find(|&i| {
+                let c = b[i];
+                let wildcard = c == b'*'
+                    && i > 0
+                    && b[i - 1] == b'.'
+                    && b.get(i + 1).is_some_and(|&n| n == b'.');
+                !(c.is_ascii_alphanumeric() || c == b'_' || c == b'.' || wildcard)
+            })
             .unwrap_or(s.len());
         let (path, rest) = s.split_at(end);
         let usage = || Error::PerturbUsage {
@@ -66,6 +77,36 @@ impl Perturbation {
             text: s.to_string(),
         })
     }
+}
+
+/// The concrete paths of `path` in `doc`: every `*` segment replaced by each index of the list
+/// (or key of the table) there; none when the list is missing or empty.
+fn expand(doc: &Table, path: &str) -> Vec<String> {
+    let mut out = vec![String::new()];
+    for seg in path.split('.') {
+        let mut next = Vec::new();
+        for pre in &out {
+            let join = |s: &str| {
+                if pre.is_empty() {
+                    s.to_string()
+                } else {
+                    format!("{pre}.{s}")
+                }
+            };
+            if seg == "*" {
+                let keys: Vec<String> = match get(doc, pre) {
+                    Some(Value::Array(a)) => (0..a.len()).map(|i| i.to_string()).collect(),
+                    Some(Value::Table(t)) => t.keys().cloned().collect(),
+                    _ => Vec::new(),
+                };
+                next.extend(keys.iter().map(|k| join(k)));
+            } else {
+                next.push(join(seg));
+            }
+        }
+        out = next;
+    }
+    out
 }
 
 fn get<'a>(doc: &'a Table, path: &str) -> Option<&'a Value> {
@@ -105,46 +146,13 @@ pub fn apply(
     let mut doc = point.scene_doc.clone();
     let mut applied = Vec::new();
     for p in perturbations {
-        let container = p.path.rsplit_once('.').map_or("", |(c, _)| c);
-        let global = matches!(p.path.split('.').next(), Some("physics" | "integrator"));
-        if !global && !container.is_empty() && get(&doc, container).is_none() {
-            continue;
+        let mut hit = false;
+        for path in expand(&doc, &p.path) {
+            hit |= apply_one(&mut doc, p, &path, scene_file)?;
         }
-        let new = match (&p.op, get(&doc, &p.path)) {
-            (Op::Set(v), _) => v.clone(),
-            (op, current) => {
-                let x = match current {
-                    Some(Value::Float(f)) => *f,
-                    Some(Value::Integer(i)) => *i as f64,
-                    Some(v) => {
-                        return Err(Error::Perturb {
-                            text: p.text.clone(),
-                            problem: PerturbProblem::NotANumber {
-                                path: p.path.clone(),
-                                found: v.type_str(),
-                            },
-                        });
-                    }
-                    None => default_value(&p.path).ok_or_else(|| Error::Perturb {
-                        text: p.text.clone(),
-                        problem: PerturbProblem::Missing {
-                            scene_file: scene_file.to_string(),
-                            path: p.path.clone(),
-                        },
-                    })?,
-                };
-                Value::Float(match op {
-                    Op::Add(d) => x + d,
-                    Op::Mul(m) => x * m,
-                    Op::Set(_) => x,
-                })
-            }
-        };
-        set_path(&mut doc, &p.path, new).map_err(|m| Error::Perturb {
-            text: p.text.clone(),
-            problem: PerturbProblem::Set(m),
-        })?;
-        applied.push(p.text.clone());
+        if hit {
+            applied.push(p.text.clone());
+        }
     }
     if applied.is_empty() {
         return Ok(applied);
@@ -160,6 +168,56 @@ pub fn apply(
     point.scene_text = text;
     point.scene = scene;
     Ok(applied)
+}
+
+/// Applies `p` at the concrete `path` (no `*`); false when the scene does not have what the path
+/// points into (skipped).
+fn apply_one(
+    doc: &mut Table,
+    p: &Perturbation,
+    path: &str,
+    scene_file: &str,
+) -> Result<bool, Error> {
+    let container = path.rsplit_once('.').map_or("", |(c, _)| c);
+    let global = matches!(path.split('.').next(), Some("physics" | "integrator"));
+    if !global && !container.is_empty() && get(doc, container).is_none() {
+        return Ok(false);
+    }
+    let new = match (&p.op, get(doc, path)) {
+        (Op::Set(v), _) => v.clone(),
+        (op, current) => {
+            let x = match current {
+                Some(Value::Float(f)) => *f,
+                Some(Value::Integer(i)) => *i as f64,
+                Some(v) => {
+                    return Err(Error::Perturb {
+                        text: p.text.clone(),
+                        problem: PerturbProblem::NotANumber {
+                            path: path.to_string(),
+                            found: v.type_str(),
+                        },
+                    });
+                }
+                None => default_value(path).ok_or_else(|| Error::Perturb {
+                    text: p.text.clone(),
+                    problem: PerturbProblem::Missing {
+                        scene_file: scene_file.to_string(),
+                        path: path.to_string(),
+                    },
+                })?,
+            };
+            Value::Float(match op {
+                Op::Add(d) => x + d,
+                Op::Mul(m) => x * m,
+                Op::Set(_) => x,
+            })
+        }
+    };
+    set_path(doc, path, new).map_err(|m| Error::Perturb {
+        text: p.text.clone(),
+        problem: PerturbProblem::Set(m),
+    })?;
+    Ok(true)
 }
 
 #[cfg(test)]
@@ -186,6 +244,38 @@ mod tests {
         assert!(matches!(p.op, Op::Set(Value::Array(_))));
         for bad in ["theta_c", "+3", "physics.d_r*x", "a.b=", "physics.d_r/2"] {
             assert!(Perturbation::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_star_segment_is_every_entry() {
+        let p = Perturbation::parse("linkbot.*.theta_c*2").unwrap();
+        assert_eq!(
+            (p.path.as_str(), &p.op),
+            ("linkbot.*.theta_c", &Op::Mul(2.0))
+        );
+        let p = Perturbation::parse("wall.*.arc.radius+0.1").unwrap();
+        assert_eq!(p.path, "wall.*.arc.radius");
+        for bad in ["*.d_r+1", "linkbot.*", "linkbot.0.*+3"] {
+            assert!(Perturbation::parse(bad).is_err(), "{bad}");
+        }
+        let doc: Table = "[[linkbot]]\nn = 15\n[[linkbot]]\nn = 7\n[physics]\nd_r = 2.0\n"
+            .parse()
+            .unwrap();
+        assert_eq!(
+            expand(&doc, "linkbot.*.theta_c"),
+            ["linkbot.0.theta_c", "linkbot.1.theta_c"]
+        );
+        assert_eq!(expand(&doc, "physics.d_r"), ["physics.d_r"]);
+        assert!(expand(&doc, "wall.*.arc.radius").is_empty());
+        let mut d = doc.clone();
+        let p = Perturbation::parse("linkbot.*.theta_c+3").unwrap();
+        for path in expand(&doc, &p.path) {
+            assert!(apply_one(&mut d, &p, &path, "scene.toml").unwrap());
+        }
+        for i in 0..2 {
+            let t = get(&d, &format!("linkbot.{i}.theta_c")).unwrap();
+            assert_eq!(t.as_float(), Some(23.0), "chain {i}: default 20 + 3");
         }
     }
 

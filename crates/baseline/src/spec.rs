@@ -21,6 +21,21 @@ pub enum Measure {
     Transport(String),
     /// MSD of chain 0's centre bot at this lag (s).
     Msd(f64),
+    /// Fraction of the non-failed runs of a two-chain barrier scene with this end state
+    /// (`two_chain_outcome`: `both`, `neither`, `chain_0_only`, `chain_1_only`).
+    TwoChain(String),
+    /// Fraction of the runs that touched an arc obstacle and left its surface within the run.
+    LeaveSurface,
+    /// Mean arc length travelled along an arc obstacle before leaving it (runs that left).
+    ArcLength,
+    /// Mean per-run RMS amplitude of chain 0's strongest shape mode of this kind (`breathing`,
+    /// `flapping`), from its full-chain tracks.
+    ShapeAmplitude(String),
+}
+
+/// The `two_chain_outcome` label of a [`Measure::TwoChain`] key.
+pub fn two_chain_label(key: &str) -> String {
+    key.replace('_', " ")
 }
 
 impl Measure {
@@ -28,7 +43,11 @@ impl Measure {
     pub fn is_proportion(&self) -> bool {
         matches!(
             self,
-            Measure::Gait(_) | Measure::Passage | Measure::Transport(_)
+            Measure::Gait(_)
+                | Measure::Passage
+                | Measure::Transport(_)
+                | Measure::TwoChain(_)
+                | Measure::LeaveSurface
         )
     }
 
@@ -41,6 +60,10 @@ impl Measure {
             Measure::ChannelSpeed => "channel_speed".into(),
             Measure::Transport(c) => format!("p_{c}"),
             Measure::Msd(l) => format!("msd@{l}s"),
+            Measure::TwoChain(o) => format!("p_{o}"),
+            Measure::LeaveSurface => "p_leave_surface".into(),
+            Measure::ArcLength => "arc_length_before_leaving".into(),
+            Measure::ShapeAmplitude(k) => format!("{k}_amplitude"),
         }
     }
 }
@@ -98,7 +121,7 @@ struct RawStat {
 }
 
 /// The measures a `[[stat]]` may name, as listed in the message for an unknown one.
-pub(crate) const MEASURES: &str = "p_translation, p_oscillation, p_stationary, mean_speed, translation_speed, passage, channel_speed, p_push, p_pull, p_pass, p_wrap, p_enclosure, p_none, msd (with lag_s)";
+pub(crate) const MEASURES: &str = "p_translation, p_oscillation, p_stationary, mean_speed, translation_speed, passage, channel_speed, p_push, p_pull, p_pass, p_wrap, p_enclosure, p_none, msd (with lag_s), p_both, p_neither, p_chain_0_only, p_chain_1_only, p_leave_surface, arc_length_before_leaving, breathing_amplitude, flapping_amplitude";
 
 impl Spec {
     /// Reads and validates a spec file.
@@ -140,6 +163,14 @@ impl Spec {
                 ("channel_speed", None) => Measure::ChannelSpeed,
                 ("p_push" | "p_pull" | "p_pass" | "p_wrap" | "p_enclosure" | "p_none", None) => {
                     Measure::Transport(s.measure[2..].to_string())
+                }
+                ("p_both" | "p_neither" | "p_chain_0_only" | "p_chain_1_only", None) => {
+                    Measure::TwoChain(s.measure[2..].to_string())
+                }
+                ("p_leave_surface", None) => Measure::LeaveSurface,
+                ("arc_length_before_leaving", None) => Measure::ArcLength,
+                ("breathing_amplitude" | "flapping_amplitude", None) => {
+                    Measure::ShapeAmplitude(s.measure.trim_end_matches("_amplitude").to_string())
                 }
                 (m, None) => {
                     return Err(bad_stat(StatProblem::UnknownMeasure(m.to_string())));
@@ -204,4 +235,88 @@ impl Spec {
 /// A multi-line parser message on one line.
 pub(crate) fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    fn load(stats: &str) -> Result<Spec, Error> {
+        let dir = std::env::temp_dir().join(format!("linkbots-spec-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("{}.toml", stats.len()));
+        std::fs::write(
+            &path,
+            format!(
+                "alpha = 0.01\nbaseline_base_seed = 1\ncheck_base_seed = 2\nbaseline_seeds_factor = 4\n{stats}"
+            ),
+        )
+        .unwrap();
+        let s = Spec::load(&path);
+        let _ = std::fs::remove_file(&path);
+        s
+    }
+
+    fn stat(name: &str, measure: &str) -> String {
+        format!(
+            "[[stat]]\nname = \"{name}\"\nsweep = \"s.toml\"\npoint = 0\nmeasure = \"{measure}\"\n"
+        )
+    }
+
+    #[test]
+    fn the_new_measures_parse_and_keep_their_names() {
+        let cases = [
+            ("p_both", Measure::TwoChain("both".into()), true),
+            ("p_neither", Measure::TwoChain("neither".into()), true),
+            (
+                "p_chain_1_only",
+                Measure::TwoChain("chain_1_only".into()),
+                true,
+            ),
+            ("p_leave_surface", Measure::LeaveSurface, true),
+            ("arc_length_before_leaving", Measure::ArcLength, false),
+            (
+                "breathing_amplitude",
+                Measure::ShapeAmplitude("breathing".into()),
+                false,
+            ),
+            (
+                "flapping_amplitude",
+                Measure::ShapeAmplitude("flapping".into()),
+                false,
+            ),
+        ];
+        let text: String = cases.iter().map(|(m, _, _)| stat(m, m)).collect();
+        let spec = load(&text).unwrap();
+        for ((m, want, prop), got) in cases.iter().zip(&spec.stats) {
+            assert_eq!(&got.measure, want, "{m}");
+            assert_eq!(got.measure.text(), *m);
+            assert_eq!(got.measure.is_proportion(), *prop, "{m}");
+        }
+        assert_eq!(two_chain_label("chain_0_only"), "chain 0 only");
+        assert_eq!(two_chain_label("both"), "both");
+    }
+
+    #[test]
+    fn an_unknown_measure_names_the_stat_and_the_allowed_ones() {
+        let e = load(&stat("x", "p_chain_2_only")).unwrap_err().to_string();
+        for want in [
+            "stat[0] (x)",
+            "\"p_chain_2_only\"",
+            "p_neither",
+            "p_leave_surface",
+            "arc_length_before_leaving",
+            "flapping_amplitude",
+        ] {
+            assert!(e.contains(want), "{want}: {e}");
+        }
+        let e = load(&format!(
+            "{}lag_s = 1.0\n",
+            stat("y", "breathing_amplitude")
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("lag_s is only for measure = \"msd\""), "{e}");
+    }
 }

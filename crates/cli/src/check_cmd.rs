@@ -27,8 +27,8 @@ pub struct CheckArgs {
     /// Seeds per point instead of the sweeps' (a reduced, less powerful check for tests).
     #[arg(long, hide = true)]
     seeds: Option<u64>,
-    /// Perturb the physics of every scene (PATH+X, PATH-X, PATH*X, PATH=VALUE), to measure the
-    /// check's power; repeatable.
+    /// Perturb the physics of every scene (PATH+X, PATH-X, PATH*X, PATH=VALUE; a `*` segment is
+    /// every entry there, e.g. linkbot.*.alpha_s+3), to measure the check's power; repeatable.
     #[arg(long, hide = true)]
     perturb: Vec<String>,
 }
