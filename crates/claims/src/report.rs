@@ -85,7 +85,7 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
         rule.push_str("---|---|---|");
     }
     let _ = writeln!(s, "{head}\n{rule}");
-    for (i, e) in first.evaluation.claims.iter().enumerate() {
+    for e in &first.evaluation.claims {
         let c = &e.claim;
         let _ = write!(
             s,
@@ -105,7 +105,6 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
             }
         }
         s.push('\n');
-        let _ = i;
     }
     s.push_str("\n## Details\n\n");
     for e in &first.evaluation.claims {
