@@ -3,9 +3,10 @@
 //! every bad input (missing or malformed baseline, changed scene, sweep or spec) gives a clear
 //! message saying what to run.
 //!
-//! The full check (1024 seeds per point, ~40 s on 2 cores) is run by CI (`.ci/run`); here it runs
-//! with 256 seeds per point (`--seeds`, hidden), which is a smaller but equally valid check
-//! sample (the tests use both samples' sizes), so the same verdict logic is exercised in ~10 s.
+//! The full check (256-1024 seeds per point, 24 statistics, ~50 s on 2 idle cores) is run by CI
+//! (`.ci/run`); here it runs with 256 seeds per point (`--seeds`, hidden), which is a smaller but
+//! equally valid check sample (the tests use both samples' sizes), so the same verdict logic is
+//! exercised in a fraction of the time.
 #![allow(clippy::unwrap_used)]
 
 mod common;
@@ -72,9 +73,19 @@ fn check_passes_on_the_committed_baseline() {
 
 #[test]
 fn a_physical_change_fails_the_check() {
-    // D_r doubled: the single-bot MSD at 1 s and 5 s moves by tens of standard errors.
+    // D_r doubled: the single-bot MSD at 1 s and 5 s moves by tens of standard errors, and so do
+    // the free link-bot's shape-mode amplitudes (measured from full-chain tracks, which the
+    // reduced check keeps for every run).
     let o = reduced_check(&["--perturb", "physics.d_r*2"]);
-    fails_with(&o, &["check FAILED", "single-bot MSD", "baseline update"]);
+    fails_with(
+        &o,
+        &[
+            "check FAILED",
+            "single-bot MSD",
+            "free link-bot breathing amplitude",
+            "baseline update",
+        ],
+    );
     let (out, _) = text(&o);
     assert!(out.contains("FAIL"), "{out}");
 }
@@ -169,6 +180,49 @@ fn a_bad_perturbation_is_an_error() {
         .output()
         .unwrap();
     fails_with(&o, &["--perturb", "PATH+X"]);
+    // A scene qualifier that names no scene of the check would perturb nothing.
+    let o = bin()
+        .args(["check", "--perturb", "two-linkbots:linkbot.1.theta_c+3"])
+        .output()
+        .unwrap();
+    fails_with(
+        &o,
+        &[
+            "no sweep of the check uses a scene \"two-linkbots\"",
+            "two-linkbots-gap",
+        ],
+    );
+}
+
+/// A measure that does not fit its sweep's scene (a two-chain end state, leaving a curved
+/// surface or shape modes of a single free bot) is an error naming the sweep, the statistic and
+/// what is missing.
+#[test]
+fn a_measure_that_does_not_fit_the_scene_is_an_error() {
+    let root = tmp("misfit");
+    let spec = copy_pipelines(&root);
+    for (measure, want) in [
+        ("p_neither", "has no two_chain_outcome"),
+        ("p_leave_surface", "has no leave_surface_events"),
+        ("flapping_amplitude", "full-chain tracks"),
+    ] {
+        std::fs::write(
+            &spec,
+            format!(
+                "alpha = 0.01\nbaseline_base_seed = 7\ncheck_base_seed = 5\nbaseline_seeds_factor = 1\n\n\
+                 [[stat]]\nname = \"misfit\"\nsweep = \"free-bot.toml\"\npoint = 0\nmeasure = \"{measure}\"\n"
+            ),
+        )
+        .unwrap();
+        let o = bin()
+            .args(["baseline", "update", "--spec"])
+            .arg(&spec)
+            .arg("--baseline")
+            .arg(root.join("baseline"))
+            .output()
+            .unwrap();
+        fails_with(&o, &["free-bot.toml", want]);
+    }
 }
 
 /// `baseline update` on a one-statistic spec (a free bot, fast): writes values with SEs, seeds

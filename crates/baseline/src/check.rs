@@ -1,7 +1,7 @@
 //! `linkbots check` and `linkbots baseline update`: run the ensemble, compare with the baseline,
 //! print the verdict.
 
-use crate::error::{Error, Stale};
+use crate::error::{Error, PerturbProblem, Stale};
 use crate::measure::{Measured, SeedSet, SweepRun, identify, measure};
 use crate::perturb::Perturbation;
 use crate::spec::Spec;
@@ -254,6 +254,34 @@ fn validate(spec: &Spec, b: &Baseline, file: &str) -> Result<(), Error> {
     Ok(())
 }
 
+/// Refuses a `--perturb SCENE:...` whose scene no sweep of the spec uses (a typo would
+/// otherwise perturb nothing and pass).
+fn check_scene_qualifiers(spec: &Spec, perturb: &[Perturbation]) -> Result<(), Error> {
+    let mut known: Vec<String> = Vec::new();
+    for id in identify(spec)? {
+        let stem = std::path::Path::new(&id.scene_file)
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        if !known.contains(&stem) {
+            known.push(stem);
+        }
+    }
+    for p in perturb {
+        if let Some(sc) = &p.scene
+            && !known.contains(sc)
+        {
+            return Err(Error::Perturb {
+                text: p.text.clone(),
+                problem: PerturbProblem::UnknownScene {
+                    scene: sc.clone(),
+                    known,
+                },
+            });
+        }
+    }
+    Ok(())
+}
+
 /// `linkbots check`: runs the check ensemble with the check seed set and compares it with the
 /// baseline. `note` receives progress lines. The verdict is in the report (`passed`).
 pub fn run_check(o: &CheckOptions, note: &dyn Fn(&str)) -> Result<CheckReport, Error> {
@@ -262,6 +290,7 @@ pub fn run_check(o: &CheckOptions, note: &dyn Fn(&str)) -> Result<CheckReport, E
     let file = store::file_of(&o.baseline).display().to_string();
     let b = store::read(&o.baseline)?;
     validate(&spec, &b, &file)?;
+    check_scene_qualifiers(&spec, &o.perturb)?;
     let base_seed = spec
         .check_base_seed
         .checked_add(o.seeds_offset)

@@ -101,6 +101,18 @@ pub enum Error {
     Ensemble(linkbots_ensemble::Error),
     /// A point file of the check ensemble cannot be read or analysed.
     Analysis(linkbots_analysis::Error),
+    /// The analysis a statistic needs does not apply to its point (for example shape modes
+    /// without full-chain tracks).
+    PointAnalysis {
+        /// The sweep file, as shown.
+        file: String,
+        /// The point index.
+        point: usize,
+        /// The statistics measured on that point.
+        stats: Vec<String>,
+        /// The analysis crate's reason (boxed: it is large and rare).
+        source: Box<linkbots_analysis::Error>,
+    },
     /// A statistic names a point its sweep does not have.
     NoPoint {
         /// The spec file.
@@ -251,6 +263,13 @@ pub enum PerturbProblem {
     },
     /// The ensemble's document editor refused the path.
     Set(linkbots_ensemble::sweep::EditError),
+    /// The scene qualifier names no scene of the check's sweeps.
+    UnknownScene {
+        /// The qualifier.
+        scene: String,
+        /// The scenes of the check (file stems).
+        known: Vec<String>,
+    },
 }
 
 const REGEN: &str = "if the change is intended, run `linkbots baseline update --reason \"...\"` (and commit data/baseline)";
@@ -360,7 +379,7 @@ impl fmt::Display for Error {
             ),
             Error::PerturbUsage { text } => write!(
                 f,
-                "--perturb {text:?}: expected PATH+X, PATH-X, PATH*X or PATH=VALUE, e.g. linkbot.0.theta_c+3, linkbot.*.alpha_s+3 (every link-bot), physics.d_r*2, linkbot.0.inverted=[\"left_end\"]"
+                "--perturb {text:?}: expected [SCENE:]PATH+X, PATH-X, PATH*X or PATH=VALUE, e.g. linkbot.0.theta_c+3, linkbot.*.alpha_s+3 (every link-bot), physics.d_r*2, linkbot.0.inverted=[\"left_end\"], two-linkbots-gap:linkbot.1.theta_c+3 (that scene only)"
             ),
             Error::Perturb { text, problem } => {
                 write!(f, "--perturb {text}: ")?;
@@ -373,6 +392,11 @@ impl fmt::Display for Error {
                         "{scene_file} has no {path} and it is not a parameter with a default"
                     ),
                     PerturbProblem::Set(e) => write!(f, "{e}"),
+                    PerturbProblem::UnknownScene { scene, known } => write!(
+                        f,
+                        "no sweep of the check uses a scene {scene:?}; its scenes: {}",
+                        known.join(", ")
+                    ),
                 }
             }
             Error::PerturbedScene { applied, source } => write!(
@@ -384,6 +408,20 @@ impl fmt::Display for Error {
             ),
             Error::Ensemble(e) => write!(f, "{e}"),
             Error::Analysis(e) => write!(f, "{e}"),
+            Error::PointAnalysis {
+                file,
+                point,
+                stats,
+                source,
+            } => write!(
+                f,
+                "{file}: point {point} (stat {}): {source}",
+                stats
+                    .iter()
+                    .map(|s| format!("{s:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
             Error::NoPoint {
                 spec,
                 stat,
@@ -443,6 +481,7 @@ impl std::error::Error for Error {
             } => Some(e),
             Error::Ensemble(e) => Some(e),
             Error::Analysis(e) => Some(e),
+            Error::PointAnalysis { source, .. } => Some(source.as_ref()),
             _ => None,
         }
     }

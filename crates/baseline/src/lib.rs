@@ -7,7 +7,8 @@
 //!
 //! 1. [`spec`]: `pipelines/check/check.toml` names a CI-sized ensemble (sweep files under
 //!    `pipelines/check/`) and the statistics measured on it (gait probabilities, MSD, wall and
-//!    channel speeds, passage probabilities, a transport outcome).
+//!    channel speeds, passage probabilities, a transport outcome, two link-bots' end states at
+//!    a gap, leaving a curved obstacle and the arc length before, shape-mode amplitudes).
 //! 2. [`measure`]: runs those sweeps with a given seed set (`linkbots_ensemble::run`) and
 //!    computes every statistic with the analysis crate's Rust API.
 //! 3. [`store`]: the baseline file (`data/baseline/baseline.toml`): values, SEs, counts, seeds,
@@ -16,8 +17,9 @@
 //!    means) and Holm's step-down correction for the family-wise false-alarm rate.
 //! 5. [`check`]: check versus baseline, the table and the verdict.
 //!
-//! [`perturb`] applies a physical change to every scene of the ensemble (`--perturb`, a hidden
-//! option): it is how the check's power is measured without editing engine code.
+//! [`perturb`] applies a physical change to every scene of the ensemble, or to one scene
+//! (`--perturb`, a hidden option): it is how the check's power is measured without editing
+//! engine code.
 //!
 //! The library prints nothing: progress goes to a callback, errors come back as an [`Error`]
 //! whose `Display` is one line that names the file and says what to run.

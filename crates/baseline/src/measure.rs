@@ -204,7 +204,12 @@ pub fn measure(
                     only,
                     ..AnalysisOptions::default()
                 };
-                analyze_point(&data, &o)?
+                analyze_point(&data, &o).map_err(|source| Error::PointAnalysis {
+                    file: file.clone(),
+                    point: p,
+                    stats: here.iter().map(|&i| spec.stats[i].name.clone()).collect(),
+                    source: Box::new(source),
+                })?
             };
             for i in here {
                 values[i] = Some(one(&spec.stats[i], &data, &out, &file)?);

@@ -6,6 +6,9 @@
 //! change the physics: `linkbot.0.theta_c+3`, `physics.d_r*2`, `linkbot.0.inverted=["left_end"]`.
 //! A `*` segment stands for every entry of the list or table there (`linkbot.*.alpha_s+3`: every
 //! link-bot of the scene, as a changed default would; `wall.*.arc.radius*1.05`: every arc wall).
+//! A `SCENE:` prefix (the scene file's stem) limits a perturbation to that scene's sweeps:
+//! `two-linkbots-gap:linkbot.1.inverted=["left_end"]`; perturbations apply in the order given, so
+//! a later scene-qualified one can replace an earlier global one there.
 //! The edited scene goes through the scene crate's validation like any scene. Fingerprints are
 //! taken before perturbing, so the check compares the perturbed runs with the baseline as if
 //! the code had changed.
@@ -29,6 +32,8 @@ pub enum Op {
 /// One perturbation: a dotted scene path and an operation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Perturbation {
+    /// Only the sweeps of this scene (its file stem, `two-linkbots-gap`); `None`: every scene.
+    pub scene: Option<String>,
     /// Dotted path into the scene document (`linkbot.0.theta_c`, `physics.d_r`).
     pub path: String,
     /// The change.
@@ -38,9 +43,23 @@ pub struct Perturbation {
 }
 
 impl Perturbation {
-    /// Parses `PATH+X`, `PATH-X`, `PATH*X` or `PATH=TOML_VALUE`; a segment of PATH may be `*`
-    /// (every entry there), told from the `*` operator by the dots around it.
-    pub fn parse(s: &str) -> Result<Perturbation, Error> {
+    /// Parses `[SCENE:]PATH+X`, `PATH-X`, `PATH*X` or `PATH=TOML_VALUE`; a segment of PATH may
+    /// be `*` (every entry there), told from the `*` operator by the dots around it.
+    pub fn parse(text: &str) -> Result<Perturbation, Error> {
+        let usage = || Error::PerturbUsage {
+            text: text.to_string(),
+        };
+        // A scene qualifier: the text before the first ':' when it holds no '=' (a TOML value
+        // after '=' may hold ':').
+        let (scene, s) = match text.split_once(':') {
+            Some((sc, rest)) if !sc.contains('=') && !sc.contains('"') => {
+                if sc.is_empty() {
+                    return Err(usage());
+                }
+                (Some(sc.to_string()), rest)
+            }
+            _ => (None, text),
+        };
         let b = s.as_bytes();
         let end = (0..b.len())
             .find(|&i| {
@@ -53,9 +72,6 @@ impl Perturbation {
             })
             .unwrap_or(s.len());
         let (path, rest) = s.split_at(end);
-        let usage = || Error::PerturbUsage {
-            text: s.to_string(),
-        };
         if path.is_empty() || path.starts_with('.') || path.ends_with('.') || rest.is_empty() {
             return Err(usage());
         }
@@ -72,9 +88,10 @@ impl Perturbation {
             _ => return Err(usage()),
         };
         Ok(Perturbation {
+            scene,
             path: path.to_string(),
             op,
-            text: s.to_string(),
+            text: text.to_string(),
         })
     }
 }
@@ -135,8 +152,9 @@ fn default_value(path: &str) -> Option<f64> {
 }
 
 /// Applies the perturbations to one point (its document, text and validated scene). A
-/// perturbation of something the scene does not have (`linkbot.0` in the free-bot scene) is
-/// skipped: returns the texts of those applied. `scene_file`/`scene_name` are for messages.
+/// perturbation of something the scene does not have (`linkbot.0` in the free-bot scene), or
+/// qualified with another scene, is skipped: returns the texts of those applied. `scene_name`
+/// (the scene file's stem) is what a qualifier is compared with; `scene_file` is for messages.
 pub fn apply(
     point: &mut Point,
     perturbations: &[Perturbation],
@@ -146,6 +164,9 @@ pub fn apply(
     let mut doc = point.scene_doc.clone();
     let mut applied = Vec::new();
     for p in perturbations {
+        if p.scene.as_ref().is_some_and(|sc| sc != scene_name) {
+            continue;
+        }
         let mut hit = false;
         for path in expand(&doc, &p.path) {
             hit |= apply_one(&mut doc, p, &path, scene_file)?;
@@ -256,7 +277,12 @@ mod tests {
         );
         let p = Perturbation::parse("wall.*.arc.radius+0.1").unwrap();
         assert_eq!(p.path, "wall.*.arc.radius");
-        for bad in ["*.d_r+1", "linkbot.*", "linkbot.0.*+3"] {
+        let p = Perturbation::parse("two-linkbots-gap:linkbot.1.inverted=[\"left_end\"]").unwrap();
+        assert_eq!(p.scene.as_deref(), Some("two-linkbots-gap"));
+        assert_eq!(p.path, "linkbot.1.inverted");
+        let p = Perturbation::parse("linkbot.0.name=\"a:b\"").unwrap();
+        assert_eq!((p.scene, p.path.as_str()), (None, "linkbot.0.name"));
+        for bad in ["*.d_r+1", "linkbot.*", "linkbot.0.*+3", ":physics.d_r*2"] {
             assert!(Perturbation::parse(bad).is_err(), "{bad}");
         }
         let doc: Table = "[[linkbot]]\nn = 15\n[[linkbot]]\nn = 7\n[physics]\nd_r = 2.0\n"
