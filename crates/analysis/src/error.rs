@@ -74,6 +74,15 @@ pub enum Error {
         /// Whether the attribute is one that must be an integer.
         integer: bool,
     },
+    /// An HDF5 file lacks, or has a wrong, attribute every `linkbots simulate` run file has.
+    RunFile {
+        /// The file.
+        path: PathBuf,
+        /// The attribute, as `name` (root) or `/group@name`.
+        field: String,
+        /// What is wrong with it.
+        problem: RunFileProblem,
+    },
     /// A point file's scene did not parse (replay).
     Scene {
         /// The point file.
@@ -267,6 +276,15 @@ pub enum DatasetProblem {
     },
 }
 
+/// What is wrong with an attribute of a run file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunFileProblem {
+    /// The attribute is absent: the file is not a run file.
+    Missing,
+    /// The attribute has a value a run file cannot have (the text says which and what is allowed).
+    Value(String),
+}
+
 /// What a directory that is not an ensemble has instead of point files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NotEnsemble {
@@ -378,6 +396,20 @@ impl fmt::Display for Error {
                     )
                 }
             }
+            Error::RunFile {
+                path,
+                field,
+                problem,
+            } => match problem {
+                RunFileProblem::Missing => write!(
+                    f,
+                    "{}: no attribute {field}: not a `linkbots simulate` run file",
+                    path.display()
+                ),
+                RunFileProblem::Value(v) => {
+                    write!(f, "{}: attribute {field} = {v}", path.display())
+                }
+            },
             Error::Scene { path, source } => write!(f, "{}: {source}", path.display()),
             Error::SceneToml { path, source } => write!(
                 f,

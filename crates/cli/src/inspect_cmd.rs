@@ -205,6 +205,7 @@ fn sheet(run: &FullRun, a: &InspectArgs, shown: &str) -> ContactSheet {
     let source = match run.source {
         Source::Recorded => "recorded",
         Source::Resimulated => "re-simulated",
+        Source::RunFile { .. } => "from the run file",
     };
     let plane = Trajectories {
         title: format!("{:.1} s, {k} snapshots, tracks {source}", run.time[last]),
