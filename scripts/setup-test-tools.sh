@@ -1,16 +1,24 @@
 #!/usr/bin/env bash
-# Installs the external readers the tests use to check our HDF5 files: the HDF5 C library's
-# h5dump (Debian package hdf5-tools) and Python's h5py (requirements-test.txt).
+# Installs the external tools the tests use to check our outputs without our own code: the HDF5
+# C library's h5dump (Debian hdf5-tools), ffprobe (Debian ffmpeg: an independent decoder for the
+# movies), a headless browser and its WebDriver (Debian chromium, chromium-driver: the viewer's
+# tests) and the Python readers (requirements-test.txt).
 # Idempotent: does nothing for tools already present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! command -v h5dump >/dev/null 2>&1; then
+missing=()
+command -v h5dump >/dev/null 2>&1 || missing+=(hdf5-tools)
+command -v ffprobe >/dev/null 2>&1 || missing+=(ffmpeg)
+command -v chromium >/dev/null 2>&1 || missing+=(chromium)
+command -v chromedriver >/dev/null 2>&1 || missing+=(chromium-driver)
+if [ ${#missing[@]} -gt 0 ]; then
   sudo_=""
   [ "$(id -u)" -ne 0 ] && sudo_="sudo"
+  echo "test tools: installing ${missing[*]} (apt)"
   $sudo_ apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_ apt-get install -y -qq hdf5-tools >/dev/null
+  DEBIAN_FRONTEND=noninteractive $sudo_ apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 if ! python3 -c "import h5py" >/dev/null 2>&1; then
   python3 -m pip install -q -r requirements-test.txt
 fi
-echo "test tools: $(h5dump --version | head -1); h5py $(python3 -c 'import h5py; print(h5py.__version__)')"
+echo "test tools: $(h5dump --version | head -1); $(ffprobe -version | head -1 | cut -d' ' -f1-3); $(chromium --version); $(chromedriver --version | cut -d' ' -f1-2); h5py $(python3 -c 'import h5py; print(h5py.__version__)')"

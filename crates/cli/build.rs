@@ -12,7 +12,10 @@ fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
         let p = e.path();
         if p.is_dir() {
             walk(&p, files);
-        } else if p.extension().is_some_and(|x| x == "rs" || x == "toml") {
+        } else if p
+            .extension()
+            .is_some_and(|x| x == "rs" || x == "toml" || x == "html")
+        {
             files.push(p);
         }
     }
@@ -21,7 +24,7 @@ fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
 fn main() {
     for krate in [
         "sim", "scene", "h5", "ensemble", "accuracy", "analysis", "report", "figures", "pipeline",
-        "stats", "claims",
+        "stats", "claims", "movie",
     ] {
         let dir = Path::new("..").join(krate);
         println!("cargo::rerun-if-changed={}", dir.join("src").display());

@@ -10,6 +10,7 @@ mod ensemble_cmd;
 mod figures;
 mod inspect_cmd;
 mod labels_cmd;
+mod movie_cmd;
 mod output;
 mod reproduce_cmd;
 
@@ -164,6 +165,12 @@ enum Command {
     /// Draw one run's contact sheet (the chain in the plane beside the signals the classifiers
     /// read, no verdict shown); a seed beyond the point's full tracks is simulated again.
     Inspect(inspect_cmd::InspectArgs),
+    /// Render runs as a movie (MP4 with H.264, or GIF): bots, links, walls, objects, trails, a
+    /// time stamp and a scale bar; several seeds of a point side by side.
+    Movie(movie_cmd::MovieArgs),
+    /// Write a self-contained HTML viewer of runs (data embedded, works from file://): play,
+    /// speed, time slider, trails, colour by chain or heading, seeds side by side.
+    View(movie_cmd::ViewArgs),
     /// Compare the labelled runs (data/labels/labels.csv) with the classifiers' tables:
     /// confusion matrices with per-class agreement and Wilson 95 % intervals.
     Labels(labels_cmd::LabelsArgs),
@@ -352,6 +359,8 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Audit(a) => audit_cmd::run(a),
         Command::Inspect(a) => inspect_cmd::run(a),
         Command::Labels(a) => labels_cmd::run(a),
+        Command::Movie(a) => movie_cmd::movie(a),
+        Command::View(a) => movie_cmd::view(a),
         Command::Calibrate { csv } => analyze_cmd::calibrate(&csv),
         Command::Check(a) => check_cmd::check(a),
         Command::Baseline(a) => check_cmd::baseline(a),

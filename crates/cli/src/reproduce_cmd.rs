@@ -33,6 +33,14 @@ fn code_version(kind: &str) -> String {
             FIGURES_CODE,
         ],
         "index" => &[FIGURES_CODE],
+        // The movie stage lives in movie_cmd.rs, which reads runs through the analysis crate's
+        // replay and draws scenes with the figures' helpers.
+        "movie" => &[
+            env!("LINKBOTS_CODE_MOVIE"),
+            env!("LINKBOTS_CODE_ANALYSIS"),
+            env!("LINKBOTS_CODE_FIGURES"),
+            MOVIE_CODE,
+        ],
         "claims" => &[
             env!("LINKBOTS_CODE_CLAIMS"),
             env!("LINKBOTS_CODE_STATS"),
@@ -50,6 +58,16 @@ const FIGURES_CODE: &str = {
     match std::str::from_utf8(&HEX) {
         Ok(s) => s,
         Err(_) => "figures",
+    }
+};
+
+/// Hash of the binary's movie stage and run-to-clip conversion (`movie_cmd.rs`).
+const MOVIE_CODE: &str = {
+    const SRC: &[u8] = include_bytes!("movie_cmd.rs");
+    const HEX: [u8; 16] = linkbots_fingerprint::hex_digits(linkbots_fingerprint::fnv1a(SRC));
+    match std::str::from_utf8(&HEX) {
+        Ok(s) => s,
+        Err(_) => "movie",
     }
 };
 
@@ -194,8 +212,9 @@ fn run_stage(
             // tables (e.g. the literal scheme). outputs: the page and the CSV.
             crate::claims_cmd::stage(st, ins, outs, profile_name)
         }
+        "movie" => crate::movie_cmd::stage(st, ins, outs),
         other => Err(format!(
-            "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index, claims",
+            "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index, claims, movie",
             st.name
         )),
     }

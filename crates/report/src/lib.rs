@@ -113,3 +113,10 @@ pub fn render(
         Plot::StackedProbabilities(f) => render::write_figure(f, style, dir, name),
     }
 }
+
+/// Registers the embedded DejaVu Sans with plotters, once per process, for crates that draw
+/// with plotters themselves (the movie frames of `linkbots-movie`), so their text needs no system
+/// fonts either.
+pub fn ensure_font() -> Result<(), String> {
+    render::ensure_font().map_err(|e| format!("registering the embedded font: {e:?}"))
+}
