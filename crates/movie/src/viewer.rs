@@ -51,7 +51,7 @@ pub fn html(clips: &[Clip], page: &Page) -> Result<(String, String), String> {
         let kept = kept_frames(c.finite_frames(), page.max_frames);
         if kept.len() < c.frames() {
             dropped.push(format!(
-                "{}: {} of {} frames kept (every {}th{})",
+                "{}: {} of {} frames kept (one in {}{})",
                 c.label,
                 kept.len(),
                 c.frames(),
