@@ -1,4 +1,11 @@
-//! One run's trajectory as an HDF5 file in H5MD layout (see `docs/data-format.md`).
+//! One run's trajectory as an HDF5 file in H5MD 1.1 layout (see `docs/data-format.md`).
+//!
+//! Besides the project's own groups (one per chain, in cm, 2-D), the file has `/particles/all`:
+//! every bot and object as a 3-D point in nm. That group exists for the field's readers, whose
+//! code sets its shape: MDAnalysis's H5MDReader opens only the first group under `/particles` in
+//! name order (`all` sorts before `linkbot0` and `objects`), refuses a box whose `dimension` is
+//! not 3, reads positions into an (atoms, 3) array, and knows only Angstrom, nm, pm and fm as
+//! length units (not cm). The cm groups are kept unchanged for everyone else.
 
 use linkbots_h5::{Attr, Data, Dataset, FileSpec};
 use linkbots_sim::scene::Resolved;
@@ -6,7 +13,16 @@ use linkbots_sim::scene::Scene;
 use linkbots_sim::{Plan, Track};
 
 /// The layout version written to every file (bump on any change of `docs/data-format.md`).
-pub const FORMAT_VERSION: i64 = 1;
+/// 2: H5MD 1.1 boxes, `/particles/all` (nm, 3-D), the `units` module.
+pub const FORMAT_VERSION: i64 = 2;
+
+/// Nanometres per centimetre: the scale of `/particles/all/position` (unit `nm`, the largest
+/// length unit MDAnalysis's H5MD reader accepts).
+pub const NM_PER_CM: f64 = 1e7;
+
+/// H5MD species of a bot in `/particles/all`; objects are numbered after it by kind (the same
+/// numbering as the GSD export's `typeid`).
+const BOT_SPECIES: &str = "bot";
 
 /// Identity of a run, recorded as root attributes.
 pub struct RunInfo<'a> {
@@ -77,7 +93,16 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
                     ("version".into(), s(linkbots_sim::VERSION)),
                 ],
             ),
+            // The H5MD units module: every `unit` attribute below is an SI unit string.
+            (
+                "h5md/modules/units".into(),
+                vec![
+                    ("version".into(), Attr::I64s(vec![1, 0])),
+                    ("system".into(), s("SI")),
+                ],
+            ),
             ("parameters".into(), parameter_attrs(scene)),
+            box_group("particles/all", 3),
         ],
         datasets: Vec::new(),
     };
@@ -111,6 +136,41 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
                 attrs: vec![("unit".into(), s(unit))],
             });
         };
+    let no = plan.objects.len();
+    let (names, species) = species(scene);
+    let mut all = Vec::with_capacity(frames * (nb + no) * 3);
+    for f in 0..frames {
+        for b in 0..nb {
+            all.extend([
+                track.x[f * nb + b] * NM_PER_CM,
+                track.y[f * nb + b] * NM_PER_CM,
+                0.0,
+            ]);
+        }
+        for o in 0..no {
+            let k = (f * no + o) * 3;
+            all.extend([
+                track.objects[k] * NM_PER_CM,
+                track.objects[k + 1] * NM_PER_CM,
+                0.0,
+            ]);
+        }
+    }
+    series(
+        &mut spec,
+        "particles/all/position",
+        vec![frames, nb + no, 3],
+        all,
+        "nm",
+    );
+    spec.datasets.push(Dataset {
+        path: "particles/all/species".into(),
+        shape: vec![nb + no],
+        data: Data::I64(species),
+        chunk: None,
+        compress: false,
+        attrs: vec![("names".into(), Attr::Strs(names))],
+    });
     for (ci, ch) in scene.linkbots.iter().enumerate() {
         let (start, n) = (plan.topo.chain_start[ci], ch.n);
         let group = format!("particles/linkbot{ci}");
@@ -142,6 +202,7 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
                 ("centre_bot".into(), Attr::I64(((n - 1) / 2) as i64)),
             ],
         ));
+        spec.groups.push(box_group(&group, 2));
         series(
             &mut spec,
             &format!("{group}/position"),
@@ -157,7 +218,6 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
             "rad",
         );
     }
-    let no = plan.objects.len();
     if no > 0 {
         let mut pos = Vec::with_capacity(frames * no * 2);
         let mut ang = Vec::with_capacity(frames * no);
@@ -173,6 +233,7 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
             "particles/objects".into(),
             vec![("kinds".into(), s(&kinds.join(",")))],
         ));
+        spec.groups.push(box_group("particles/objects", 2));
         series(
             &mut spec,
             "particles/objects/position",
@@ -189,4 +250,39 @@ pub fn run_file(plan: &Plan, track: &Track, info: &RunInfo) -> FileSpec {
         );
     }
     spec
+}
+
+/// The H5MD `box` of a particles group: `dimension` and `boundary`. The plane is open (walls are
+/// scene geometry, not periodic images), so every boundary is `none`, for which H5MD lets
+/// `edges` be left out; MDAnalysis then reports no unit cell (`dimensions` is `None`).
+fn box_group(group: &str, dimension: usize) -> (String, Vec<(String, Attr)>) {
+    (
+        format!("{group}/box"),
+        vec![
+            ("dimension".into(), Attr::I64(dimension as i64)),
+            (
+                "boundary".into(),
+                Attr::Strs(vec!["none".to_string(); dimension]),
+            ),
+        ],
+    )
+}
+
+/// Species names and each particle's species in `/particles/all` (bots, then objects): `bot` is
+/// 0, object kinds follow in order of first appearance.
+pub fn species(scene: &Scene) -> (Vec<String>, Vec<i64>) {
+    let mut names = vec![BOT_SPECIES.to_string()];
+    let mut of = vec![0; scene.bot_count()];
+    for o in &scene.objects {
+        let kind = o.kind.as_str();
+        let id = match names.iter().position(|n| n == kind) {
+            Some(i) => i,
+            None => {
+                names.push(kind.to_string());
+                names.len() - 1
+            }
+        };
+        of.push(id as i64);
+    }
+    (names, of)
 }

@@ -24,11 +24,13 @@ pub use write::write_atomic;
 
 /// An attribute value.
 ///
-/// Why only these five kinds: they cover everything the simulation records
-/// (parameters, seeds, units, version strings, small vectors) and each maps to
-/// one unambiguous HDF5 type that h5py, h5dump and MATLAB read natively.
-/// Strings are stored as variable-length UTF-8 strings, which h5py returns as
-/// `str` (fixed-length ones would come back as `bytes`).
+/// Why only these six kinds: they cover everything the simulation records
+/// (parameters, seeds, units, version strings, small vectors, H5MD's
+/// `box@boundary` string array) and each maps to one unambiguous HDF5 type
+/// that h5py, h5dump and MATLAB read natively. Strings are stored as
+/// variable-length UTF-8 strings, which h5py returns as `str` (fixed-length
+/// ones would come back as `bytes`, which MDAnalysis's unit lookup and
+/// `== "none"` comparisons do not match).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Attr {
     /// A scalar IEEE 754 double.
@@ -42,6 +44,9 @@ pub enum Attr {
     F64s(Vec<f64>),
     /// A one-dimensional array of signed 64-bit integers (e.g. a shape).
     I64s(Vec<i64>),
+    /// A one-dimensional array of UTF-8 strings, each variable-length (e.g.
+    /// H5MD's `boundary = ["none", "none"]`); h5py reads it as an array of `str`.
+    Strs(Vec<String>),
 }
 
 /// Dataset payload, stored row-major (C order), the layout HDF5 and numpy use.

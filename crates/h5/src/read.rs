@@ -285,9 +285,9 @@ impl H5Reader {
     ///
     /// Narrower numeric types written by other tools are widened exactly
     /// (integers to `I64`, f32 to `F64`); fixed- and variable-length strings
-    /// of either charset both come back as `Str`. Anything else (u64 above
-    /// `i64::MAX`, string arrays, compound types) is a
-    /// [`H5Error::TypeMismatch`].
+    /// of either charset both come back as `Str`, and string arrays of any
+    /// length as `Strs`. Anything else (u64 above `i64::MAX`, compound types)
+    /// is a [`H5Error::TypeMismatch`].
     pub fn attr(&self, object_path: &str, name: &str) -> Result<Attr, H5Error> {
         let shown = display_path(object_path);
         let at = format!("{shown}@{name}");
@@ -313,7 +313,7 @@ impl H5Reader {
         from_attr_value(&value).ok_or_else(|| H5Error::TypeMismatch {
             file: self.path.clone(),
             object: at,
-            expected: "f64, i64, string, f64 array or i64 array",
+            expected: "f64, i64, string, f64 array, i64 array or string array",
             found: value.type_name().to_string(),
         })
     }
@@ -357,6 +357,19 @@ fn from_attr_value(v: &AttrValue) -> Option<Attr> {
     if let Some(i) = v.as_i64() {
         return Some(Attr::I64(i));
     }
-    // Only a scalar string (or a one-element string array) maps to `Str`.
+    // A string array stays an array whatever its length, so `Strs` round-trips.
+    let string_array = matches!(
+        v,
+        AttrValue::StringArray(_)
+            | AttrValue::AsciiStringArray(_)
+            | AttrValue::VarLenStringArray(_)
+            | AttrValue::VarLenAsciiStringArray(_)
+            | AttrValue::VarLenAsciiCharArray(_)
+            | AttrValue::StringArraySized { .. }
+            | AttrValue::AsciiStringArraySized { .. }
+    );
+    if string_array {
+        return v.as_strings().map(|s| Attr::Strs(s.to_vec()));
+    }
     v.as_str().map(|s| Attr::Str(s.to_string()))
 }

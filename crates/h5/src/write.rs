@@ -222,7 +222,9 @@ fn check_attrs(file: &Path, object: &str, attrs: &[(String, Attr)]) -> Result<()
             Some("attribute name is empty")
         } else if !seen.insert(name.as_str()) {
             Some("attribute set more than once")
-        } else if matches!(value, Attr::Str(s) if s.contains('\0')) {
+        } else if matches!(value, Attr::Str(s) if s.contains('\0'))
+            || matches!(value, Attr::Strs(v) if v.iter().any(|s| s.contains('\0')))
+        {
             // HDF5 strings are NUL-terminated for C readers: h5py and h5dump
             // would silently cut the value at the NUL.
             Some("string attribute contains a NUL byte, which C-based readers truncate at")
@@ -354,6 +356,7 @@ fn to_attr_value(a: &Attr) -> AttrValue {
         Attr::Str(s) => AttrValue::VarLenString(s.clone()),
         Attr::F64s(v) => AttrValue::F64Array(v.clone()),
         Attr::I64s(v) => AttrValue::I64Array(v.clone()),
+        Attr::Strs(v) => AttrValue::VarLenStringArray(v.clone()),
     }
 }
 

@@ -136,6 +136,7 @@ with h5py.File(path, "r") as f:
     assert int(f.attrs["root_i64"]) == -2**63
     assert float(f.attrs["root_f64"]) == -0.1
     assert list(f.attrs["root_i64s"]) == [1, -2, 3, 2**63 - 1]
+    assert list(f.attrs["root_strs"]) == ["none", "periodic \u2713", ""], f.attrs["root_strs"]
     assert list(f["particles"].attrs["grp_f64s"]) == [1.5, 2.2250738585072014e-308, 1.7976931348623157e308, 5e-324]
     assert f["particles/chain0"].attrs["n_bots"] == 7
     big = f[exp["big"]]

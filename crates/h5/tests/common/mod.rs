@@ -79,6 +79,14 @@ pub fn all_attr_kinds(prefix: &str) -> Vec<(String, Attr)> {
             Attr::I64s(vec![1, -2, 3, i64::MAX]),
         ),
         (format!("{prefix}_i64s_one"), Attr::I64s(vec![42])),
+        (
+            format!("{prefix}_strs"),
+            Attr::Strs(vec!["none".into(), "periodic ✓".into(), String::new()]),
+        ),
+        (
+            format!("{prefix}_strs_one"),
+            Attr::Strs(vec!["none".into()]),
+        ),
     ]
 }
 
