@@ -7,7 +7,9 @@ mod bench;
 mod check_cmd;
 mod claims_cmd;
 mod ensemble_cmd;
+mod export_cmd;
 mod figures;
+mod gsd;
 mod inspect_cmd;
 mod labels_cmd;
 mod output;
@@ -164,6 +166,9 @@ enum Command {
     /// Draw one run's contact sheet (the chain in the plane beside the signals the classifiers
     /// read, no verdict shown); a seed beyond the point's full tracks is simulated again.
     Inspect(inspect_cmd::InspectArgs),
+    /// Write one run (a run file, or `DIR --point P --seed K`) as GSD (HOOMD schema), extended
+    /// XYZ or CSV, for OVITO, HOOMD, freud, ASE, MDAnalysis and the like.
+    Export(export_cmd::ExportArgs),
     /// Compare the labelled runs (data/labels/labels.csv) with the classifiers' tables:
     /// confusion matrices with per-class agreement and Wilson 95 % intervals.
     Labels(labels_cmd::LabelsArgs),
@@ -351,6 +356,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Analyze(a) => analyze_cmd::run(a),
         Command::Audit(a) => audit_cmd::run(a),
         Command::Inspect(a) => inspect_cmd::run(a),
+        Command::Export(a) => export_cmd::run(a),
         Command::Labels(a) => labels_cmd::run(a),
         Command::Calibrate { csv } => analyze_cmd::calibrate(&csv),
         Command::Check(a) => check_cmd::check(a),
