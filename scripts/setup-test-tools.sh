@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the external readers the tests use to check our HDF5 files: the HDF5 C library's
-# h5dump (Debian package hdf5-tools) and Python's h5py (requirements-test.txt).
+# Installs the external readers the tests use to check our files: the HDF5 C library's h5dump
+# (Debian package hdf5-tools) and the Python readers of requirements-test.txt (h5py; MDAnalysis and
+# pyh5md for H5MD run files; gsd and ASE for the GSD and XYZ exports).
 # Idempotent: does nothing for tools already present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,7 +11,11 @@ if ! command -v h5dump >/dev/null 2>&1; then
   $sudo_ apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_ apt-get install -y -qq hdf5-tools >/dev/null
 fi
-if ! python3 -c "import h5py" >/dev/null 2>&1; then
-  python3 -m pip install -q -r requirements-test.txt
-fi
-echo "test tools: $(h5dump --version | head -1); h5py $(python3 -c 'import h5py; print(h5py.__version__)')"
+# One import per package of requirements-test.txt; any missing one installs the pinned set.
+for module in h5py MDAnalysis pyh5md gsd.hoomd ase.io; do
+  if ! python3 -c "import $module" >/dev/null 2>&1; then
+    python3 -m pip install -q --only-binary=:all: -r requirements-test.txt
+    break
+  fi
+done
+echo "test tools: $(h5dump --version | head -1); $(python3 -c 'import h5py, MDAnalysis, pyh5md, gsd.version as g, ase; print(f"h5py {h5py.__version__}, MDAnalysis {MDAnalysis.__version__}, pyh5md, gsd {g.version}, ase {ase.__version__}")')"

@@ -301,8 +301,9 @@ print(f"ok: MDAnalysis {mda.__version__} {N} atoms x {T} frames, worst |dx| {wor
 /// The three exports of the test run, read by their own tools and compared with h5py's view of
 /// the run file: GSD by the `gsd` package (HOOMD schema: N, types, typeid, 2-D box holding every
 /// particle, step, positions to 1e-6 cm, orientation quaternions giving back the heading, time in
-/// the log); extended XYZ and CSV parsed as text, equal to the run's f64 values exactly (they are
-/// written in shortest round-trip form). Exporting twice gives the same bytes.
+/// the log) and by MDAnalysis (atoms, types, positions); extended XYZ by ASE (Time, Step, no
+/// periodicity, positions, heading, kind) and as text; CSV as text. XYZ and CSV equal the run's
+/// f64 values exactly (shortest round-trip form). Exporting twice gives the same bytes.
 #[test]
 fn exports_are_read_by_gsd_and_equal_the_run_file() {
     let run = simulate_test_scene("exports");
@@ -329,13 +330,14 @@ fn exports_are_read_by_gsd_and_equal_the_run_file() {
         std::fs::read(out("gsd")).unwrap(),
         std::fs::read(&again).unwrap()
     );
-    if !python_has(&["h5py", "gsd.hoomd"]) {
+    if !python_has(&["h5py", "gsd.hoomd", "ase.io", "MDAnalysis"]) {
         return;
     }
     let script = format!(
         "{H5PY_REFERENCE}{}",
         r#"
-import gsd.hoomd, csv
+import gsd.hoomd, csv, warnings
+import ase.io, MDAnalysis as mda
 run, gsd_path, xyz_path, csv_path = sys.argv[1:5]
 f, xy, ang, step, time = reference(run)
 T, N = xy.shape[:2]
@@ -360,6 +362,20 @@ with gsd.hoomd.open(gsd_path, "r") as t:
     assert worst <= 1e-6, worst
     d = t[0].particles.diameter
     assert np.allclose(d, [1.5, 1.5, 1.5, 1.5, 2.0]), d
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")                    # MDAnalysis guesses masses from types
+    u = mda.Universe(gsd_path)
+assert u.atoms.n_atoms == N and u.trajectory.n_frames == T
+assert list(u.atoms.types) == ["bot"] * 4 + ["disc"]
+assert np.abs(u.trajectory[T - 1].positions[:, :2] - xy[T - 1]).max() <= 1e-6
+
+frames = ase.io.read(xyz_path, index=":")
+assert len(frames) == T
+for k, a in enumerate(frames):
+    assert a.info["Time"] == time[k] and a.info["Step"] == step[k] and not a.pbc.any()
+    assert (a.positions[:, :2] == xy[k]).all() and (a.positions[:, 2] == 0).all()
+    assert (a.arrays["heading"] == ang[k]).all()
+    assert list(a.arrays["kind"]) == ["bot"] * 4 + ["disc"]
 
 lines = open(xyz_path).read().splitlines()
 assert len(lines) == T * (N + 2), len(lines)
@@ -367,12 +383,12 @@ for k in range(T):
     head = lines[k * (N + 2)]
     comment = lines[k * (N + 2) + 1]
     assert int(head) == N
-    assert 'Properties=species:S:1:pos:R:3:heading:R:1' in comment and 'pbc="F F F"' in comment, comment
+    assert 'Properties=species:S:1:pos:R:3:heading:R:1:kind:S:1' in comment and 'pbc="F F F"' in comment, comment
     kv = dict(w.split("=", 1) for w in comment.replace('"', '').split() if "=" in w)
     assert float(kv["Time"]) == time[k] and int(kv["Step"]) == step[k]
     for i in range(N):
-        name, x, y, z, h = lines[k * (N + 2) + 2 + i].split()
-        assert name == ("bot" if i < 4 else "disc")
+        species, x, y, z, h, kind = lines[k * (N + 2) + 2 + i].split()
+        assert species == "X" and kind == ("bot" if i < 4 else "disc")
         assert (float(x), float(y), float(z), float(h)) == (xy[k, i, 0], xy[k, i, 1], 0.0, ang[k, i])
 
 rows = list(csv.reader(open(csv_path)))
@@ -384,7 +400,7 @@ for r in rows[1:]:
     k, i = int(k), int(i)
     assert float(t_) == time[k] and int(c) == chain[i]
     assert (float(x), float(y), float(h)) == (xy[k, i, 0], xy[k, i, 1], ang[k, i])
-print(f"ok: gsd {T} frames worst |dx| {worst:.2e} cm; xyz and csv exact")
+print(f"ok: gsd (gsd, MDAnalysis) {T} frames worst |dx| {worst:.2e} cm; xyz (ASE, text) and csv exact")
 "#
     );
     python(&script, &[&run, &out("gsd"), &out("xyz"), &out("csv")]);

@@ -41,9 +41,9 @@ pub struct ExportArgs {
 /// An export format.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, clap::ValueEnum)]
 pub enum Format {
-    /// GSD 2.1 file layer, `hoomd` schema 1.4 (HOOMD-blue, OVITO, freud, fresnel, MDAnalysis).
+    /// GSD 2.1 file layer, `hoomd` schema 1.4 (HOOMD-blue's format; MDAnalysis reads it too).
     Gsd,
-    /// Extended XYZ (ASE, OVITO, VMD and most others).
+    /// Extended XYZ (ASE's reference reader, and most others).
     Xyz,
     /// One row per particle and frame, the columns of `inspect --csv`.
     Csv,
@@ -323,7 +323,9 @@ fn gsd_file(run: &FullRun, fr: &Frames) -> Vec<u8> {
 /// Extended XYZ: per frame the particle count, then a comment line of key=value pairs
 /// (`Lattice` = the GSD box with a height of one bot diameter, `Origin` its corner, `pbc`,
 /// `Properties`, `Time` in s, `Step`, `length_unit`, `time_unit`), then one line per particle:
-/// type name, x, y, z = 0 (cm) and heading (rad). Numbers are Rust's shortest round-trip form of
+/// species `X`, x, y, z = 0 (cm), heading (rad) and kind (`bot` or the object's kind). The
+/// species column is ASE's dummy element `X` because ASE reads that column as chemical symbols
+/// and refuses other names; the type is in `kind`. Numbers are Rust's shortest round-trip form of
 /// the f64 (`{:?}`: exponent form for very small or large values), so parsing them gives back
 /// the run's values exactly.
 fn xyz_text(run: &FullRun, fr: &Frames) -> String {
@@ -334,7 +336,7 @@ fn xyz_text(run: &FullRun, fr: &Frames) -> String {
         let _ = writeln!(s, "{n}");
         let _ = writeln!(
             s,
-            "Lattice=\"{lx:?} 0 0 0 {ly:?} 0 0 0 {lz:?}\" Origin=\"{:?} {:?} {:?}\" pbc=\"F F F\" Properties=species:S:1:pos:R:3:heading:R:1 Time={:?} Step={} length_unit=cm time_unit=s",
+            "Lattice=\"{lx:?} 0 0 0 {ly:?} 0 0 0 {lz:?}\" Origin=\"{:?} {:?} {:?}\" pbc=\"F F F\" Properties=species:S:1:pos:R:3:heading:R:1:kind:S:1 Time={:?} Step={} length_unit=cm time_unit=s",
             -0.5 * lx,
             -0.5 * ly,
             -0.5 * lz,
@@ -343,7 +345,8 @@ fn xyz_text(run: &FullRun, fr: &Frames) -> String {
         );
         for i in 0..n {
             let [x, y, a] = fr.pose(run, f, i);
-            let _ = writeln!(s, "{} {x:?} {y:?} 0 {a:?}", fr.types[fr.typeid[i] as usize]);
+            let kind = &fr.types[fr.typeid[i] as usize];
+            let _ = writeln!(s, "X {x:?} {y:?} 0 {a:?} {kind}");
         }
     }
     s
@@ -450,6 +453,6 @@ mod tests {
             2.0 * (1.0 + d),
             2.0 * (2.0 + d)
         )));
-        assert!(xyz.contains("bot 1.0 2.0 0 0.5"), "{xyz}");
+        assert!(xyz.contains("X 1.0 2.0 0 0.5 bot"), "{xyz}");
     }
 }

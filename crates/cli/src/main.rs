@@ -167,7 +167,7 @@ enum Command {
     /// read, no verdict shown); a seed beyond the point's full tracks is simulated again.
     Inspect(inspect_cmd::InspectArgs),
     /// Write one run (a run file, or `DIR --point P --seed K`) as GSD (HOOMD schema), extended
-    /// XYZ or CSV, for OVITO, HOOMD, freud, ASE, MDAnalysis and the like.
+    /// XYZ or CSV, for HOOMD, OVITO, ASE, MDAnalysis and the like.
     Export(export_cmd::ExportArgs),
     /// Compare the labelled runs (data/labels/labels.csv) with the classifiers' tables:
     /// confusion matrices with per-class agreement and Wilson 95 % intervals.
