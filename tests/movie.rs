@@ -225,7 +225,7 @@ fn bad_options_are_named() {
             .arg(&h5)
             .args(["--seed", "1", "--out"])
             .arg(dir.join("a.mp4")),
-        &["--seed", "ensemble directories"],
+        &["--seed", "ensemble directory"],
     );
     fails(
         bin()

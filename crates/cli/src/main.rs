@@ -7,7 +7,9 @@ mod bench;
 mod check_cmd;
 mod claims_cmd;
 mod ensemble_cmd;
+mod export_cmd;
 mod figures;
+mod gsd;
 mod inspect_cmd;
 mod labels_cmd;
 mod movie_cmd;
@@ -165,6 +167,9 @@ enum Command {
     /// Draw one run's contact sheet (the chain in the plane beside the signals the classifiers
     /// read, no verdict shown); a seed beyond the point's full tracks is simulated again.
     Inspect(inspect_cmd::InspectArgs),
+    /// Write one run (a run file, or `DIR --point P --seed K`) as GSD (HOOMD schema), extended
+    /// XYZ or CSV, for HOOMD, OVITO, ASE, MDAnalysis and the like.
+    Export(export_cmd::ExportArgs),
     /// Render runs as a movie (MP4 with H.264, or GIF): bots, links, walls, objects, trails, a
     /// time stamp and a scale bar; several seeds of a point side by side.
     Movie(movie_cmd::MovieArgs),
@@ -358,6 +363,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Analyze(a) => analyze_cmd::run(a),
         Command::Audit(a) => audit_cmd::run(a),
         Command::Inspect(a) => inspect_cmd::run(a),
+        Command::Export(a) => export_cmd::run(a),
         Command::Labels(a) => labels_cmd::run(a),
         Command::Movie(a) => movie_cmd::movie(a),
         Command::View(a) => movie_cmd::view(a),

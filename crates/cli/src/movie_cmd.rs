@@ -5,7 +5,8 @@
 //! [`linkbots_movie::Clip`] here, and hand the clips to `linkbots-movie`. Also the `movie` stage
 //! of the manifest.
 
-use linkbots_analysis::replay::{FullRun, Source, load_run, load_run_file};
+use crate::export_cmd::load_input;
+use linkbots_analysis::replay::{FullRun, Source, load_run};
 use linkbots_figures::scene_draw::{object_outline, wall_polylines};
 use linkbots_movie::{Chain, Clip, Colour, Follow, Look, Object, Page, Timeline};
 use linkbots_pipeline::Stage;
@@ -132,65 +133,40 @@ fn load(r: &Runs) -> Result<(Vec<Clip>, String), String> {
             seeds.len()
         ));
     }
-    if r.input.is_dir() {
-        let Some(point) = r.point else {
-            return Err(format!(
-                "{}: an ensemble directory needs --point P (and --seed K)",
-                r.input.display()
-            ));
-        };
-        let file = r.input.join(format!("point-{point:04}.h5"));
-        if !file.is_file() {
-            return Err(format!(
-                "{}: no such point file (point {point} of {})",
-                file.display(),
-                r.input.display()
-            ));
-        }
-        let name = r
-            .input
-            .file_name()
-            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-        let mut clips = Vec::new();
-        let mut resim = Vec::new();
-        for &s in &seeds {
-            let run = load_run(&file, s, r.resimulate).map_err(|e| e.to_string())?;
-            if run.source == Source::Resimulated {
-                resim.push(s.to_string());
-            }
-            clips.push(clip(&run, format!("{name} point {point}, seed {s}")));
-        }
-        let note = if resim.is_empty() {
-            format!("{name} point {point}: recorded full-chain tracks")
-        } else {
-            format!(
-                "{name} point {point}: seeds {} simulated again (beyond the point's full tracks, bit-identical)",
-                resim.join(", ")
-            )
-        };
-        Ok((clips, note))
-    } else if r.input.is_file() {
-        if r.point.is_some() || !r.seeds.is_empty() {
-            return Err(format!(
-                "{}: a run file holds one run; --point and --seed are for ensemble directories",
-                r.input.display()
-            ));
-        }
-        let run = load_run_file(&r.input).map_err(|e| e.to_string())?;
-        let label = r
-            .input
-            .file_name()
-            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-        Ok((
-            vec![clip(&run, label.clone())],
-            format!("{label}: run file"),
-        ))
-    } else {
-        Err(format!(
-            "{}: no such run file or ensemble directory",
-            r.input.display()
-        ))
+    let name = r
+        .input
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    if !r.input.is_dir() {
+        // A run file: `load_input` refuses --point, --seed and --resimulate for it.
+        let seed = (!r.seeds.is_empty()).then_some(seeds[0]);
+        let run = load_input(&r.input, r.point, seed, r.resimulate)?;
+        return Ok((vec![clip(&run, name.clone())], format!("{name}: run file")));
     }
+    let Some(point) = r.point else {
+        return Err(format!(
+            "{}: an ensemble directory needs --point P (and --seed K)",
+            r.input.display()
+        ));
+    };
+    let mut clips = Vec::new();
+    let mut resim = Vec::new();
+    for &s in &seeds {
+        let run = load_input(&r.input, Some(point), Some(s), r.resimulate)?;
+        if run.source == Source::Resimulated {
+            resim.push(s.to_string());
+        }
+        clips.push(clip(&run, format!("{name} point {point}, seed {s}")));
+    }
+    let note = if resim.is_empty() {
+        format!("{name} point {point}: recorded full-chain tracks")
+    } else {
+        format!(
+            "{name} point {point}: seeds {} simulated again (beyond the point's full tracks, bit-identical)",
+            resim.join(", ")
+        )
+    };
+    Ok((clips, note))
 }
 
 /// A run as a clip: chains from the scene, walls as polylines, object outlines about their
