@@ -13,6 +13,10 @@
 //!
 //! Wall times are measurements, not results: the work-precision figures' `time` lists are
 //! masked before comparison.
+//!
+//! The `movie` stages' files (the paper's videos) are compared byte for byte with the committed
+//! `reports/movies/`: the same seeds are the same runs in both profiles, and the encoder is
+//! deterministic.
 #![allow(clippy::unwrap_used)]
 
 mod common;
@@ -103,8 +107,30 @@ fn every_figure_value_matches_its_snapshot() {
             Err(_) => failures.push(format!("{stem}: no snapshot {}", file.display())),
         }
     }
+    // The movies of the paper's videos show seeds below 16, the same runs in both profiles (a run
+    // is fixed by scene, parameters and seed), and the encoder is deterministic: the quick
+    // profile's movies are the committed ones, byte for byte.
+    let mut movies = 0;
+    for st in m.stages.iter().filter(|s| s.kind == "movie") {
+        let (_, outs) = m.paths(st, Some(&work));
+        let made = std::fs::read(&outs[0]).unwrap();
+        let committed = repo(&st.outputs[0]);
+        movies += 1;
+        if update {
+            std::fs::write(&committed, &made).unwrap();
+            continue;
+        }
+        if std::fs::read(&committed).ok().as_deref() != Some(&made[..]) {
+            failures.push(format!(
+                "{}: the quick profile's movie differs from the committed {}",
+                st.name,
+                committed.display()
+            ));
+        }
+    }
     let _ = std::fs::remove_dir_all(&work);
     assert!(seen >= 25, "only {seen} figure stages in the manifest");
+    assert!(movies >= 5, "only {movies} movie stages in the manifest");
     assert!(
         failures.is_empty(),
         "{} of {seen} figure values changed (UPDATE_SNAPSHOTS=1 to accept):\n{}",
