@@ -12,6 +12,8 @@ mod inspect_cmd;
 mod labels_cmd;
 mod output;
 mod reproduce_cmd;
+mod reproduce_slurm;
+mod slurm_jobs;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use linkbots_scene::{Overrides, load, with_overrides};
@@ -105,6 +107,8 @@ enum Command {
         /// Run only this stage and the stale stages it depends on (repeatable).
         #[arg(long = "only", value_name = "STAGE")]
         only: Vec<String>,
+        #[command(flatten)]
+        cluster: reproduce_slurm::ClusterArgs,
     },
     /// Build one figure of the registry from input paths: write its PNG, SVG and caption, or
     /// print its value as text (`--digest`, what the figure snapshot tests compare).
@@ -316,7 +320,8 @@ fn run(cli: Cli) -> Result<(), String> {
             dry_run,
             workdir,
             only,
-        } => reproduce_cmd::run(
+            cluster,
+        } => reproduce_slurm::run(
             &manifest,
             &reproduce_cmd::Run {
                 profile: &profile,
@@ -325,6 +330,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 workdir: workdir.as_deref(),
                 only: &only,
             },
+            &cluster,
         ),
         Command::Accuracy {
             scene,

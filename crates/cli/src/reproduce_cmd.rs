@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use toml::Value;
 
 /// Source hashes of the crates each stage kind runs (see build.rs).
-fn code_version(kind: &str) -> String {
+pub(crate) fn code_version(kind: &str) -> String {
     let parts: &[&str] = match kind {
         "ensemble" => &[
             env!("LINKBOTS_CODE_SIM"),
@@ -76,9 +76,62 @@ fn number(v: Option<Value>, st: &Stage, key: &str) -> Result<Option<f64>, String
     }
 }
 
+/// The sweep an ensemble stage runs: its sweep file (`path`, inputs[0]) with the profile's
+/// seeds, duration and scheme.
+pub(crate) fn stage_sweep(
+    profile_name: &str,
+    st: &Stage,
+    profile: &toml::Table,
+    path: &Path,
+) -> Result<linkbots_ensemble::Sweep, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read sweep: {e}", path.display()))?;
+    let mut doc: toml::Table = text
+        .parse()
+        .map_err(|e| format!("{}: not valid TOML: {e}", path.display()))?;
+    if let Some(d) = number(param(st, profile_name, profile, "duration"), st, "duration")? {
+        doc.insert("duration".into(), Value::Float(d));
+    }
+    let seeds = number(param(st, profile_name, profile, "seeds"), st, "seeds")?.map(|s| s as u64);
+    if let Some(scheme) = param(st, profile_name, profile, "scheme") {
+        set_scheme(&mut doc, scheme);
+    }
+    let edited = doc.to_string();
+    linkbots_ensemble::sweep::parse(&edited, path, seeds).map_err(|e| e.to_string())
+}
+
+/// The pipeline owns an ensemble stage's directory. Its finished blocks are reused (an
+/// interrupted reproduce resumes, a cluster array fills it in pieces) only when both the sweep
+/// and the engine code that made them are unchanged; otherwise the old results go (the ensemble
+/// refuses to mix sweeps, and results of old code must not be passed off as new). The code
+/// version is kept in a file next to the point files.
+pub(crate) fn prepare_ensemble_dir(
+    sweep: &linkbots_ensemble::Sweep,
+    out: &Path,
+) -> Result<(), String> {
+    let code = code_version("ensemble");
+    let marker = out.join("code-version");
+    let same_code = std::fs::read_to_string(&marker).is_ok_and(|c| c.trim() == code);
+    let same_sweep = linkbots_ensemble::store::lock_fingerprint(out)
+        .ok()
+        .flatten()
+        .is_some_and(|fp| fp == sweep.fingerprint());
+    if out.exists() && !(same_code && same_sweep) {
+        std::fs::remove_dir_all(out).map_err(|e| {
+            format!(
+                "{}: cannot clear the results of the previous sweep or code: {e}",
+                out.display()
+            )
+        })?;
+    }
+    std::fs::create_dir_all(out)
+        .and_then(|()| std::fs::write(&marker, &code))
+        .map_err(|e| format!("{}: cannot write: {e}", marker.display()))
+}
+
 /// Runs one stage with the paths the pipeline resolved for this profile (`ins` in the stage's
 /// order, sources under the root and what stages make under the work directory).
-fn run_stage(
+pub(crate) fn run_stage(
     profile_name: &str,
     st: &Stage,
     profile: &toml::Table,
@@ -92,47 +145,8 @@ fn run_stage(
     };
     match st.kind.as_str() {
         "ensemble" => {
-            // inputs[0] is the sweep file; seeds and duration may be set per profile.
-            let path = input(0)?;
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| format!("{}: cannot read sweep: {e}", path.display()))?;
-            let mut doc: toml::Table = text
-                .parse()
-                .map_err(|e| format!("{}: not valid TOML: {e}", path.display()))?;
-            if let Some(d) = number(param(st, profile_name, profile, "duration"), st, "duration")? {
-                doc.insert("duration".into(), Value::Float(d));
-            }
-            let seeds =
-                number(param(st, profile_name, profile, "seeds"), st, "seeds")?.map(|s| s as u64);
-            if let Some(scheme) = param(st, profile_name, profile, "scheme") {
-                set_scheme(&mut doc, scheme);
-            }
-            let edited = doc.to_string();
-            let sweep = linkbots_ensemble::sweep::parse(&edited, &path, seeds)
-                .map_err(|e| e.to_string())?;
-            // The pipeline owns this directory. Its finished blocks are reused (an interrupted
-            // reproduce resumes) only when both the sweep and the engine code that made them are
-            // unchanged; otherwise the old results go (the ensemble refuses to mix sweeps, and
-            // results of old code must not be passed off as new). The code version is kept in a
-            // file next to the point files.
-            let code = code_version("ensemble");
-            let marker = outs[0].join("code-version");
-            let same_code = std::fs::read_to_string(&marker).is_ok_and(|c| c.trim() == code);
-            let same_sweep = linkbots_ensemble::store::lock_fingerprint(&outs[0])
-                .ok()
-                .flatten()
-                .is_some_and(|fp| fp == sweep.fingerprint());
-            if outs[0].exists() && !(same_code && same_sweep) {
-                std::fs::remove_dir_all(&outs[0]).map_err(|e| {
-                    format!(
-                        "{}: cannot clear the results of the previous sweep or code: {e}",
-                        outs[0].display()
-                    )
-                })?;
-            }
-            std::fs::create_dir_all(&outs[0])
-                .and_then(|()| std::fs::write(&marker, &code))
-                .map_err(|e| format!("{}: cannot write: {e}", marker.display()))?;
+            let sweep = stage_sweep(profile_name, st, profile, &input(0)?)?;
+            prepare_ensemble_dir(&sweep, &outs[0])?;
             crate::ensemble_cmd::run_loaded(&sweep, &outs[0], None, None)
         }
         "accuracy" => {

@@ -62,6 +62,11 @@ pub struct Summary {
     pub runs_skipped: u64,
     /// Runs done now.
     pub runs_done: u64,
+    /// Blocks computed and written now (with `blocks_skipped`, how a resumed or resubmitted
+    /// shard proves it recomputed nothing that was finished).
+    pub blocks_run: usize,
+    /// Blocks of this invocation's work list found finished on disk (in block or point files).
+    pub blocks_skipped: usize,
     /// Bot-steps simulated now.
     pub bot_steps: u64,
     /// Wall time of the runs.
@@ -148,12 +153,17 @@ pub fn run(
     }
     let mut pending: Vec<(usize, usize)> = Vec::new();
     let mut skipped = 0u64;
+    let mut blocks_skipped = 0usize;
     for (p, job) in jobs.iter().enumerate() {
         if opts.shard.is_none() && remove_partial(&point_path(dir, p)) {
             partials += 1;
         }
         if point_done(sweep, dir, p, job)? {
             skipped += sweep.seeds;
+            blocks_skipped += match opts.shard {
+                Some((i, n)) => (0..nb).filter(|b| (p * nb + b) % n == i).count(),
+                None => nb,
+            };
             continue;
         }
         for b in 0..nb {
@@ -172,6 +182,7 @@ pub fn run(
                 read_records(&path, &fp, &job.dims, seeds.len(), full_rows(sweep, &seeds))
                     .map_err(|e| stale(p, StaleFile::Block(b), e))?;
                 skipped += seeds.len() as u64;
+                blocks_skipped += 1;
             } else {
                 pending.push((p, b));
             }
@@ -256,6 +267,8 @@ pub fn run(
     Ok(Summary {
         runs_skipped: skipped,
         runs_done: done.load(Ordering::Relaxed),
+        blocks_run: pending.len(),
+        blocks_skipped,
         bot_steps: work.load(Ordering::Relaxed),
         elapsed,
         failed,

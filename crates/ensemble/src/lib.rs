@@ -8,7 +8,8 @@
 //! - [`pointfile`]: the schema of block and point files, their writer and their readers.
 //! - [`store`]: where files live in an ensemble directory, and the lock.
 //! - [`exec`]: the work list, threads, shards, resume and merge.
-//! - [`slurm`]: the job-array script.
+//! - [`slurm`]: cluster settings, the job-array script, splitting shards into arrays.
+//! - [`status`]: which points and blocks of a directory are done, being written or missing.
 //!
 //! The crate prints nothing: progress goes to a callback, errors come back as [`Error`] with a
 //! message naming the file, the field and what is allowed.
@@ -18,6 +19,7 @@ pub mod exec;
 pub mod pointfile;
 pub mod record;
 pub mod slurm;
+pub mod status;
 pub mod store;
 pub mod sweep;
 

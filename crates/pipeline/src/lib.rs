@@ -138,6 +138,158 @@ fn outputs_hash(outs: &[PathBuf]) -> Option<String> {
     Some(hex(fnv1a(h.as_bytes())))
 }
 
+/// The hash of everything stage `i` depends on: kind, parameters, profile, code version and the
+/// content of each input. A missing input is an error, or `(not yet made)` when `missing_ok`.
+fn deps_hash(
+    m: &Manifest,
+    opts: &Options,
+    profile_text: &str,
+    i: usize,
+    missing_ok: bool,
+) -> Result<String, Error> {
+    let st = &m.stages[i];
+    let workdir = m.workdir(opts.profile, opts.workdir);
+    let (ins, _) = m.paths(st, workdir.as_deref());
+    let mut deps = format!(
+        "kind={}\nparams={}\nprofile={}\ncode={}\n",
+        st.kind,
+        st.params_text,
+        profile_text,
+        (opts.code_version)(&st.kind)
+    );
+    // Inputs are named by their manifest path, not the resolved one, so the hash does not
+    // depend on where the run writes (and locks of before work directories stay valid).
+    for (inp, p) in st.inputs.iter().zip(&ins) {
+        let h = match hash_path(p) {
+            Ok(Some(h)) => h,
+            Ok(None) if missing_ok => "(not yet made)".into(),
+            Ok(None) => {
+                return Err(Error::MissingInput {
+                    stage: st.name.clone(),
+                    input: p.clone(),
+                });
+            }
+            Err(e) => {
+                return Err(Error::HashInput {
+                    stage: st.name.clone(),
+                    source: Box::new(e),
+                });
+            }
+        };
+        deps.push_str(&format!("in {inp}={h}\n"));
+    }
+    Ok(hex(fnv1a(deps.as_bytes())))
+}
+
+/// Why a stage is stale, or `None` when the lock's record matches what it depends on now.
+fn staleness(
+    recorded: Option<&(String, String)>,
+    deps_hash: &str,
+    outs: Option<String>,
+) -> Option<String> {
+    match (recorded, outs) {
+        (_, None) => Some("an output is missing".to_string()),
+        (None, _) => Some("never run".to_string()),
+        (Some((d, _)), _) if *d != deps_hash => {
+            Some("inputs, parameters, profile or code changed".to_string())
+        }
+        (Some((_, o)), Some(now)) if *o != now => Some("an output was changed".to_string()),
+        _ => None,
+    }
+}
+
+fn profile_text(m: &Manifest, opts: &Options) -> Result<String, Error> {
+    let profile = m
+        .profiles
+        .get(opts.profile)
+        .ok_or_else(|| Error::UnknownProfile {
+            path: m.path.clone(),
+            profile: opts.profile.to_string(),
+            defined: m.profiles.keys().cloned().collect(),
+        })?;
+    Ok(toml::Value::Table(profile.clone()).to_string())
+}
+
+/// The lock to read: the profile's, or the legacy shared lock it would adopt.
+fn lock_to_read(m: &Manifest, opts: &Options) -> PathBuf {
+    let workdir = m.workdir(opts.profile, opts.workdir);
+    let lock_path = m.lock_path(opts.profile, workdir.as_deref());
+    match m.legacy_lock(opts.profile, workdir.as_deref()) {
+        Some(old) if old.exists() && !lock_path.exists() => old,
+        _ => lock_path,
+    }
+}
+
+/// The stages an executor that queues the whole graph at once (a cluster) must run: every
+/// selected stage in topological order with the reason it is stale, or `None` when fresh. A
+/// stage after a stale one is stale too ("after NAME"): its inputs will be remade, and it cannot
+/// be hashed before they are.
+pub fn plan(m: &Manifest, opts: &Options) -> Result<Vec<(usize, Option<String>)>, Error> {
+    let profile_text = profile_text(m, opts)?;
+    let lock = Lock::read(&lock_to_read(m, opts))?;
+    let selected = m.select(opts.only)?;
+    let workdir = m.workdir(opts.profile, opts.workdir);
+    let mut stale: Vec<Option<String>> = vec![None; m.stages.len()];
+    let mut out = Vec::new();
+    for i in m.order()? {
+        if !selected[i] {
+            continue;
+        }
+        let st = &m.stages[i];
+        let after = m.upstream(i).into_iter().find(|&u| stale[u].is_some());
+        stale[i] = match after {
+            Some(u) => Some(format!("after {}", m.stages[u].name)),
+            None => {
+                let (_, outs) = m.paths(st, workdir.as_deref());
+                let d = deps_hash(m, opts, &profile_text, i, false)?;
+                staleness(lock.entries.get(&st.name), &d, outputs_hash(&outs))
+            }
+        };
+        out.push((i, stale[i].clone()));
+    }
+    Ok(out)
+}
+
+/// What stage `i` depends on now and what it wrote: (deps hash, outputs hash or `None` when an
+/// output is missing). A job that ran the stage elsewhere records these; the call that adopts
+/// its result compares them with a fresh computation before [`record`]ing it.
+pub fn stage_hashes(
+    m: &Manifest,
+    opts: &Options,
+    i: usize,
+) -> Result<(String, Option<String>), Error> {
+    let profile_text = profile_text(m, opts)?;
+    let workdir = m.workdir(opts.profile, opts.workdir);
+    let (_, outs) = m.paths(&m.stages[i], workdir.as_deref());
+    Ok((
+        deps_hash(m, opts, &profile_text, i, false)?,
+        outputs_hash(&outs),
+    ))
+}
+
+/// Records stages that finished elsewhere (name, deps hash, outputs hash) in the profile's lock,
+/// in one write: the lock stays the single source of truth of what is done.
+pub fn record(
+    m: &Manifest,
+    opts: &Options,
+    done: &[(String, String, String)],
+) -> Result<(), Error> {
+    let workdir = m.workdir(opts.profile, opts.workdir);
+    let lock_path = m.lock_path(opts.profile, workdir.as_deref());
+    let mut lock = Lock::read(&lock_to_read(m, opts))?;
+    for (name, d, o) in done {
+        lock.entries.insert(name.clone(), (d.clone(), o.clone()));
+    }
+    if let Some(dir) = lock_path.parent() {
+        std::fs::create_dir_all(dir).map_err(|source| Error::CreateDir {
+            stage: "(lock)".into(),
+            dir: dir.to_path_buf(),
+            source,
+        })?;
+    }
+    lock.write(&lock_path)
+}
+
 /// Runs every stale stage of `manifest` (of those `opts.only` selects) in dependency order and
 /// returns what happened to each selected stage, in topological order. Upstream outputs are
 /// hashed after they are (re)made, so a downstream stage reruns exactly when something it reads
@@ -179,56 +331,20 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
     // Stages outside the selection start claimed, so no worker takes them; none of them is
     // upstream of a selected stage.
     let claimed: Mutex<Vec<bool>> = Mutex::new(selected.iter().map(|&s| !s).collect());
-    let profile_text = toml::Value::Table(profile.clone()).to_string();
+    let profile_text = profile_text(m, opts)?;
 
     // One stage: hash what it depends on, compare with the lock, run if stale.
     let process = |i: usize| -> Result<(), Error> {
         let st = &m.stages[i];
         let (ins, outs) = m.paths(st, workdir);
-        let mut deps = format!(
-            "kind={}\nparams={}\nprofile={}\ncode={}\n",
-            st.kind,
-            st.params_text,
-            profile_text,
-            (opts.code_version)(&st.kind)
-        );
-        // Inputs are named by their manifest path, not the resolved one, so the hash does not
-        // depend on where the run writes (and locks of before work directories stay valid).
-        for (inp, p) in st.inputs.iter().zip(&ins) {
-            let h = match hash_path(p) {
-                Ok(Some(h)) => h,
-                Ok(None) if opts.dry_run => "(not yet made)".into(),
-                Ok(None) => {
-                    return Err(Error::MissingInput {
-                        stage: st.name.clone(),
-                        input: p.clone(),
-                    });
-                }
-                Err(e) => {
-                    return Err(Error::HashInput {
-                        stage: st.name.clone(),
-                        source: Box::new(e),
-                    });
-                }
-            };
-            deps.push_str(&format!("in {inp}={h}\n"));
-        }
-        let deps_hash = hex(fnv1a(deps.as_bytes()));
+        let deps_hash = deps_hash(m, opts, &profile_text, i, opts.dry_run)?;
         let recorded = lock
             .lock()
             .map_err(|_| Error::Poisoned("lock poisoned"))?
             .entries
             .get(&st.name)
             .cloned();
-        let reason = match (&recorded, outputs_hash(&outs)) {
-            (_, None) => Some("an output is missing".to_string()),
-            (None, _) => Some("never run".to_string()),
-            (Some((d, _)), _) if *d != deps_hash => {
-                Some("inputs, parameters, profile or code changed".to_string())
-            }
-            (Some((_, o)), Some(now)) if *o != now => Some("an output was changed".to_string()),
-            _ => None,
-        };
+        let reason = staleness(recorded.as_ref(), &deps_hash, outputs_hash(&outs));
         let action = match reason {
             None => Action::Fresh,
             Some(why) => {
