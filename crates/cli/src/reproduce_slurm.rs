@@ -496,7 +496,7 @@ impl<'a> Graph<'a> {
         let total = submitted.len();
         if now.is_empty() {
             println!(
-                "{}: all {total} submitted stage(s) finished on the cluster and are recorded in the lock",
+                "{}: every submitted stage finished on the cluster and is recorded in the lock",
                 self.m.path.display()
             );
         } else {
