@@ -697,7 +697,7 @@ fn status(dir: &Path) -> Result<(), String> {
     let Some(jobs) = Jobs::read(&dir.join(JOBS))? else {
         if !st.missing.is_empty() {
             println!(
-                "not submitted with --submit: run the missing blocks with `linkbots ensemble run` (same sweep, --out {}) or `linkbots ensemble slurm ... --submit`",
+                "no submission recorded here ({JOBS}): run the missing blocks with `linkbots ensemble run` (same sweep, --out {}) or `linkbots ensemble slurm ... --submit` (for an ensemble of `reproduce --executor slurm`, that command reports and resubmits it)",
                 dir.display()
             );
         } else if st.points_done < st.points {

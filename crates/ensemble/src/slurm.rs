@@ -186,9 +186,10 @@ impl Cluster {
         s
     }
 
-    /// The same settings as `sbatch` command-line options (for `--wrap` jobs).
+    /// The same settings as `sbatch` command-line options, with `--cpus-per-task` (for the
+    /// `--wrap` jobs: merges and pipeline stages).
     pub fn sbatch_options(&self) -> Vec<String> {
-        let mut v = Vec::new();
+        let mut v = vec![format!("--cpus-per-task={}", self.threads)];
         for (opt, x) in [
             ("partition", &self.partition),
             ("account", &self.account),

@@ -94,3 +94,29 @@ pub fn status(dir: &Path) -> Result<Status, Error> {
     }
     Ok(st)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn done_writing_and_missing_blocks_come_from_file_names() -> Result<(), std::io::Error> {
+        let dir = std::env::temp_dir().join(format!("linkbots-status-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("parts/point-0001"))?;
+        std::fs::write(dir.join(LOCK), "points = 2\nblocks_per_point = 3\n")?;
+        // Point 0 is merged; point 1 has block 0, block 1 half-written, block 2 not started.
+        std::fs::write(point_path(&dir, 0), b"")?;
+        std::fs::write(block_path(&dir, 1, 0), b"")?;
+        std::fs::write(dir.join("parts/point-0001/block-0001.h5.partial"), b"")?;
+        let st = status(&dir).map_err(|e| std::io::Error::other(e.to_string()))?;
+        assert_eq!((st.points_done, st.blocks_done, st.blocks()), (1, 4, 6));
+        assert_eq!(st.blocks_writing, [(1, 1)]);
+        assert_eq!(st.missing, [(1, 1), (1, 2)]);
+        // Work items 4 and 5: shards 0 and 1 of 2, shards 4 and 0 of 5.
+        assert_eq!(st.shards_missing(2), [0, 1]);
+        assert_eq!(st.shards_missing(5), [0, 4]);
+        assert!(status(&dir.join("nope")).is_err());
+        std::fs::remove_dir_all(&dir)
+    }
+}
