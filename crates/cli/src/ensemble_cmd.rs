@@ -471,6 +471,8 @@ fn slurm(a: &SlurmArgs) -> Result<(), String> {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "sweep".into());
     let name = job_name(&format!("linkbots-{stem}"));
+    // Refused before the script is rewritten: queued tasks belong to the old count.
+    same_shards(&out_abs.join(JOBS), &out_abs, a.shards)?;
     let path = out_abs.join("ensemble.sbatch");
     let merge_cmd = format!(
         "{} ensemble merge {}",
@@ -566,6 +568,20 @@ pub struct ArraySubmit<'a> {
     pub after: &'a [String],
 }
 
+/// The record of earlier submissions, refused when it was made with another shard count (a
+/// shard is a slice of the work list that depends on the count).
+fn same_shards(record: &Path, dir: &Path, shards: usize) -> Result<Option<Jobs>, String> {
+    match Jobs::read(record)? {
+        Some(j) if j.shards != shards => Err(format!(
+            "{}: submitted earlier with --shards {}; use the same count (a shard is a slice of the work list that depends on it), or delete {} once no job of it is queued",
+            dir.display(),
+            j.shards,
+            record.display()
+        )),
+        j => Ok(j),
+    }
+}
+
 /// A Slurm job name from `s` (letters, digits, `-`, `_`).
 pub fn job_name(s: &str) -> String {
     s.chars()
@@ -586,18 +602,7 @@ pub fn job_name(s: &str) -> String {
 /// blocks are never queued again, and neither is a task that is still queued or running.
 pub fn submit_array(a: &ArraySubmit) -> Result<String, String> {
     let st = linkbots_ensemble::status::status(a.dir).map_err(|e| e.to_string())?;
-    let mut jobs = match Jobs::read(a.record)? {
-        Some(j) if j.shards == a.shards => j,
-        Some(j) => {
-            return Err(format!(
-                "{}: submitted earlier with --shards {}; use the same count (a shard is a slice of the work list that depends on it), or delete {} once no job of it is queued",
-                a.dir.display(),
-                j.shards,
-                a.record.display()
-            ));
-        }
-        None => Jobs::default(),
-    };
+    let mut jobs = same_shards(a.record, a.dir, a.shards)?.unwrap_or_default();
     jobs.shards = a.shards;
     jobs.resubmit = a.resubmit.clone();
     let q = slurm_jobs::queued(&jobs.all_ids())?;
