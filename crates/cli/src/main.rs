@@ -7,6 +7,7 @@ mod bench;
 mod check_cmd;
 mod claims_cmd;
 mod ensemble_cmd;
+mod ensemble_slurm;
 mod figures;
 mod inspect_cmd;
 mod labels_cmd;

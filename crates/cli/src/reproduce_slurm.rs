@@ -15,7 +15,7 @@
 //! limit, node failure): they and the unfinished stages after them are resubmitted; an
 //! ensemble's resubmission queues only the shards with unfinished blocks.
 
-use crate::ensemble_cmd::{ArraySubmit, job_name, submit_array};
+use crate::ensemble_slurm::{ArraySubmit, job_name, submit_array};
 use crate::reproduce_cmd::{self, prepare_ensemble_dir, run_stage, stage_sweep};
 use crate::slurm_jobs;
 use clap::{Args, ValueEnum};
@@ -340,13 +340,14 @@ impl<'a> Graph<'a> {
     }
 
     /// Queues `stages` (indices in topological order) with dependencies: on the new jobs of
-    /// their upstream stages among them, and on `running` (stage -> job) for the others.
+    /// their upstream stages among them, and on the jobs already in `ids` (stage -> job) for the
+    /// others. Each new job goes into `ids` as it is queued, so a caller can record what was
+    /// queued before a failing `sbatch`.
     fn submit_all(
         &self,
         stages: &[usize],
-        running: &BTreeMap<String, String>,
-    ) -> Result<BTreeMap<String, String>, String> {
-        let mut ids: BTreeMap<String, String> = running.clone();
+        ids: &mut BTreeMap<String, String>,
+    ) -> Result<(), String> {
         for &i in stages {
             let after: Vec<String> = self
                 .m
@@ -357,7 +358,7 @@ impl<'a> Graph<'a> {
             let id = self.submit_stage(i, &after)?;
             ids.insert(self.m.stages[i].name.clone(), id);
         }
-        Ok(ids)
+        Ok(())
     }
 
     fn submit_or_reconcile(&self) -> Result<(), String> {
@@ -392,8 +393,12 @@ impl<'a> Graph<'a> {
                 let safe = job_name(&self.m.stages[i].name);
                 let _ = std::fs::remove_file(self.state.join(format!("{safe}.jobs.toml")));
             }
-            let ids = self.submit_all(&stale, &BTreeMap::new())?;
+            let mut ids = BTreeMap::new();
+            let queued = self.submit_all(&stale, &mut ids);
+            // Recorded also when an sbatch failed, so the next call reconciles what is queued
+            // instead of queueing it twice.
             self.write_submission(&ids)?;
+            queued?;
             println!(
                 "{}: submitted {} stage(s); run the same command again to see progress, record finished stages and resubmit failed ones",
                 self.m.path.display(),
@@ -490,9 +495,18 @@ impl<'a> Graph<'a> {
             }
         }
         slurm_jobs::cancel(&cancel)?;
-        let mut now = self.submit_all(&redo, &running)?;
-        now.retain(|k, _| !done.contains(k.as_str()));
+        let mut now = running;
+        let queued = self.submit_all(&redo, &mut now);
+        if queued.is_err() {
+            // Keep the failed stages' old jobs in the record: the next call retries them.
+            for (k, v) in submitted {
+                if !done.contains(k.as_str()) {
+                    now.entry(k.clone()).or_insert_with(|| v.clone());
+                }
+            }
+        }
         self.write_submission(&now)?;
+        queued?;
         let total = submitted.len();
         if now.is_empty() {
             println!(
