@@ -475,7 +475,23 @@ fn reproduce_on_the_cluster_queues_the_graph_and_a_later_call_records_it_in_the_
         .find(|l| l.starts_with("  figure/msd: submitted job "))
         .unwrap_or_else(|| panic!("{first}"));
     assert!(figure.ends_with(&format!(", {analyze})")), "{figure}");
-    let done = reconcile_until_done(&dir, Duration::from_secs(240));
+    // Every job finishes on its own; they write completion records, never the lock.
+    let mut jobs = job_ids(&first, "submitted array job ");
+    jobs.extend(job_ids(&first, "submitted job "));
+    assert_eq!(jobs.len(), 6, "{first}");
+    wait_gone(&jobs, Duration::from_secs(240));
+    assert!(
+        !dir.join("pipeline.quick.lock").exists(),
+        "a job wrote the lock"
+    );
+    for s in ["ensemble_a", "ensemble_b", "analyze_a", "figure_msd"] {
+        assert!(
+            dir.join(format!("pipeline.quick.slurm/{s}.done")).is_file(),
+            "{s}"
+        );
+    }
+    let done = reconcile_until_done(&dir, Duration::from_secs(60));
+    assert!(dir.join("pipeline.quick.lock").is_file());
     assert!(!dir.join("pipeline.quick.slurm/submission.toml").exists());
     let all = format!("{first}{done}");
     for s in ["ensemble/a", "ensemble/b", "analyze/a", "figure/msd"] {
@@ -521,4 +537,44 @@ fn a_cancelled_stage_job_is_reported_failed_and_resubmitted_with_its_downstream(
     reconcile_until_done(&dir, Duration::from_secs(240));
     let local = reproduce(&dir, &[]);
     assert!(local.contains("0 of 4 stage(s) ran"), "{local}");
+}
+
+#[test]
+fn bad_cluster_settings_and_another_shard_count_are_refused_before_anything_is_queued() {
+    // No scheduler needed: both are refused before sbatch runs.
+    let dir = tmp("refused");
+    let sweep = write_sweep(&dir, 16, 1.0, 50);
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "partition = \"short\"\nthreads = 0\n").unwrap();
+    let out = dir.join("out");
+    let b = format!("{}", bad.display());
+    let o = slurm_cmd(&sweep, &out, 2, &["--cluster", &b, "--submit"])
+        .output()
+        .unwrap();
+    common::fails_with(
+        &o,
+        &["bad.toml: threads: 0: allowed: an integer in 1..=1024"],
+    );
+    let o = bin()
+        .arg("reproduce")
+        .arg(repo("pipelines/paper.toml"))
+        .args(["--executor", "slurm", "--cluster"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    common::fails_with(&o, &["bad.toml: threads: 0"]);
+    // A directory submitted with 2 shards keeps 2: its script is not rewritten for 3.
+    ok(&mut slurm_cmd(&sweep, &out, 2, &[]));
+    std::fs::write(
+        out.join("slurm-jobs.toml"),
+        "resubmit = \"x\"\nshards = 2\n\n[[array]]\njob = \"1\"\noffset = 0\ntasks = [0, 1]\n",
+    )
+    .unwrap();
+    let before = std::fs::read_to_string(out.join("ensemble.sbatch")).unwrap();
+    let o = slurm_cmd(&sweep, &out, 3, &["--submit"]).output().unwrap();
+    common::fails_with(&o, &["submitted earlier with --shards 2"]);
+    assert_eq!(
+        before,
+        std::fs::read_to_string(out.join("ensemble.sbatch")).unwrap()
+    );
 }
