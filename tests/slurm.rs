@@ -21,11 +21,16 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 /// `true` when a cluster answers; `false` (with a printed reason) when the test is skipped.
+/// Asked once per test process: with Slurm installed but no controller, `sinfo` retries for
+/// about 9 s before it fails.
 fn cluster() -> bool {
-    let up = Command::new("sinfo")
-        .args(["-h", "-o", "%T"])
-        .output()
-        .is_ok_and(|o| o.status.success() && !o.stdout.is_empty());
+    static UP: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    let up = *UP.get_or_init(|| {
+        Command::new("sinfo")
+            .args(["-h", "-o", "%T"])
+            .output()
+            .is_ok_and(|o| o.status.success() && !o.stdout.is_empty())
+    });
     if up {
         return true;
     }
