@@ -1,7 +1,8 @@
-//! `linkbots ensemble`: run a sweep, write a Slurm job array for it, merge shards.
+//! `linkbots ensemble`: run a sweep, merge shards; the Slurm subcommands (`slurm`, `status`) are
+//! in `ensemble_slurm`.
 
+use crate::ensemble_slurm::{SlurmArgs, slurm, status};
 use clap::{Args, Subcommand};
-use linkbots_ensemble::slurm::{SlurmJob, script};
 use linkbots_ensemble::{Options, Progress, Sweep};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -30,7 +31,9 @@ enum EnsembleCmd {
         #[command(flatten)]
         opts: RunOpts,
     },
-    /// Write a Slurm job-array script (DIR/ensemble.sbatch) that runs the sweep as N shards.
+    /// Write a Slurm job-array script (DIR/ensemble.sbatch) that runs the sweep as N shards;
+    /// with --submit, also submit the shards that still have blocks to do and a merge job that
+    /// waits for them (run it again to resubmit what failed).
     Slurm {
         /// Sweep file (TOML).
         sweep: PathBuf,
@@ -40,15 +43,28 @@ enum EnsembleCmd {
         /// Output directory of the ensemble.
         #[arg(long)]
         out: PathBuf,
-        /// Threads (CPUs) per array task.
-        #[arg(long, default_value_t = 1)]
-        threads: usize,
+        /// Threads (CPUs) per array task (default: `threads` of the cluster file, else 1).
+        #[arg(long)]
+        threads: Option<usize>,
         /// Seeds per point (overrides the sweep file).
         #[arg(long)]
         seeds: Option<u64>,
+        /// Cluster settings (partition, account, time, threads; docs/slurm.md).
+        #[arg(long, value_name = "FILE")]
+        cluster: Option<PathBuf>,
+        /// Submit with sbatch: the unfinished shards as arrays, then a merge job
+        /// (--dependency=afterok); prints the job ids.
+        #[arg(long)]
+        submit: bool,
     },
     /// Merge the block files of finished shards in DIR into point files.
     Merge {
+        /// Output directory of the ensemble.
+        dir: PathBuf,
+    },
+    /// Points and blocks done, being written and missing in DIR; with a submission, which
+    /// array tasks are queued, running or failed, and the command that resubmits.
+    Status {
         /// Output directory of the ensemble.
         dir: PathBuf,
     },
@@ -80,7 +96,18 @@ pub fn run(a: EnsembleArgs) -> Result<(), String> {
             out,
             threads,
             seeds,
-        }) => slurm(&sweep, shards, &out, threads, seeds),
+            cluster,
+            submit,
+        }) => slurm(&SlurmArgs {
+            sweep: &sweep,
+            shards,
+            out: &out,
+            threads,
+            seeds,
+            cluster: cluster.as_deref(),
+            submit,
+        }),
+        Some(EnsembleCmd::Status { dir }) => status(&dir),
         Some(EnsembleCmd::Merge { dir }) => {
             let written = linkbots_ensemble::merge(&dir).map_err(|e| e.to_string())?;
             println!(
@@ -93,14 +120,14 @@ pub fn run(a: EnsembleArgs) -> Result<(), String> {
         None => match a.sweep {
             Some(sweep) => run_sweep(&sweep, &a.opts),
             None => Err(
-                "ensemble: give a sweep file (linkbots ensemble [run] SWEEP.toml --out DIR), or one of: run, slurm, merge"
+                "ensemble: give a sweep file (linkbots ensemble [run] SWEEP.toml --out DIR), or one of: run, slurm, merge, status"
                     .into(),
             ),
         },
     }
 }
 
-fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let bad = || format!("--shard {s}: expected I/N with N >= 1 and 0 <= I < N, e.g. 0/4");
     let (i, n) = s.split_once('/').ok_or_else(bad)?;
     let (i, n): (usize, usize) = (
@@ -113,7 +140,7 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((i, n))
 }
 
-fn load(sweep: &Path, seeds: Option<u64>) -> Result<Sweep, String> {
+pub(crate) fn load(sweep: &Path, seeds: Option<u64>) -> Result<Sweep, String> {
     linkbots_ensemble::load(sweep, seeds).map_err(|e| e.to_string())
 }
 
@@ -255,6 +282,11 @@ pub fn run_loaded(
         );
     }
     let secs = sum.elapsed.as_secs_f64().max(1e-9);
+    // Counted, so a resubmitted shard's log shows that no finished block was recomputed.
+    eprintln!(
+        "ensemble: {} block(s) computed, {} block(s) already on disk",
+        sum.blocks_run, sum.blocks_skipped
+    );
     eprintln!(
         "ensemble: {} runs done, {} already on disk; {:.4e} bot-steps in {:.2} s = {:.4e} bot-steps/s on {threads} thread(s); {} failed",
         sum.runs_done,
@@ -280,68 +312,11 @@ pub fn run_loaded(
     Ok(())
 }
 
-fn absolute(p: &Path) -> Result<PathBuf, String> {
+pub(crate) fn absolute(p: &Path) -> Result<PathBuf, String> {
     if p.is_absolute() {
         return Ok(p.to_path_buf());
     }
     std::env::current_dir()
         .map(|d| d.join(p))
         .map_err(|e| format!("cannot resolve {}: {e}", p.display()))
-}
-
-fn slurm(
-    sweep_path: &Path,
-    shards: usize,
-    out: &Path,
-    threads: usize,
-    seeds: Option<u64>,
-) -> Result<(), String> {
-    if shards == 0 {
-        return Err("--shards 0: allowed: 1 or more".into());
-    }
-    if threads == 0 {
-        return Err("--threads 0: allowed: 1 or more".into());
-    }
-    let sweep = load(sweep_path, seeds)?;
-    // Claim the directory now, so a conflicting sweep is refused before anything is queued.
-    linkbots_ensemble::store::claim(out, &sweep).map_err(|e| e.to_string())?;
-    let exe =
-        std::env::current_exe().map_err(|e| format!("cannot find the linkbots executable: {e}"))?;
-    let sweep_abs =
-        std::fs::canonicalize(sweep_path).map_err(|e| format!("{}: {e}", sweep_path.display()))?;
-    let out_abs = std::fs::canonicalize(out).or_else(|_| absolute(out))?;
-    let stem = sweep_path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "sweep".into());
-    let name: String = format!("linkbots-{stem}")
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    let text = script(&SlurmJob {
-        exe: &exe,
-        sweep: &sweep_abs,
-        out: &out_abs,
-        shards,
-        cpus: threads,
-        seeds,
-        name: &name,
-    });
-    let path = out_abs.join("ensemble.sbatch");
-    std::fs::write(&path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
-    let blocks = sweep.points.len() * sweep.blocks_per_point();
-    println!(
-        "wrote {} ({shards} array tasks over {blocks} blocks of {} seeds); submit with: sbatch {}; then: linkbots ensemble merge {}",
-        path.display(),
-        linkbots_ensemble::BLOCK,
-        path.display(),
-        out_abs.display()
-    );
-    Ok(())
 }

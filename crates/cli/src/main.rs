@@ -7,6 +7,7 @@ mod bench;
 mod check_cmd;
 mod claims_cmd;
 mod ensemble_cmd;
+mod ensemble_slurm;
 mod export_cmd;
 mod figures;
 mod gsd;
@@ -15,6 +16,8 @@ mod labels_cmd;
 mod movie_cmd;
 mod output;
 mod reproduce_cmd;
+mod reproduce_slurm;
+mod slurm_jobs;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use linkbots_scene::{Overrides, load, with_overrides};
@@ -108,6 +111,8 @@ enum Command {
         /// Run only this stage and the stale stages it depends on (repeatable).
         #[arg(long = "only", value_name = "STAGE")]
         only: Vec<String>,
+        #[command(flatten)]
+        cluster: reproduce_slurm::ClusterArgs,
     },
     /// Build one figure of the registry from input paths: write its PNG, SVG and caption, or
     /// print its value as text (`--digest`, what the figure snapshot tests compare).
@@ -328,7 +333,8 @@ fn run(cli: Cli) -> Result<(), String> {
             dry_run,
             workdir,
             only,
-        } => reproduce_cmd::run(
+            cluster,
+        } => reproduce_slurm::run(
             &manifest,
             &reproduce_cmd::Run {
                 profile: &profile,
@@ -337,6 +343,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 workdir: workdir.as_deref(),
                 only: &only,
             },
+            &cluster,
         ),
         Command::Accuracy {
             scene,
