@@ -498,17 +498,11 @@ fn resimulated_runs_equal_the_recorded_full_tracks() {
             assert_eq!(rec.source, Source::Recorded);
             assert_eq!(sim.source, Source::Resimulated);
             assert!(rec.frames() > 100);
-            let bits = |r: &linkbots_analysis::replay::FullRun| -> Vec<u64> {
-                r.bots
-                    .iter()
-                    .flatten()
-                    .flat_map(|p| [p[0].to_bits(), p[1].to_bits()])
-                    .chain(r.heading.iter().flatten().map(|h| h.to_bits()))
-                    .chain(r.objects.iter().flatten().flat_map(|o| o.map(f64::to_bits)))
-                    .chain(r.time.iter().map(|t| t.to_bits()))
-                    .collect()
-            };
-            assert_eq!(bits(&rec), bits(&sim), "{name} seed {seed}");
+            assert_eq!(
+                common::run_bits(&rec),
+                common::run_bits(&sim),
+                "{name} seed {seed}"
+            );
         }
         let sheet = dir.join(format!("{name}-seed-7.png"));
         let o = ok(bin()

@@ -6,24 +6,12 @@
 mod common;
 
 use common::{bin, fails_with, ok, repo};
-use linkbots_analysis::replay::{FullRun, Source, load_run, load_run_file};
+use linkbots_analysis::replay::{Source, load_run, load_run_file};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn tmp(name: &str) -> PathBuf {
     common::scratch("interop", name)
-}
-
-/// Every number of a run, as bits, so NaN tails and signed zeros compare exactly.
-fn bits(r: &FullRun) -> Vec<u64> {
-    r.bots
-        .iter()
-        .flatten()
-        .flat_map(|p| [p[0].to_bits(), p[1].to_bits()])
-        .chain(r.heading.iter().flatten().map(|h| h.to_bits()))
-        .chain(r.objects.iter().flatten().flat_map(|o| o.map(f64::to_bits)))
-        .chain(r.time.iter().map(|t| t.to_bits()))
-        .collect()
 }
 
 /// `simulate --seed B --replica K` with the sweep's overrides is run (point, K) of an ensemble
@@ -81,7 +69,7 @@ fn run_file_reads_back_as_the_ensemble_run_it_repeats() {
     assert_eq!(from_file.seed, 2);
     assert_eq!(from_file.frames(), 101);
     assert_eq!(from_file.objects[0].len(), 1);
-    assert_eq!(bits(&from_file), bits(&from_point));
+    assert_eq!(common::run_bits(&from_file), common::run_bits(&from_point));
     assert_eq!(from_file.scene.integrator, from_point.scene.integrator);
     assert_eq!(from_file.scene.integrator.duration, 2.0);
     assert_eq!(from_point.source, Source::Resimulated);

@@ -16,63 +16,17 @@ fn workdir(name: &str) -> PathBuf {
     let dir =
         std::env::temp_dir().join(format!("linkbots-reproduce-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(dir.join("sweeps")).unwrap();
-    std::fs::copy(
-        repo("pipelines/scenes/free-bot.toml"),
-        dir.join("free-bot.toml"),
-    )
-    .unwrap();
     // Two independent sweeps, 8 seeds x 2 s: one block each, well under a second.
-    for (name, seed) in [("a", 1), ("b", 2)] {
-        sweep(&dir, name, seed);
-    }
-    std::fs::write(
-        dir.join("pipeline.toml"),
-        r#"description = "test"
-root = "."
-
-[profile.quick]
-seeds = 8
-
-[[stage]]
-name = "ensemble/a"
-kind = "ensemble"
-inputs = ["sweeps/a.toml"]
-outputs = ["runs/a"]
-
-[[stage]]
-name = "ensemble/b"
-kind = "ensemble"
-inputs = ["sweeps/b.toml"]
-outputs = ["runs/b"]
-
-[[stage]]
-name = "analyze/a"
-kind = "analyze"
-inputs = ["runs/a"]
-outputs = ["tables/a"]
-
-[[stage]]
-name = "figure/msd"
-kind = "figure"
-figure = "free-bot-msd"
-inputs = ["tables/a", "runs/a"]
-outputs = ["figures/msd.png", "figures/msd.svg", "figures/msd.md"]
-"#,
-    )
-    .unwrap();
+    common::tiny_pipeline(
+        &dir,
+        8,
+        "description = \"test\"\nroot = \".\"\n\n[profile.quick]\nseeds = 8\n",
+    );
     dir
 }
 
 fn sweep(dir: &Path, name: &str, base_seed: u64) {
-    std::fs::write(
-        dir.join(format!("sweeps/{name}.toml")),
-        format!(
-            "description = \"tiny {name}\"\nscene = \"../free-bot.toml\"\nseeds = 8\n\
-             base_seed = {base_seed}\nduration = 2\nrecord_every = 10\nfull_tracks = 0\n\n[[point]]\n"
-        ),
-    )
-    .unwrap();
+    common::tiny_sweep(dir, name, base_seed, 8);
 }
 
 /// Runs reproduce and returns (stages that ran, stdout).

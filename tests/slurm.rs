@@ -377,54 +377,7 @@ fn a_task_killed_at_its_time_limit_resumes_from_its_finished_blocks() {
 /// the cluster settings beside it.
 fn manifest_dir(name: &str) -> PathBuf {
     let dir = tmp(name);
-    std::fs::create_dir_all(dir.join("sweeps")).unwrap();
-    std::fs::copy(
-        repo("pipelines/scenes/free-bot.toml"),
-        dir.join("free-bot.toml"),
-    )
-    .unwrap();
-    for (name, seed) in [("a", 1), ("b", 2)] {
-        std::fs::write(
-            dir.join(format!("sweeps/{name}.toml")),
-            format!(
-                "scene = \"../free-bot.toml\"\nseeds = 24\nbase_seed = {seed}\nduration = 2\nrecord_every = 10\nfull_tracks = 0\n\n[[point]]\n"
-            ),
-        )
-        .unwrap();
-    }
-    std::fs::write(
-        dir.join("pipeline.toml"),
-        r#"root = "."
-
-[profile.quick]
-
-[[stage]]
-name = "ensemble/a"
-kind = "ensemble"
-inputs = ["sweeps/a.toml"]
-outputs = ["runs/a"]
-
-[[stage]]
-name = "ensemble/b"
-kind = "ensemble"
-inputs = ["sweeps/b.toml"]
-outputs = ["runs/b"]
-
-[[stage]]
-name = "analyze/a"
-kind = "analyze"
-inputs = ["runs/a"]
-outputs = ["tables/a"]
-
-[[stage]]
-name = "figure/msd"
-kind = "figure"
-figure = "free-bot-msd"
-inputs = ["tables/a", "runs/a"]
-outputs = ["figures/msd.png", "figures/msd.svg", "figures/msd.md"]
-"#,
-    )
-    .unwrap();
+    common::tiny_pipeline(&dir, 24, "root = \".\"\n\n[profile.quick]\n");
     std::fs::write(dir.join("slurm.toml"), "threads = 1\nshards = 2\n").unwrap();
     dir
 }

@@ -5,7 +5,7 @@
 //! Each test file compiles this module on its own and uses only part of it.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The `linkbots` binary of this build.
@@ -61,4 +61,74 @@ pub fn fails_with(o: &Output, needles: &[&str]) {
     for n in needles {
         assert!(e.contains(n), "stderr lacks {n:?}: {e}");
     }
+}
+
+/// Every number of a run (positions, headings, object poses, times) as bits, so NaN tails and
+/// signed zeros compare exactly.
+pub fn run_bits(r: &linkbots_analysis::replay::FullRun) -> Vec<u64> {
+    r.bots
+        .iter()
+        .flatten()
+        .flat_map(|p| [p[0].to_bits(), p[1].to_bits()])
+        .chain(r.heading.iter().flatten().map(|h| h.to_bits()))
+        .chain(r.objects.iter().flatten().flat_map(|o| o.map(f64::to_bits)))
+        .chain(r.time.iter().map(|t| t.to_bits()))
+        .collect()
+}
+
+/// The stages of the tiny manifest the pipeline tests run (`tests/reproduce.rs`,
+/// `tests/slurm.rs`): two small ensembles, an analysis and a figure.
+const TINY_STAGES: &str = r#"
+[[stage]]
+name = "ensemble/a"
+kind = "ensemble"
+inputs = ["sweeps/a.toml"]
+outputs = ["runs/a"]
+
+[[stage]]
+name = "ensemble/b"
+kind = "ensemble"
+inputs = ["sweeps/b.toml"]
+outputs = ["runs/b"]
+
+[[stage]]
+name = "analyze/a"
+kind = "analyze"
+inputs = ["runs/a"]
+outputs = ["tables/a"]
+
+[[stage]]
+name = "figure/msd"
+kind = "figure"
+figure = "free-bot-msd"
+inputs = ["tables/a", "runs/a"]
+outputs = ["figures/msd.png", "figures/msd.svg", "figures/msd.md"]
+"#;
+
+/// Sweep `name` of the tiny pipeline in `dir`: the free-bot scene, `seeds` seeds x 2 s.
+pub fn tiny_sweep(dir: &Path, name: &str, base_seed: u64, seeds: u64) {
+    std::fs::write(
+        dir.join(format!("sweeps/{name}.toml")),
+        format!(
+            "description = \"tiny {name}\"\nscene = \"../free-bot.toml\"\nseeds = {seeds}\n\
+             base_seed = {base_seed}\nduration = 2\nrecord_every = 10\nfull_tracks = 0\n\n[[point]]\n"
+        ),
+    )
+    .expect("sweep");
+}
+
+/// Writes the tiny pipeline into the empty directory `dir`: a copy of the free-bot scene, sweeps
+/// a and b (base seeds 1 and 2, `seeds` seeds each) and `pipeline.toml` (`header`, then the
+/// stages).
+pub fn tiny_pipeline(dir: &Path, seeds: u64, header: &str) {
+    std::fs::create_dir_all(dir.join("sweeps")).expect("sweeps directory");
+    std::fs::copy(
+        repo("pipelines/scenes/free-bot.toml"),
+        dir.join("free-bot.toml"),
+    )
+    .expect("scene");
+    for (name, seed) in [("a", 1), ("b", 2)] {
+        tiny_sweep(dir, name, seed, seeds);
+    }
+    std::fs::write(dir.join("pipeline.toml"), format!("{header}{TINY_STAGES}")).expect("manifest");
 }

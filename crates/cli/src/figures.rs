@@ -209,7 +209,8 @@ pub fn index(captions: &[PathBuf], out: &Path, profile: &str) -> Result<(), Stri
     write_atomic(out, &text)
 }
 
-fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+/// Writes `text` under `NAME.partial`, then renames it, so a file under its final name is whole.
+pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
     let tmp = path.with_extension("partial");
     std::fs::write(&tmp, text)
         .and_then(|()| std::fs::rename(&tmp, path))

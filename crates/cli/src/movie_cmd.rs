@@ -300,7 +300,7 @@ pub fn view(a: ViewArgs) -> Result<(), String> {
         note,
     };
     let (html, said) = linkbots_movie::viewer::html(&clips, &page)?;
-    write_atomic(&a.out, html.as_bytes())?;
+    write_atomic(&a.out, &html)?;
     println!(
         "{}: {} runs, {:.2} MB ({said})",
         a.out.display(),
@@ -310,15 +310,13 @@ pub fn view(a: ViewArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+/// Writes a text output atomically (`figures::write_atomic`), creating its directory.
+fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
     if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
     }
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| format!("{}: cannot write: {e}", path.display()))
+    crate::figures::write_atomic(path, text)
 }
 
 fn num(st: &Stage, key: &str, default: f64) -> Result<f64, String> {
@@ -430,7 +428,7 @@ pub fn stage(st: &Stage, ins: &[PathBuf], outs: &[PathBuf]) -> Result<(), String
         w.bytes as f64 / 1e6,
         shown.join("; ")
     );
-    write_atomic(caption, body.as_bytes())?;
+    write_atomic(caption, &body)?;
     eprintln!(
         "{}: {} frames in {:.1} s",
         movie.display(),

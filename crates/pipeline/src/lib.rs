@@ -198,16 +198,19 @@ fn staleness(
     }
 }
 
-fn profile_text(m: &Manifest, opts: &Options) -> Result<String, Error> {
-    let profile = m
-        .profiles
+/// The profile `opts` names, or an error listing the defined ones.
+fn profile<'m>(m: &'m Manifest, opts: &Options) -> Result<&'m toml::Table, Error> {
+    m.profiles
         .get(opts.profile)
         .ok_or_else(|| Error::UnknownProfile {
             path: m.path.clone(),
             profile: opts.profile.to_string(),
             defined: m.profiles.keys().cloned().collect(),
-        })?;
-    Ok(toml::Value::Table(profile.clone()).to_string())
+        })
+}
+
+fn profile_text(m: &Manifest, opts: &Options) -> Result<String, Error> {
+    Ok(toml::Value::Table(profile(m, opts)?.clone()).to_string())
 }
 
 /// The lock to read: the profile's, or the legacy shared lock it would adopt.
@@ -295,14 +298,7 @@ pub fn record(
 /// hashed after they are (re)made, so a downstream stage reruns exactly when something it reads
 /// changed.
 pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Report>, Error> {
-    let profile = m
-        .profiles
-        .get(opts.profile)
-        .ok_or_else(|| Error::UnknownProfile {
-            path: m.path.clone(),
-            profile: opts.profile.to_string(),
-            defined: m.profiles.keys().cloned().collect(),
-        })?;
+    let profile = profile(m, opts)?;
     let order = m.order()?;
     let selected = m.select(opts.only)?;
     let workdir = m.workdir(opts.profile, opts.workdir);
