@@ -25,7 +25,20 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
     ("relaxation-angle", "Fig 2B", relaxation::relaxation_angle),
     ("gait-traces", "Fig 2C ii", gaits::gait_traces),
     ("gait-phase", "Fig 2C iii", gaits::gait_phase),
+    (
+        "gait-phase-full",
+        "Fig 2C iii (Table 1 ranges)",
+        gaits::gait_phase,
+    ),
+    ("gait-theta-s-c30", "Fig S6 (θc = 30°)", gaits::gait_theta_s),
+    ("gait-theta-s-c60", "Fig S6 (θc = 60°)", gaits::gait_theta_s),
+    ("gait-theta-s-c90", "Fig S6 (θc = 90°)", gaits::gait_theta_s),
     ("gait-n-l", "Fig 2C iii (N, L)", gaits::gait_n_l),
+    (
+        "gait-n-l-long",
+        "Figs S4, S5 (N, L; 120 s runs)",
+        gaits::gait_n_l,
+    ),
     ("gait-n", "Figs S5, S7 (N = 3-31)", gaits::gait_n),
     ("gait-theta-s", "Fig S6", gaits::gait_theta_s),
     ("no-constraint", "Fig S2", gaits::no_constraint),
@@ -44,6 +57,11 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
     ),
     ("broken-walls", "Fig 3C", broken_walls::broken_walls),
     (
+        "broken-walls-closed",
+        "Fig 3C, Fig S12 (far ends closed)",
+        broken_walls::broken_walls_closed,
+    ),
+    (
         "broken-walls-z",
         "Fig 3C (spacing z)",
         broken_walls::broken_walls_z,
@@ -60,6 +78,16 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
         "transport-size",
         "Fig 4A (d_obj 1.5-15 cm)",
         transport::transport_size,
+    ),
+    (
+        "transport-mobility",
+        "Fig 4A (disc mobility)",
+        transport::transport_mobility,
+    ),
+    (
+        "transport-offset",
+        "Fig 4A (offset start)",
+        transport::transport_offset,
     ),
     (
         "transport-snapshots",

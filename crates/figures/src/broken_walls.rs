@@ -85,6 +85,16 @@ pub fn broken_walls_trajectories(c: &Inputs) -> Result<Figure, Error> {
 
 /// Inputs: `[tables/broken-walls, runs/broken-walls]` (the ensemble gives the walls' spacing).
 pub fn broken_walls(c: &Inputs) -> Result<Figure, Error> {
+    broken_walls_of(c, false)
+}
+
+/// The same with the walls' far ends closed by the arena (`broken-walls-closed`), where the
+/// only way past is the paper's maze route. Inputs as [`broken_walls`].
+pub fn broken_walls_closed(c: &Inputs) -> Result<Figure, Error> {
+    broken_walls_of(c, true)
+}
+
+fn broken_walls_of(c: &Inputs, closed: bool) -> Result<Figure, Error> {
     let t = Tables::read(c.input(0)?)?;
     t.runs.need("barrier_outcome")?;
     let outcomes = ["passed", "trapped (stationary)", "moving, not passed"];
@@ -136,8 +146,9 @@ pub fn broken_walls(c: &Inputs) -> Result<Figure, Error> {
     let p = load_index(c.input(1)?, 0)?;
     let fig = StackedProbabilities {
         title: format!(
-            "Broken walls (offset z = {}d): outcome per design ({runs} runs each)",
-            fmt_num(p.wall_span_y() / p.d())
+            "Broken walls (offset z = {}d{}): outcome per design ({runs} runs each)",
+            fmt_num(p.wall_span_y() / p.d()),
+            if closed { ", far ends closed" } else { "" }
         ),
         x: Axis::dimensionless("design (θc, αs in degrees)"),
         y: prob_axis(),
@@ -147,9 +158,16 @@ pub fn broken_walls(c: &Inputs) -> Result<Figure, Error> {
     Ok(Figure::new(
         Plot::StackedProbabilities(fig),
         format!(
-            "Outcomes at two overlapping broken walls for every (θc, αs): passed both walls within \
+            "Outcomes at two overlapping broken walls{} for every (θc, αs): passed both walls within \
                   {} s, trapped (no passage, stationary gait) or still moving without passing, counted \
          from the runs table; whiskers: Wilson 95 % interval of passing. {}",
+            if closed {
+                " whose far ends meet the 45 cm arena (pipelines/scenes/broken-walls-closed.toml: \
+                 the only way past is round the lower wall's inner end, along the offset between \
+                 the walls and out past the upper wall's inner end)"
+            } else {
+                " with open far ends (a chain can also walk round a far end, docs/claims.md)"
+            },
             fmt_num(t.points.num(0, "duration_s")),
             size_note(runs, t.points.rows.len(), true)
         ),

@@ -179,10 +179,11 @@ pub fn gait_n_l(c: &Inputs) -> Result<Figure, Error> {
         plot,
         format!(
             "Gait probabilities at a wall over the chain length N and the link length L (θc = {}, \
-         θs = {}, αs = {}). {}",
+         θs = {}, αs = {}; runs of {} s). {}",
             deg(tc),
             deg(t.points.num(0, "linkbot0.theta_s")),
             deg(a),
+            fmt_num(t.points.num(0, "duration_s")),
             size_note(runs, t.points.rows.len(), true)
         ),
     ))

@@ -13,7 +13,31 @@ use linkbots_report::{
 /// Inputs: `[tables/transport]`.
 pub fn transport(c: &Inputs) -> Result<Figure, Error> {
     let t = Tables::read(c.input(0)?)?;
-    transport_of(&t, "Transport of a disc", "")
+    transport_of(&t, "Transport of a disc", "", None)
+}
+
+/// The disc's mobility as a fourth axis (a model decision). Inputs: `[tables/transport-mobility]`.
+pub fn transport_mobility(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    transport_of(
+        &t,
+        "Transport against the disc's mobility",
+        "Against the disc's mobility μ (a fraction of a bot's; the model's default is 0.5, \
+         docs/model.md): ",
+        Some(("object.0.mobility", "μ", "mobility μ")),
+    )
+}
+
+/// A start offset to the side of the disc's centre line. Inputs: `[tables/transport-offset]`.
+pub fn transport_offset(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    transport_of(
+        &t,
+        "Transport with an offset start",
+        "With the chain starting x0 cm to the side of the disc's centre line (an off-centre \
+         meeting, as in the paper's snapshots, instead of head-on): ",
+        Some(("linkbot0.position.0", "x", "start offset x0 (cm)")),
+    )
 }
 
 /// Table 1's object sizes, 1.5-15 cm. Inputs: `[tables/transport-size]`.
@@ -23,37 +47,53 @@ pub fn transport_size(c: &Inputs) -> Result<Figure, Error> {
         &t,
         "Transport of discs of 1.5-15 cm",
         "Over Table 1's object diameters d_obj = 1.5-15 cm: ",
+        None,
     )
 }
 
-/// The transport classes of every point of a table as stacked bars.
-fn transport_of(t: &Tables, title: &str, lead: &str) -> Result<Figure, Error> {
+/// The transport classes of every point of a table as stacked bars; `extra` is a fourth swept
+/// column (points.csv name, bar-label prefix, axis words), varying fastest.
+fn transport_of(
+    t: &Tables,
+    title: &str,
+    lead: &str,
+    extra: Option<(&str, &str, &str)>,
+) -> Result<Figure, Error> {
     t.points.need("p_push")?;
+    if let Some((col, _, _)) = extra {
+        t.points.need(col)?;
+    }
     let classes = ["push", "pull", "pass", "wrap", "none"];
     let d = t.points.num(0, "physics.d");
     let mut conds = class_conditions(t, &classes, |r| {
-        format!(
+        let mut label = format!(
             "N{} α{} d{}",
             fmt_num(t.points.num(r, "linkbot0.n")),
             fmt_num(t.points.num(r, "linkbot0.alpha_s")),
             fmt_num(t.points.num(r, "object.0.size") / d)
-        )
+        );
+        if let Some((col, short, _)) = extra {
+            label.push_str(&format!(" {short}{}", fmt_num(t.points.num(r, col))));
+        }
+        label
     });
-    // Order by N, then alpha_s, then object size, so neighbouring bars differ in one parameter.
+    // Order by N, then alpha_s, then object size (then the extra column), so neighbouring bars
+    // differ in one parameter.
     let mut idx: Vec<usize> = (0..conds.len()).collect();
     let key = |r: usize| {
         [
             t.points.num(r, "linkbot0.n"),
             t.points.num(r, "linkbot0.alpha_s"),
             t.points.num(r, "object.0.size"),
+            extra.map_or(0.0, |(col, _, _)| t.points.num(r, col)),
         ]
     };
     idx.sort_by(|&a, &b| {
         let (ka, kb) = (key(a), key(b));
-        ka[0]
-            .total_cmp(&kb[0])
-            .then(ka[1].total_cmp(&kb[1]))
-            .then(ka[2].total_cmp(&kb[2]))
+        ka.iter()
+            .zip(&kb)
+            .map(|(x, y)| x.total_cmp(y))
+            .fold(std::cmp::Ordering::Equal, std::cmp::Ordering::then)
     });
     let mut sorted = Vec::new();
     for i in idx {
@@ -66,7 +106,12 @@ fn transport_of(t: &Tables, title: &str, lead: &str) -> Result<Figure, Error> {
     let runs = t.runs_per_point();
     let fig = StackedProbabilities {
         title: format!("{title} ({runs} runs per condition)"),
-        x: Axis::dimensionless("chain N, side spread αs (deg), disc diameter d_obj / d"),
+        x: Axis::dimensionless(match extra {
+            Some((_, _, words)) => {
+                format!("chain N, side spread αs (deg), disc diameter d_obj / d, {words}")
+            }
+            None => "chain N, side spread αs (deg), disc diameter d_obj / d".to_string(),
+        }),
         y: prob_axis(),
         outcomes: classes.iter().map(|s| s.to_string()).collect(),
         conditions: sorted,
