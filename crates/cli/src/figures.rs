@@ -23,6 +23,7 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
         relaxation::relaxation_snapshots,
     ),
     ("relaxation-angle", "Fig 2B", relaxation::relaxation_angle),
+    ("gait-snapshots", "Fig 2C i", gaits::gait_snapshots),
     ("gait-traces", "Fig 2C ii", gaits::gait_traces),
     ("gait-phase", "Fig 2C iii", gaits::gait_phase),
     (
@@ -73,6 +74,11 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
         curved::curved_trajectories,
     ),
     ("curved-leaving", "Fig 3D", curved::curved_leaving),
+    (
+        "inverted-free",
+        "Fig S13E (free space)",
+        curved::inverted_free,
+    ),
     ("transport", "Fig 4A", transport::transport),
     (
         "transport-size",
@@ -91,8 +97,23 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
     ),
     (
         "transport-snapshots",
-        "Fig 4A",
+        "Fig 4A (push)",
         transport::transport_snapshots,
+    ),
+    (
+        "transport-snapshots-pull",
+        "Fig 4A (pull)",
+        transport::transport_snapshots_pull,
+    ),
+    (
+        "transport-snapshots-pass",
+        "Fig 4A (pass)",
+        transport::transport_snapshots_pass,
+    ),
+    (
+        "transport-snapshots-wrap",
+        "Fig 4A (wrap)",
+        transport::transport_snapshots_wrap,
     ),
     ("enclosure", "Fig 4A (enclosure)", transport::enclosure),
     (

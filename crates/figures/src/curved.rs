@@ -188,3 +188,70 @@ pub fn curved_leaving(c: &Inputs) -> Result<Figure, Error> {
         ),
     ))
 }
+
+/// Fig S13E: the inverted end link in free space. A chain whose left end link is inverted
+/// pushes one side inward and turns; the symmetric design goes straight. Tracks of the first
+/// runs of both designs from the same start (origin, heading up), snapshots of the inverted
+/// chain, and in the caption each design's mean turn between 2-6 s and 6-10 s over all runs.
+/// Inputs: `[runs/inverted-free]` (point 0 symmetric, point 1 inverted).
+pub fn inverted_free(c: &Inputs) -> Result<Figure, Error> {
+    let sym = load_index(c.input(0)?, 0)?;
+    let inv = load_index(c.input(0)?, 1)?;
+    let t_end = 10.0;
+    let mut tracks = Vec::new();
+    for (p, name) in [(&sym, "symmetric"), (&inv, "inverted end")] {
+        for r in 0..p.data.runs.min(3) {
+            let seed = p.data.seed_index[r];
+            tracks.push(p.centre_track(r, 0, t_end, format!("{name}, seed {seed}")));
+        }
+    }
+    let seed0 = inv.data.seed_index[0];
+    let snapshots = chain_snapshots(&inv, seed0, &[0.0, 2.5, 5.0, 7.5, 10.0])?;
+    // Signed turn of the centre bot's direction of motion from [2, 6] s to [6, 10] s (deg,
+    // counter-clockwise positive): mean and standard error over the point's runs.
+    let turn = |p: &Point| {
+        let at = |r: usize, t: f64| p.data.centre_at(r, p.frame_at(t), 0);
+        let v: Vec<f64> = (0..p.data.runs)
+            .filter_map(|r| {
+                let [a, b, c] = [2.0, 6.0, 10.0].map(|t| at(r, t));
+                let h1 = (b[1] - a[1]).atan2(b[0] - a[0]);
+                let h2 = (c[1] - b[1]).atan2(c[0] - b[0]);
+                let d = (h2 - h1 + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI;
+                d.is_finite().then_some(d.to_degrees())
+            })
+            .collect();
+        let n = v.len() as f64;
+        let m = v.iter().sum::<f64>() / n;
+        let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        (m, sd / n.sqrt(), v.len())
+    };
+    let (ms, ss, ns) = turn(&sym);
+    let (mi, si, ni) = turn(&inv);
+    let fig = Trajectories {
+        title: format!("Inverted end link in free space: {}", design(&inv)),
+        tracks,
+        walls: Vec::new(),
+        snapshots,
+        ..plane()
+    };
+    Ok(Figure::new(
+        Plot::Trajectories(fig),
+        format!(
+            "A link-bot ({}) with its left end link inverted, against the same design without \
+             (symmetric), in free space, started at the origin heading up (shape jitter only). \
+             Centre-bot tracks of three runs of each over {} s; chain snapshots of the inverted \
+             one (seed {seed0}) every 2.5 s, light to dark. The paper: the inverted end \
+             \"induces one-sided inward propulsion\". Measured here: the direction of motion \
+             turns by {:.1} ± {:.1} deg from 2-6 s to 6-10 s for the inverted design (mean ± SE \
+             over {ni} runs, counter-clockwise positive) and by {:.1} ± {:.1} deg for the \
+             symmetric one ({ns} runs).",
+            design(&sym),
+            fmt_num(t_end),
+            mi,
+            si,
+            ms,
+            ss
+        ),
+    ))
+}

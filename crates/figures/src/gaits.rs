@@ -4,12 +4,41 @@
 use crate::caption::*;
 use crate::error::Error;
 use crate::inputs::*;
+use crate::parts::{extent, plane};
+use crate::scene_draw::clip_walls;
 use crate::{Figure, Inputs};
-use linkbots_analysis::labels::read_labels;
+use linkbots_analysis::labels::{Label, read_labels};
 use linkbots_analysis::series::wall_velocity;
-use linkbots_report::{Axis, Corner, Panel, PhaseCell, PhaseDiagram, Plot, Series, TimeSeries};
+use linkbots_report::{
+    Axis, Corner, Panel, PhaseCell, PhaseDiagram, Plot, Series, TimeSeries, Trajectories,
+};
 
 const GAITS: [&str; 3] = ["translation", "oscillation", "stationary"];
+
+/// One example run per gait, as (gait, point, seed, label id): a labelled run that the eye and
+/// the classifier both put in that gait, at the point where the gait is most frequent; an
+/// oscillation must show three periods in the run. Gaits without such a run are left out.
+fn gait_examples(t: &Tables, labels: &[Label]) -> Vec<(&'static str, i64, i64, String)> {
+    let duration = t.points.num(0, "duration_s");
+    GAITS
+        .iter()
+        .filter_map(|&g| {
+            let p_of = |point: i64| {
+                (0..t.points.rows.len())
+                    .find(|&r| t.points.num(r, "point") == point as f64)
+                    .map_or(0.0, |r| t.points.num(r, &format!("p_{g}")))
+            };
+            let agreed = agreed_runs(labels, t, "gaits-phase", g, |r| {
+                t.runs.text(r, "gait") == g
+                    && (g != "oscillation" || 3.0 * t.runs.num(r, "osc_period_s") <= duration)
+            });
+            agreed
+                .iter()
+                .max_by(|a, b| p_of(a.0).total_cmp(&p_of(b.0)).then(b.1.cmp(&a.1)))
+                .map(|(point, seed, id)| (g, *point, *seed, id.clone()))
+        })
+        .collect()
+}
 
 /// Inputs: `[tables/gaits-phase, runs/gaits-phase, data/labels/labels.csv]`.
 pub fn gait_traces(c: &Inputs) -> Result<Figure, Error> {
@@ -20,25 +49,7 @@ pub fn gait_traces(c: &Inputs) -> Result<Figure, Error> {
     let labels = read_labels(c.input(2)?).map_err(Error::Analysis)?;
     let mut panels = Vec::new();
     let mut picked = Vec::new();
-    for g in GAITS {
-        // A labelled run that the eye and the classifier both put in this gait, at the point
-        // where the gait is most frequent; an oscillation must show three periods in the run.
-        let p_of = |point: i64| {
-            (0..t.points.rows.len())
-                .find(|&r| t.points.num(r, "point") == point as f64)
-                .map_or(0.0, |r| t.points.num(r, &format!("p_{g}")))
-        };
-        let agreed = agreed_runs(&labels, &t, "gaits-phase", g, |r| {
-            t.runs.text(r, "gait") == g
-                && (g != "oscillation" || 3.0 * t.runs.num(r, "osc_period_s") <= duration)
-        });
-        let Some((point, seed, id)) = agreed
-            .iter()
-            .max_by(|a, b| p_of(a.0).total_cmp(&p_of(b.0)).then(b.1.cmp(&a.1)))
-            .cloned()
-        else {
-            continue;
-        };
+    for (g, point, seed, id) in gait_examples(&t, &labels) {
         let p = load_index(c.input(1)?, point as usize)?;
         let r = p
             .run_of_seed(seed)
@@ -89,6 +100,110 @@ pub fn gait_traces(c: &Inputs) -> Result<Figure, Error> {
          stationary: the chain pushes into the wall and stays put.{missing}",
             picked.join("; "),
             fmt_num(duration)
+        ),
+    ))
+}
+
+/// Fig 2C(i): the three gaits as chain snapshots at a wall, one row per gait (the runs of
+/// [`gait_traces`]). Each row is its run moved down by a fixed offset with its own copy of the
+/// wall; snapshots are ordered by time across the rows, so one shade is one time in every row.
+/// Inputs: `[tables/gaits-phase, runs/gaits-phase, data/labels/labels.csv]`.
+pub fn gait_snapshots(c: &Inputs) -> Result<Figure, Error> {
+    let t = Tables::read(c.input(0)?)?;
+    t.runs.need("gait")?;
+    t.runs.need("osc_period_s")?;
+    let labels = read_labels(c.input(2)?).map_err(Error::Analysis)?;
+    let examples = gait_examples(&t, &labels);
+    if examples.is_empty() {
+        return Err(Error::Data(
+            "gait-snapshots: no labelled run the classifier agrees with".into(),
+        ));
+    }
+    // One period of the oscillation example (8-30 s), so that row shows a reversal and back;
+    // six snapshots evenly over it.
+    let period = examples
+        .iter()
+        .find(|e| e.0 == "oscillation")
+        .and_then(|e| run_row(&t, e.1, e.2))
+        .map_or(20.0, |r| t.runs.num(r, "osc_period_s"));
+    let span = if period.is_finite() {
+        period.clamp(8.0, 30.0).ceil()
+    } else {
+        20.0
+    };
+    let times: Vec<f64> = (0..6).map(|i| span * i as f64 / 5.0).collect();
+    const ROW: f64 = 16.0;
+    let mut rows = Vec::new();
+    let mut tracks = Vec::new();
+    let mut walls = Vec::new();
+    let mut picked = Vec::new();
+    for (k, (g, point, seed, id)) in examples.iter().enumerate() {
+        let p = load_index(c.input(1)?, *point as usize)?;
+        let r = p
+            .run_of_seed(*seed)
+            .ok_or_else(|| Error::Data(format!("{}: no seed {seed}", p.data.path.display())))?;
+        let dy = -ROW * k as f64;
+        let down = |v: &[f64]| v.iter().map(|y| y + dy).collect::<Vec<f64>>();
+        let snaps = chain_snapshots(&p, *seed, &times)?;
+        rows.push(
+            snaps
+                .into_iter()
+                .map(|mut s| {
+                    s.y = down(&s.y);
+                    if k > 0 {
+                        s.label.clear();
+                    }
+                    s
+                })
+                .collect::<Vec<_>>(),
+        );
+        let mut track = p.centre_track(r, 0, span, format!("{g} (centre bot)"));
+        track.y = down(&track.y);
+        tracks.push(track);
+        walls.extend(
+            p.walls()
+                .into_iter()
+                .map(|w| w.into_iter().map(|(x, y)| (x, y + dy)).collect::<Vec<_>>()),
+        );
+        picked.push(format!(
+            "{g}: θc = {}, αs = {}, seed {seed} (labelled run {id}), row {}",
+            deg(p.data.param("linkbot0.theta_c")),
+            deg(p.data.param("linkbot0.alpha_s")),
+            k + 1
+        ));
+    }
+    let mut snapshots = Vec::new();
+    for i in 0..times.len() {
+        for row in &rows {
+            if let Some(s) = row.get(i) {
+                snapshots.push(s.clone());
+            }
+        }
+    }
+    let bx = extent(&tracks, &snapshots, 3.0);
+    let fig = Trajectories {
+        title: format!(
+            "Three gaits at a wall: chain snapshots every {} s",
+            fmt_num(span / 5.0)
+        ),
+        tracks,
+        walls: clip_walls(walls, bx),
+        snapshots,
+        ..plane()
+    };
+    Ok(Figure::new(
+        Plot::Trajectories(fig),
+        format!(
+            "Chain snapshots every {} s over the first {} s (light to dark; one period \
+             of the oscillation example) and the centre bot's track of one run of each gait at a \
+             straight wall, the runs of the velocity traces (Fig 2C ii): {}. Row k is drawn {} \
+             cm below its true place per row above it, each with its own copy of the wall at y = \
+             0. Translation: the V slides along the wall; oscillation: it reverses; stationary: \
+             it stays pressed against the wall.",
+            fmt_num(span / 5.0),
+            fmt_num(span),
+            picked.join("; "),
+            fmt_num(ROW)
         ),
     ))
 }

@@ -130,32 +130,61 @@ fn transport_of(
     ))
 }
 
-/// Chain snapshots and object outlines of full-track run `r` at `times`.
-/// Inputs: `[tables/transport, runs/transport, data/labels/labels.csv]`.
+/// Fig 4A, push: chain snapshots and the disc's outline of a run both the eye and the
+/// classifier call push. Inputs: `[tables/transport, runs/transport, data/labels/labels.csv]`.
 pub fn transport_snapshots(c: &Inputs) -> Result<Figure, Error> {
+    transport_snapshots_of(c, "push")
+}
+
+/// Fig 4A, pull (the disc carried backwards). Inputs as [`transport_snapshots`].
+pub fn transport_snapshots_pull(c: &Inputs) -> Result<Figure, Error> {
+    transport_snapshots_of(c, "pull")
+}
+
+/// Fig 4A, pass (the chain goes round the disc and on). Inputs as [`transport_snapshots`].
+pub fn transport_snapshots_pass(c: &Inputs) -> Result<Figure, Error> {
+    transport_snapshots_of(c, "pass")
+}
+
+/// Fig 4A, wrap (the chain stays wrapped round the disc). Inputs as [`transport_snapshots`].
+pub fn transport_snapshots_wrap(c: &Inputs) -> Result<Figure, Error> {
+    transport_snapshots_of(c, "wrap")
+}
+
+/// Snapshots of one run of transport class `class`: a labelled run that the eye and the
+/// classifier both put in that class, so the picture shows what the label means. Of those, the
+/// most telling: for push the disc carried farthest along the approach, for pull the farthest
+/// backwards, for pass and wrap the earliest labelled seed.
+fn transport_snapshots_of(c: &Inputs, class: &str) -> Result<Figure, Error> {
     let t = Tables::read(c.input(0)?)?;
     t.runs.need("transport")?;
-    // A labelled run that the eye and the classifier both call push; of those, the one with the
-    // largest displacement along the approach: the figure shows transport, not a miss.
     let labels = read_labels(c.input(2)?).map_err(Error::Analysis)?;
-    let agreed = agreed_runs(&labels, &t, "transport", "push", |r| {
-        t.runs.text(r, "transport") == "push"
+    let agreed = agreed_runs(&labels, &t, "transport", class, |r| {
+        t.runs.text(r, "transport") == class
     });
     let shift = |point: i64, seed: i64| {
-        run_row(&t, point, seed).map_or(f64::NEG_INFINITY, |r| {
-            t.runs.num(r, "object_displacement_cm")
-        })
+        run_row(&t, point, seed).map_or(f64::NAN, |r| t.runs.num(r, "object_displacement_cm"))
+    };
+    let score = |a: &(i64, i64, String)| match class {
+        "push" => shift(a.0, a.1),
+        "pull" => -shift(a.0, a.1),
+        _ => -(a.1 as f64) - a.0 as f64 * 1e-6,
     };
     let (point, seed, id) = agreed
         .iter()
-        .max_by(|a, b| shift(a.0, a.1).total_cmp(&shift(b.0, b.1)))
+        .filter(|a| score(a).is_finite())
+        .max_by(|a, b| score(a).total_cmp(&score(b)))
         .cloned()
         .ok_or_else(|| {
-            Error::Data(
-                "transport-snapshots: no labelled run that the eye and the classifier both call push"
-                    .into(),
-            )
+            Error::Data(format!(
+                "transport-snapshots: no labelled run that the eye and the classifier both call {class}"
+            ))
         })?;
+    let pick = match class {
+        "push" => "the one carried farthest along the approach",
+        "pull" => "the one carried farthest backwards",
+        _ => "the earliest seed",
+    };
     let row = (0..t.points.rows.len())
         .find(|&r| t.points.num(r, "point") == point as f64)
         .ok_or_else(|| {
@@ -187,7 +216,7 @@ pub fn transport_snapshots(c: &Inputs) -> Result<Figure, Error> {
     ];
     let fig = Trajectories {
         title: format!(
-            "Transport: N = {}, αs = {}, d_obj = {} cm (seed {seed}, push)",
+            "Transport: N = {}, αs = {}, d_obj = {} cm (seed {seed}, {class})",
             fmt_num(p.data.param("linkbot0.n")),
             deg(p.data.param("linkbot0.alpha_s")),
             fmt_num(t.points.num(row, "object.0.size")),
@@ -200,12 +229,12 @@ pub fn transport_snapshots(c: &Inputs) -> Result<Figure, Error> {
     Ok(Figure::new(
         Plot::Trajectories(fig),
         format!(
-            "Snapshots every 3 s (light to dark) of a link-bot (N = {}, θc = {}, αs = {}) meeting a \
-         mobile disc of diameter {} cm, with the disc outline at the same times and the tracks \
-         of the centre bot and the disc over {} s. The run is labelled push by the classifier \
-         (disc carried {:.1} cm along the approach) and by eye (labelled run {id}, \
-         data/labels/labels.csv): of the {} labelled runs both call push, the one carried \
-         farthest.",
+            "Transport class {class}: snapshots every 3 s (light to dark) of a link-bot (N = {}, θc = {}, \
+         αs = {}) meeting a mobile disc of diameter {} cm, with the disc outline at the same \
+         times and the tracks of the centre bot and the disc over {} s. The run is labelled \
+         {class} by the classifier (disc displaced {:.1} cm along the approach) and by eye \
+         (labelled run {id}, data/labels/labels.csv): of the {} labelled runs both call \
+         {class}, {pick}.",
             fmt_num(p.data.param("linkbot0.n")),
             deg(p.data.param("linkbot0.theta_c")),
             deg(p.data.param("linkbot0.alpha_s")),
