@@ -53,6 +53,13 @@ pub enum Error {
         /// polars' reason.
         source: polars::prelude::PolarsError,
     },
+    /// A Parquet table could not be read (read in place of a missing CSV).
+    ReadParquet {
+        /// The table file.
+        path: PathBuf,
+        /// polars' reason.
+        source: polars::prelude::PolarsError,
+    },
     /// polars could not build a table from the per-point rows.
     Tables(polars::prelude::PolarsError),
     /// The ensemble's point-file reader rejected a point file.
@@ -368,6 +375,9 @@ impl fmt::Display for Error {
             }
             Error::Rename { path, source } => {
                 write!(f, "{}: cannot rename into place ({source})", path.display())
+            }
+            Error::ReadParquet { path, source } => {
+                write!(f, "{}: cannot read Parquet ({source})", path.display())
             }
             Error::Write { path, source } => {
                 write!(f, "{}: cannot write ({source})", path.display())
