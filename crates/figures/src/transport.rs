@@ -23,7 +23,7 @@ pub fn transport_mobility(c: &Inputs) -> Result<Figure, Error> {
         &t,
         "Transport against the disc's mobility",
         "Against the disc's mobility μ (a fraction of a bot's; the model's default is 0.5, \
-         docs/model.md): ",
+         docs/model.md), with the scene's disc d_obj = 2.67d = 4 cm throughout: ",
         Some(("object.0.mobility", "μ", "mobility μ")),
     )
 }
@@ -65,13 +65,20 @@ fn transport_of(
     }
     let classes = ["push", "pull", "pass", "wrap", "none"];
     let d = t.points.num(0, "physics.d");
+    // The disc's size is a label part only where the sweep varies it.
+    let sized = t.points.col("object.0.size").is_some();
     let mut conds = class_conditions(t, &classes, |r| {
         let mut label = format!(
-            "N{} α{} d{}",
+            "N{} α{}",
             fmt_num(t.points.num(r, "linkbot0.n")),
             fmt_num(t.points.num(r, "linkbot0.alpha_s")),
-            fmt_num(t.points.num(r, "object.0.size") / d)
         );
+        if sized {
+            label.push_str(&format!(
+                " d{}",
+                fmt_num(t.points.num(r, "object.0.size") / d)
+            ));
+        }
         if let Some((col, short, _)) = extra {
             label.push_str(&format!(" {short}{}", fmt_num(t.points.num(r, col))));
         }
@@ -84,7 +91,11 @@ fn transport_of(
         [
             t.points.num(r, "linkbot0.n"),
             t.points.num(r, "linkbot0.alpha_s"),
-            t.points.num(r, "object.0.size"),
+            if sized {
+                t.points.num(r, "object.0.size")
+            } else {
+                0.0
+            },
             extra.map_or(0.0, |(col, _, _)| t.points.num(r, col)),
         ]
     };
@@ -106,12 +117,14 @@ fn transport_of(
     let runs = t.runs_per_point();
     let fig = StackedProbabilities {
         title: format!("{title} ({runs} runs per condition)"),
-        x: Axis::dimensionless(match extra {
-            Some((_, _, words)) => {
-                format!("chain N, side spread αs (deg), disc diameter d_obj / d, {words}")
-            }
-            None => "chain N, side spread αs (deg), disc diameter d_obj / d".to_string(),
-        }),
+        x: Axis::dimensionless(
+            ["chain N", "side spread αs (deg)"]
+                .into_iter()
+                .chain(sized.then_some("disc diameter d_obj / d"))
+                .chain(extra.map(|(_, _, words)| words))
+                .collect::<Vec<_>>()
+                .join(", "),
+        ),
         y: prob_axis(),
         outcomes: classes.iter().map(|s| s.to_string()).collect(),
         conditions: sorted,

@@ -215,7 +215,10 @@ impl Draw for PhaseDiagram {
                 chart.draw_series(std::iter::once(Text::new(t, (cx, cy), st)))?;
             }
         }
-        draw_class_legend(&legend_area, &self.classes, &note, m)?;
+        // The number line of the legend only where numbers were drawn (cells too small for them
+        // show the bars alone).
+        let shown = if show_text { &note[..] } else { &note[..1] };
+        draw_class_legend(&legend_area, &self.classes, shown, m)?;
         Ok(())
     }
 }
