@@ -9,7 +9,6 @@ mod common;
 
 use common::{bin, fails_with, repo};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// A fresh directory holding the manifest, the sweeps and a copy of the free-bot scene.
 fn workdir(name: &str) -> PathBuf {
@@ -31,13 +30,7 @@ fn sweep(dir: &Path, name: &str, base_seed: u64) {
 
 /// Runs reproduce and returns (stages that ran, stdout).
 fn reproduce(dir: &Path, extra: &[&str]) -> (Vec<String>, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_linkbots"))
-        .arg("reproduce")
-        .arg(dir.join("pipeline.toml"))
-        .args(["--profile", "quick"])
-        .args(extra)
-        .output()
-        .unwrap();
+    let out = common::reproduce_quick(dir, extra);
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     assert!(
         out.status.success(),

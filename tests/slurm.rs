@@ -383,13 +383,7 @@ fn manifest_dir(name: &str) -> PathBuf {
 }
 
 fn reproduce(dir: &Path, extra: &[&str]) -> String {
-    let o = bin()
-        .arg("reproduce")
-        .arg(dir.join("pipeline.toml"))
-        .args(["--profile", "quick"])
-        .args(extra)
-        .output()
-        .unwrap();
+    let o = common::reproduce_quick(dir, extra);
     assert!(o.status.success(), "{}", text(&o));
     text(&o)
 }

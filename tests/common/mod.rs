@@ -76,6 +76,18 @@ pub fn run_bits(r: &linkbots_analysis::replay::FullRun) -> Vec<u64> {
         .collect()
 }
 
+/// `linkbots reproduce DIR/pipeline.toml --profile quick EXTRA...`, run to completion: the call
+/// the pipeline tests (`tests/reproduce.rs`, `tests/slurm.rs`) make on a tiny pipeline.
+pub fn reproduce_quick(dir: &Path, extra: &[&str]) -> Output {
+    bin()
+        .arg("reproduce")
+        .arg(dir.join("pipeline.toml"))
+        .args(["--profile", "quick"])
+        .args(extra)
+        .output()
+        .expect("run linkbots reproduce")
+}
+
 /// The stages of the tiny manifest the pipeline tests run (`tests/reproduce.rs`,
 /// `tests/slurm.rs`): two small ensembles, an analysis and a figure.
 const TINY_STAGES: &str = r#"
