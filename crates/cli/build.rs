@@ -1,5 +1,6 @@
-//! Code versions for `linkbots reproduce`: a hash of the sources of every crate, so a stage
-//! reruns when the code it depends on changed (and only then).
+//! Code versions for `linkbots reproduce`: a hash of the sources of the crates behind every
+//! stage kind but ensembles (whose version is the engine probe's, `linkbots_ensemble::probe`),
+//! so such a stage reruns when the code it depends on changed.
 
 use linkbots_fingerprint::Hasher;
 use std::path::Path;
@@ -23,8 +24,8 @@ fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
 
 fn main() {
     for krate in [
-        "sim", "scene", "h5", "ensemble", "accuracy", "analysis", "report", "figures", "pipeline",
-        "stats", "claims", "movie",
+        "h5", "ensemble", "accuracy", "analysis", "report", "figures", "pipeline", "stats",
+        "claims", "movie",
     ] {
         let dir = Path::new("..").join(krate);
         println!("cargo::rerun-if-changed={}", dir.join("src").display());

@@ -166,6 +166,7 @@ pub fn measure(
         let opts = linkbots_ensemble::Options {
             threads,
             shard: None,
+            created: None,
         };
         let summary = linkbots_ensemble::run(&sweep, &dir.0, &opts, &|_| {})?;
         let mut points: Vec<usize> = mine.iter().map(|&i| spec.stats[i].point).collect();

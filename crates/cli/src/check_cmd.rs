@@ -59,15 +59,13 @@ enum BaselineCmd {
     },
 }
 
-/// The code that makes the numbers: the package version and the source hashes of the crates
-/// that decide them (engine, scenes, ensembles, analysis).
+/// The code that makes the numbers: the package version, the engine's behavioural version
+/// (`linkbots_ensemble::probe`) and the source hash of the analysis crate.
 fn code_version() -> String {
     format!(
-        "linkbots {} (sim {}, scene {}, ensemble {}, analysis {})",
+        "linkbots {} ({}, analysis {})",
         env!("CARGO_PKG_VERSION"),
-        env!("LINKBOTS_CODE_SIM"),
-        env!("LINKBOTS_CODE_SCENE"),
-        env!("LINKBOTS_CODE_ENSEMBLE"),
+        linkbots_ensemble::probe::code_version().unwrap_or("engine probe failed"),
         env!("LINKBOTS_CODE_ANALYSIS"),
     )
 }

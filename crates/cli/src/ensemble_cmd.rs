@@ -241,6 +241,7 @@ pub fn run_loaded(
     let opts = Options {
         threads: threads_opt,
         shard,
+        created: None,
     };
     let sum = linkbots_ensemble::run(sweep, out, &opts, &|p| rep.report(p));
     if rep.tty {

@@ -4,20 +4,17 @@ use linkbots_pipeline::{Action, Options, Stage};
 use std::path::{Path, PathBuf};
 use toml::Value;
 
-/// Source hashes of the crates each stage kind runs (see build.rs).
+/// The version of the code each stage kind runs: what a stage's lock entry records, so the
+/// stage reruns when it changes. Ensemble results are versioned by what the engine produces on
+/// a fixed probe set ([`linkbots_ensemble::probe`]): an edit of the engine crates that leaves
+/// every probe's output the same (a comment, a progress counter, a reader) leaves every
+/// ensemble fresh. The other kinds hash the sources of the crates they run (see build.rs):
+/// they are cheap to rerun.
 pub(crate) fn code_version(kind: &str) -> String {
+    let engine = engine_version();
     let parts: &[&str] = match kind {
-        "ensemble" => &[
-            env!("LINKBOTS_CODE_SIM"),
-            env!("LINKBOTS_CODE_SCENE"),
-            env!("LINKBOTS_CODE_H5"),
-            env!("LINKBOTS_CODE_ENSEMBLE"),
-        ],
-        "accuracy" => &[
-            env!("LINKBOTS_CODE_SIM"),
-            env!("LINKBOTS_CODE_SCENE"),
-            env!("LINKBOTS_CODE_ACCURACY"),
-        ],
+        "ensemble" => &[engine],
+        "accuracy" => &[engine, env!("LINKBOTS_CODE_ACCURACY")],
         "analyze" => &[
             env!("LINKBOTS_CODE_ANALYSIS"),
             env!("LINKBOTS_CODE_H5"),
@@ -49,6 +46,21 @@ pub(crate) fn code_version(kind: &str) -> String {
         _ => &["unknown"],
     };
     parts.join("-")
+}
+
+/// The engine probe's version, or the probe's error as text (which no lock entry of a working
+/// build can hold, so nothing it versions is taken as fresh); [`check_engine_version`] turns the
+/// error into a refusal before any stage runs.
+fn engine_version() -> &'static str {
+    match linkbots_ensemble::probe::code_version() {
+        Ok(v) => v,
+        Err(e) => e,
+    }
+}
+
+/// Runs the engine probe once, up front: a build whose probe fails must not run stages.
+pub(crate) fn check_engine_version() -> Result<&'static str, String> {
+    linkbots_ensemble::probe::code_version().map_err(|e| format!("{e} (a bug of this build)"))
 }
 
 /// Hash of the binary's figure registry (`figures.rs`), embedded at compile time.
@@ -291,6 +303,7 @@ pub fn run(manifest: &Path, args: &Run) -> Result<(), String> {
         workdir.unwrap_or(&m.root).display(),
         m.lock_path(profile, workdir).display()
     );
+    println!("ensemble code version {}", check_engine_version()?);
     if dry_run {
         println!("stage graph of {} (profile {profile}):", manifest.display());
         for i in m.order().map_err(|e| e.to_string())? {

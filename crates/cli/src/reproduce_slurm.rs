@@ -60,6 +60,7 @@ pub struct ClusterArgs {
 /// `linkbots reproduce`: the local executor, a cluster submission or reconciliation, or one
 /// stage job.
 pub fn run(manifest: &Path, args: &reproduce_cmd::Run, c: &ClusterArgs) -> Result<(), String> {
+    reproduce_cmd::check_engine_version()?;
     if let Some(stage) = &c.stage_job {
         return stage_job(manifest, args, stage, c.shard.as_deref(), c.threads);
     }

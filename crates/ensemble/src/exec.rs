@@ -15,7 +15,7 @@ use crate::{Error, LockProblem, StaleFile, sweep};
 use linkbots_sim::Plan;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// How to run.
@@ -25,6 +25,9 @@ pub struct Options {
     pub threads: Option<usize>,
     /// Run only shard `I` of `N`: the work items whose global index is `I mod N`.
     pub shard: Option<(usize, usize)>,
+    /// The `created` attribute of every file written, instead of the time of writing: the
+    /// engine probe ([`crate::probe`]) fixes it so its files' bytes depend on the code alone.
+    pub created: Option<String>,
 }
 
 /// Where a run is, for progress displays.
@@ -131,7 +134,7 @@ fn point_done(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<boo
 }
 
 /// Runs a sweep into `dir` (or the shard `opts.shard` of it), skipping everything already on
-/// disk. Without a shard, complete points are merged into their point files at the end.
+/// disk. Without a shard, every point is merged into its point file once its blocks are written.
 pub fn run(
     sweep: &Sweep,
     dir: &Path,
@@ -192,6 +195,18 @@ pub fn run(
         .iter()
         .map(|&(_, b)| sweep.block_seeds(b).len() as u64)
         .sum();
+    // Without a shard a point is merged as soon as its last block is written, by the thread
+    // that wrote it: the merges run on every thread while other points still run, and the
+    // block files on disk at any time are those of the points in flight, which is why a local
+    // run writes its blocks uncompressed (a shard's blocks wait for the merge job and stay
+    // compressed). Merging reads the blocks back in order, so the point file is the same
+    // bytes whichever thread merges it, whenever.
+    let local = opts.shard.is_none();
+    let left: Vec<AtomicUsize> = (0..jobs.len()).map(|_| AtomicUsize::new(0)).collect();
+    for &(p, _) in &pending {
+        left[p].fetch_add(1, Ordering::Relaxed);
+    }
+    let merged = std::sync::Mutex::new(Vec::new());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.unwrap_or(0))
         .build()
@@ -223,7 +238,13 @@ pub fn run(
                 action: "cannot create",
                 source,
             })?;
-            let spec = file_spec(sweep, point, &job.plan, &job.dims, &rec, Some(b));
+            let mut spec = file_spec(sweep, point, &job.plan, &job.dims, &rec, Some(b));
+            stamp(&mut spec, opts);
+            if local {
+                for d in &mut spec.datasets {
+                    d.compress = false;
+                }
+            }
             linkbots_h5::write_atomic(&path, &spec).map_err(|e| Error::Write(Box::new(e)))?;
             let fails: Vec<FailedRun> = (0..rec.status.len())
                 .filter(|&l| rec.status[l] != STATUS_OK)
@@ -242,6 +263,12 @@ pub fn run(
             }
             let d = done.fetch_add(seeds.len() as u64, Ordering::Relaxed) + seeds.len() as u64;
             let w = work.fetch_add(w, Ordering::Relaxed) + w;
+            if local && left[p].fetch_sub(1, Ordering::AcqRel) == 1 {
+                let out = merge_point(sweep, dir, p, job, opts)?;
+                if let Ok(mut m) = merged.lock() {
+                    m.push(out);
+                }
+            }
             on_progress(&Progress {
                 runs_done: d,
                 runs_total,
@@ -255,13 +282,15 @@ pub fn run(
     result?;
     let mut failed = failed.into_inner().unwrap_or_default();
     failed.sort_by_key(|f| (f.point, f.seed_index));
-    let mut points_written = Vec::new();
-    if opts.shard.is_none() {
+    let mut points_written = merged.into_inner().unwrap_or_default();
+    if local {
+        // Points whose blocks were all on disk already (an interrupted run's).
         for (p, job) in jobs.iter().enumerate() {
             if !point_path(dir, p).exists() {
-                points_written.push(merge_point(sweep, dir, p, job)?);
+                points_written.push(merge_point(sweep, dir, p, job, opts)?);
             }
         }
+        points_written.sort();
         let _ = std::fs::remove_dir(dir.join("parts"));
     }
     Ok(Summary {
@@ -277,8 +306,25 @@ pub fn run(
     })
 }
 
+/// Sets the `created` attribute of `spec` to `opts.created`, where given.
+fn stamp(spec: &mut linkbots_h5::FileSpec, opts: &Options) {
+    if let Some(c) = &opts.created {
+        for (k, v) in &mut spec.root_attrs {
+            if k == "created" {
+                *v = linkbots_h5::Attr::Str(c.clone());
+            }
+        }
+    }
+}
+
 /// Merges the block files of point `p` into its point file and removes them.
-fn merge_point(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<PathBuf, Error> {
+fn merge_point(
+    sweep: &Sweep,
+    dir: &Path,
+    p: usize,
+    job: &PointJob,
+    opts: &Options,
+) -> Result<PathBuf, Error> {
     let fp = sweep.fingerprint();
     let nb = sweep.blocks_per_point();
     let missing: Vec<PathBuf> = (0..nb)
@@ -312,7 +358,8 @@ fn merge_point(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<Pa
         return Err(Error::NoBlocks { point: p });
     };
     let out = point_path(dir, p);
-    let spec = file_spec(sweep, &sweep.points[p], &job.plan, &job.dims, &rec, None);
+    let mut spec = file_spec(sweep, &sweep.points[p], &job.plan, &job.dims, &rec, None);
+    stamp(&mut spec, opts);
     linkbots_h5::write_atomic(&out, &spec).map_err(|e| Error::Write(Box::new(e)))?;
     let _ = std::fs::remove_dir_all(parts_dir(dir, p));
     Ok(out)
@@ -353,7 +400,7 @@ pub fn merge(dir: &Path) -> Result<Vec<PathBuf>, Error> {
         if point_done(&sweep, dir, p, job)? {
             continue;
         }
-        written.push(merge_point(&sweep, dir, p, job)?);
+        written.push(merge_point(&sweep, dir, p, job, &Options::default())?);
     }
     let _ = std::fs::remove_dir(dir.join("parts"));
     Ok(written)

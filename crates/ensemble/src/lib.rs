@@ -9,6 +9,8 @@
 //! - [`store`]: where files live in an ensemble directory, and the lock.
 //! - [`exec`]: the work list, threads, shards, resume and merge.
 //! - [`slurm`]: cluster settings, the job-array script, splitting shards into arrays.
+//! - [`probe`]: the code version of ensemble results, from the engine's output on a fixed
+//!   probe set of scenes rather than from source bytes.
 //! - [`status`]: which points and blocks of a directory are done, being written or missing.
 //!
 //! The crate prints nothing: progress goes to a callback, errors come back as [`Error`] with a
@@ -17,6 +19,7 @@
 mod error;
 pub mod exec;
 pub mod pointfile;
+pub mod probe;
 pub mod record;
 pub mod slurm;
 pub mod status;

@@ -148,6 +148,19 @@ pub fn load(path: &Path, seeds_override: Option<u64>) -> Result<Sweep, Error> {
 
 /// Parses sweep text; `path` locates the scene file and names the sweep in messages.
 pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Sweep, Error> {
+    parse_with(text, path, seeds_override, &|p| std::fs::read_to_string(p))
+}
+
+/// [`parse`] with the scene file's text coming from `read_scene` (given the resolved scene
+/// path) instead of the file system: the engine probe of [`crate::probe`] runs sweeps whose
+/// scenes are compiled into the binary, under fixed paths, so its output never depends on
+/// where it runs.
+pub fn parse_with(
+    text: &str,
+    path: &Path,
+    seeds_override: Option<u64>,
+    read_scene: &dyn Fn(&Path) -> std::io::Result<String>,
+) -> Result<Sweep, Error> {
     let file = path.display().to_string();
     let err = |field: &str, problem: String| sweep_err(&file, field, problem);
     let edit = |field: &str, source: EditError| Error::Edit {
@@ -189,12 +202,11 @@ pub fn parse(text: &str, path: &Path, seeds_override: Option<u64>) -> Result<Swe
         .parent()
         .unwrap_or_else(|| Path::new(""))
         .join(&scene_rel);
-    let scene_file_text =
-        std::fs::read_to_string(&scene_file).map_err(|source| Error::SceneUnreadable {
-            file: file.clone(),
-            scene_file: scene_file.clone(),
-            source,
-        })?;
+    let scene_file_text = read_scene(&scene_file).map_err(|source| Error::SceneUnreadable {
+        file: file.clone(),
+        scene_file: scene_file.clone(),
+        source,
+    })?;
     let int = |key: &str, default: Option<i64>, lo: i64, hi: i64| -> Result<i64, Error> {
         let v = match (root.get(key), default) {
             (Some(Value::Integer(i)), _) => *i,

@@ -104,6 +104,26 @@ impl Projection {
 }
 
 impl Kernel {
+    /// Every kernel, in declaration order (for tests that some set of scenes runs them all).
+    pub const ALL: [Kernel; 16] = [
+        Kernel::Links,
+        Kernel::Notch,
+        Kernel::Objects,
+        Kernel::Sterics,
+        Kernel::InterChainSterics,
+        Kernel::Propulsion,
+        Kernel::TranslationalNoise,
+        Kernel::RotationalNoise,
+        Kernel::RigidLinks,
+        Kernel::LinkCrossing,
+        Kernel::InterChainLinks,
+        Kernel::LinkObjects,
+        Kernel::ObjectObjects,
+        Kernel::LinkWalls,
+        Kernel::Walls,
+        Kernel::Crest,
+    ];
+
     /// Which kind of kernel this is.
     pub fn kind(self) -> KernelKind {
         match self {

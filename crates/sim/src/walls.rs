@@ -45,6 +45,21 @@ fn nearest_lanes(w: &Wall, x: &Lane, y: &Lane) -> (Lane, Lane) {
             start,
             sweep,
         } => {
+            if sweep >= 2.0 * PI {
+                // A full circle (an arena, a round obstacle): every direction is inside the
+                // arc, so the end points, the angle and the libm sine and cosine of the
+                // general case below are not needed (it gives the same bits: `inside` is
+                // always true there).
+                for l in 0..LANES {
+                    let (dx, dy) = (x[l] - center[0], y[l] - center[1]);
+                    let r = (dx * dx + dy * dy).sqrt();
+                    let on = r > 0.0;
+                    let (ux, uy) = if on { (dx / r, dy / r) } else { (1.0, 0.0) };
+                    qx[l] = center[0] + radius * ux;
+                    qy[l] = center[1] + radius * uy;
+                }
+                return (qx, qy);
+            }
             let (s0, c0) = start.sin_cos();
             let (s1, c1) = (start + sweep).sin_cos();
             let e0 = [center[0] + radius * c0, center[1] + radius * s0];
@@ -74,6 +89,35 @@ fn nearest_lanes(w: &Wall, x: &Lane, y: &Lane) -> (Lane, Lane) {
     (qx, qy)
 }
 
+/// Whether every lane's point is certainly farther than `reach` from wall `w`. For an arc this
+/// compares squared distances from its centre with the band `radius +- reach` (the arc and its
+/// end points lie on that circle, so a point outside the band is farther than `reach` from all
+/// of it), widened by a margin of 1e-9 of the band's size, seven orders of magnitude above the
+/// rounding of the full computation. It is a whole-vector test in front of the arc's nearest
+/// point (a square root, a division and an arctangent per lane): most bots are far from an
+/// arena's wall most of the time. It answers "far" only where the full computation finds no
+/// lane within `reach`, so it changes no result. A segment's nearest point costs a few products
+/// and is not tested.
+#[inline(always)]
+fn certainly_far(w: &Wall, reach: f64, x: &Lane, y: &Lane) -> bool {
+    let Wall::Arc { center, radius, .. } = *w else {
+        return false;
+    };
+    let slack = 1e-9 * (radius + reach);
+    let outer = radius + reach + slack;
+    let inner = radius - reach - slack;
+    let outer2 = outer * outer;
+    // No lane is "inside the band's hole" when the band reaches the centre.
+    let inner2 = if inner > 0.0 { inner * inner } else { -1.0 };
+    let mut far = true;
+    for l in 0..LANES {
+        let (dx, dy) = (x[l] - center[0], y[l] - center[1]);
+        let d2 = dx * dx + dy * dy;
+        far &= (d2 > outer2) | (d2 < inner2);
+    }
+    far
+}
+
 /// Which walls a bot touched in a wall projection, per lane: the last contact normal and the
 /// number of distinct contact directions (0 free, 1 on one wall, 2 or more: a corner, or stuck).
 /// The rigid-link solve that follows lets a bot on one wall slide along it only (a bot in a
@@ -90,6 +134,10 @@ struct WallContacts<'a> {
 /// projection must slide along it in the next solve too, or the solve pushes it back in.
 #[inline(always)]
 fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane, rec: Option<&mut WallContacts>) -> bool {
+    let touch = if rec.is_some() { r * (1.0 + TOUCH) } else { r };
+    if certainly_far(w, touch, x, y) {
+        return false;
+    }
     let (qx, qy) = nearest_lanes(w, x, y);
     // Direction used when a point sits exactly on the wall: the segment's left normal, or toward
     // an arc's centre. Precomputed so the lane loop has no branches.
@@ -102,7 +150,6 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane, rec: Option<&mut WallC
         Wall::Arc { center, radius, .. } => (0.0, 0.0, center, 1.0 / radius),
     };
     let is_arc = inv_radius > 0.0;
-    let touch = if rec.is_some() { r * (1.0 + TOUCH) } else { r };
     // Most bots are far from most walls: skip the square root and division unless some lane
     // is in contact (a whole-vector test, so it cannot change any lane's result).
     if !any_closer(x, y, &qx, &qy, touch * touch) {
@@ -150,6 +197,9 @@ fn push_out(w: &Wall, r: f64, x: &mut Lane, y: &mut Lane, rec: Option<&mut WallC
 /// Lanes whose point is inside wall `w` by more than rounding.
 #[inline(always)]
 fn inside_wall(w: &Wall, r: f64, x: &Lane, y: &Lane) -> [bool; LANES] {
+    if certainly_far(w, r, x, y) {
+        return [false; LANES];
+    }
     let (qx, qy) = nearest_lanes(w, x, y);
     let lim = (r - 1e-9) * (r - 1e-9);
     let mut out = [false; LANES];
@@ -204,7 +254,14 @@ pub(crate) fn walls(
     }
     for i in 0..s.x.len() {
         let (mut x, mut y) = (s.x[i], s.y[i]);
-        for _ in 0..WALL_SWEEPS {
+        let mut converged = false;
+        // Wall evaluations in a row that moved no lane: once every wall has said "no move" at
+        // the current positions, every later evaluation would repeat one of those at the same
+        // positions and say it again, so the sweeps have converged. Without `record` that ends
+        // the loop early with the same result; a recording projection runs its sweeps out,
+        // because repeated evaluations of touching walls update the contact counts.
+        let mut still = 0;
+        'sweeps: for _ in 0..WALL_SWEEPS {
             let mut moved = false;
             for w in &plan.walls {
                 let mut rec = record.then(|| WallContacts {
@@ -212,11 +269,25 @@ pub(crate) fn walls(
                     ny: &mut hits.ny[i],
                     hits: &mut hits.count[i],
                 });
-                moved |= push_out(w, r, &mut x, &mut y, rec.as_mut());
+                let m = push_out(w, r, &mut x, &mut y, rec.as_mut());
+                moved |= m;
+                still = if m { 0 } else { still + 1 };
+                if !record && still == plan.walls.len() {
+                    converged = true;
+                    break 'sweeps;
+                }
             }
             if !moved {
+                converged = true;
                 break;
             }
+        }
+        if converged {
+            // The last sweep found every lane at least r from every wall at these very
+            // positions, so the stuck test below (inside by more than rounding) is false for
+            // every lane: skipping it changes nothing.
+            (s.x[i], s.y[i]) = (x, y);
+            continue;
         }
         let mut stuck = [false; LANES];
         for w in &plan.walls {

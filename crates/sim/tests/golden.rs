@@ -314,24 +314,7 @@ const GOLDEN: &[(&str, u64)] = &[
 fn trajectories_match_the_recorded_bits() {
     let got = cases();
     // Every kernel runs in at least one case.
-    let all = [
-        Kernel::Links,
-        Kernel::Sterics,
-        Kernel::InterChainSterics,
-        Kernel::Notch,
-        Kernel::Objects,
-        Kernel::Propulsion,
-        Kernel::TranslationalNoise,
-        Kernel::RotationalNoise,
-        Kernel::RigidLinks,
-        Kernel::LinkCrossing,
-        Kernel::InterChainLinks,
-        Kernel::LinkObjects,
-        Kernel::ObjectObjects,
-        Kernel::LinkWalls,
-        Kernel::Walls,
-        Kernel::Crest,
-    ];
+    let all = Kernel::ALL;
     for k in all {
         assert!(
             got.iter().any(|(_, _, ks)| ks.contains(&k)),
