@@ -417,8 +417,9 @@ fn unwritable_output_fails_clearly_and_keeps_finished_runs() {
         .output()
         .unwrap();
     fails_with(&o, &["parts/point-0001"]);
-    assert!(out.join("parts/point-0000/block-0000.h5").exists());
-    assert!(out.join("parts/point-0000/block-0001.h5").exists());
+    // Point 0 was merged into its point file as soon as its last block was written.
+    assert!(out.join("point-0000.h5").exists());
+    assert!(!out.join("parts/point-0000").exists());
     std::fs::remove_file(out.join("parts/point-0001")).unwrap();
     let o = ok(&mut ensemble(&sweep, &out, &["--threads", "1"]));
     assert!(
