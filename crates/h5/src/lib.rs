@@ -20,7 +20,7 @@ mod write;
 pub use error::H5Error;
 pub use read::H5Reader;
 pub use time::{iso_utc, now_iso8601};
-pub use write::{encode, write_atomic};
+pub use write::write_atomic;
 
 /// An attribute value.
 ///

@@ -49,21 +49,6 @@ pub fn write_atomic(path: &Path, spec: &FileSpec) -> Result<(), H5Error> {
     sync_parent_dir(path)
 }
 
-/// The bytes [`write_atomic`] would write for `spec`, in memory (`name` only labels errors).
-/// For content hashes of files that are never stored, such as the engine probe's point files
-/// behind the ensemble code version.
-pub fn encode(name: &Path, spec: &FileSpec) -> Result<Vec<u8>, H5Error> {
-    let mut bytes = Vec::new();
-    build(name, spec)?
-        .finish_to(&mut bytes)
-        .map_err(|e| H5Error::Backend {
-            file: name.to_path_buf(),
-            object: "(whole file)".to_string(),
-            source: Box::new(e),
-        })?;
-    Ok(bytes)
-}
-
 /// `<path>.partial`, appended to the full file name (not replacing the
 /// extension) so `run.h5` becomes `run.h5.partial`, which `.gitignore` and
 /// cleanup scripts can match.

@@ -8,7 +8,7 @@ use common::{
     BIG_CHUNK, BIG_PATH, BIG_SHAPE, Cleanup, all_attr_kinds, f64_values, full_spec, temp_path,
 };
 use linkbots_h5::{
-    ALLOW_NONFINITE, Attr, Data, Dataset, FileSpec, H5Error, H5Reader, encode, write_atomic,
+    ALLOW_NONFINITE, Attr, Data, Dataset, FileSpec, H5Error, H5Reader, write_atomic,
 };
 
 fn partial_of(p: &std::path::Path) -> std::path::PathBuf {
@@ -81,19 +81,6 @@ fn round_trip_every_layout_and_attr_kind() {
     assert!(r.has("") && r.has("/"));
     assert!(!r.has("nope"));
     assert!(!r.has("particles/nope/deeper"));
-}
-
-/// `encode` gives exactly the bytes `write_atomic` stores, and the same bytes every time (the
-/// engine probe's code version hashes them).
-#[test]
-fn encode_is_the_written_file_and_deterministic() {
-    let path = temp_path("encode");
-    let _c = Cleanup(path.clone());
-    let spec = full_spec();
-    write_atomic(&path, &spec).unwrap();
-    let bytes = encode(&path, &spec).unwrap();
-    assert_eq!(bytes, std::fs::read(&path).unwrap());
-    assert_eq!(bytes, encode(&path, &spec).unwrap());
 }
 
 #[test]
