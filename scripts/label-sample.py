@@ -10,6 +10,7 @@ labeller, and the manifest the labeller sees has opaque ids only.
     python3 scripts/label-sample.py            # writes data/labels/sample.csv
     python3 scripts/label-sample.py --round 2  # appends round 2 (ids r300...)
     python3 scripts/label-sample.py --round 3 TABLES  # appends round 3 (ids r400...)
+    python3 scripts/label-sample.py --round 4 RUNS    # appends round 4 (ids r700...)
 
 Round 2 adds runs of the classes round 1 left with fewer than 20 labels, drawn (again by the
 classifier's label, never shown) from the quick-profile runs round 1 did not draw.
@@ -129,6 +130,48 @@ def round3(tables):
     print(f"{len(out)} runs appended -> data/labels/sample.csv")
 
 
+# Round 4 (2026-12-24; the held-out round of issue 27): drawn in proportion to the population of
+# runs, not by any classifier's label. Per classifier, runs drawn uniformly at random from every
+# run of its sweeps in the paper profile (1000 seeds per point, RUNS = that profile's `runs/`),
+# leaving out runs labelled before, so each class enters in proportion to how often it occurs
+# and both recall and precision are estimated without weights. Drawn after the gait rule's
+# stationary band was frozen (docs/analysis.md, "The stationary band"); no classifier's label is
+# read. classifier -> (sweeps, runs to draw).
+ROUND4 = [
+    ("gait", ["gaits-phase", "gaits-theta-s", "gaits-n-l", "gaits-n"], 120),
+    ("gap", ["gap-width"], 40),
+    ("broken walls", ["broken-walls", "broken-walls-z"], 40),
+    ("curved", ["curved-three", "curved-r3.5", "curved-r2.8", "curved-r2"], 40),
+    ("transport", ["transport", "enclosure"], 60),
+    ("two link-bots", ["two-linkbots"], 40),
+]
+
+
+def round4(runs):
+    import glob
+    import os
+    rng = random.Random(20261224)
+    have = list(csv.DictReader(open("data/labels/sample.csv")))
+    taken = {(r["sweep"], int(r["point"]), int(r["seed_index"])) for r in have}
+    out = []
+    for _, sweeps, k in ROUND4:
+        pool = []
+        for sweep in sweeps:
+            points = len(glob.glob(os.path.join(runs, sweep, "point-*.h5")))
+            if points == 0:
+                sys.exit(f"{runs}/{sweep}: no point files (run the paper profile first)")
+            pool += [(sweep, p, s) for p in range(points) for s in range(1000)
+                     if (sweep, p, s) not in taken]
+        out += [(sweep, p, s, "random4") for sweep, p, s in rng.sample(pool, k)]
+    rng.shuffle(out)
+    first = 700
+    with open("data/labels/sample.csv", "a", newline="") as f:
+        w = csv.writer(f)
+        for i, (sweep, p, s, how) in enumerate(out):
+            w.writerow([f"r{first + i:03d}", sweep, p, s, how])
+    print(f"{len(out)} runs appended -> data/labels/sample.csv")
+
+
 def main():
     if "--round" in sys.argv:
         args = sys.argv[sys.argv.index("--round") + 1:]
@@ -136,7 +179,9 @@ def main():
             return round2()
         if args[:1] == ["3"] and len(args) == 2:
             return round3(args[1])
-        sys.exit("usage: label-sample.py [--round 2 | --round 3 TABLES]")
+        if args[:1] == ["4"] and len(args) == 2:
+            return round4(args[1])
+        sys.exit("usage: label-sample.py [--round 2 | --round 3 TABLES | --round 4 RUNS]")
     rng = random.Random(20261216)
     out = []
     for sweep, (per_point, col, extra) in PLAN.items():

@@ -1,9 +1,9 @@
 //! The classifiers against the labelled set (`data/labels/labels.csv`, runs labelled by eye from
 //! their contact sheets, blind to the classifiers): every labelled sweep is run afresh with as
-//! many seeds as its highest labelled seed index needs, analysed, and each classifier's agreement
-//! with the eye, per class,
-//! must stay at or above its floor: 0.90, or for a class measured below that (a documented
-//! exception, `docs/analysis.md`, "Labelled runs") its measured agreement less 0.05.
+//! many seeds as its highest labelled seed index needs, analysed, and each classifier's recall
+//! (per class of the eye) and precision (per class of the classifier) must stay at or above its
+//! floor: 0.90, or for a class measured below that (a documented exception, `docs/analysis.md`,
+//! "Labelled runs") its measured value less 0.05.
 //!
 //! The labels describe the runs as simulated when they were labelled (the engine fingerprint in
 //! `data/labels/README.md`): an engine change that alters many labelled runs shows up here as a

@@ -542,6 +542,7 @@ fn gaits(
             i("reversals", res.reversals as i64),
             f("osc_period_s", res.period),
             f("osc_amplitude_cm", res.amplitude),
+            f("gait_range_cm", res.range),
             f("gait_window_s", res.window),
         ]);
     }

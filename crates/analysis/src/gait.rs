@@ -10,7 +10,11 @@
 //!    `+reversal_speed` to below `-reversal_speed` (or back), so noise around zero never counts.
 //!    Oscillation period = 2 x mean time between reversals; amplitude = half the mean distance
 //!    travelled between consecutive reversals.
-//! 4. Oscillation if reversals >= `min_reversals`, amplitude >= `min_amplitude`, and the
+//! 4. Stationary if the smoothed x stays within a band `stationary_range` wide over the whole
+//!    window, whatever its reversals: the class words' "stays at the wall within a few cm along
+//!    it" (a chain wandering 2-5 cm with hysteresis turns is not oscillating; `docs/analysis.md`,
+//!    "The stationary band").
+//! 5. Oscillation if reversals >= `min_reversals`, amplitude >= `min_amplitude`, and the
 //!    oscillation is periodic rather than a few turns: it persists to the end of the window (the
 //!    time after the last reversal is at most `persist_factor` times the longest time between
 //!    reversals, so a chain that turns twice and then stops is not oscillating) and goes back
@@ -57,6 +61,9 @@ pub struct GaitParams {
     pub persist_factor: f64,
     /// Largest net drift of an oscillation, as a fraction of the distance travelled.
     pub max_drift_fraction: f64,
+    /// Width of the band along the wall within which a chain that never leaves it is
+    /// stationary, cm.
+    pub stationary_range: f64,
 }
 
 impl Default for GaitParams {
@@ -71,6 +78,7 @@ impl Default for GaitParams {
             translation_speed: 0.2,
             persist_factor: 2.0,
             max_drift_fraction: 0.5,
+            stationary_range: 5.0,
         }
     }
 }
@@ -117,6 +125,8 @@ pub struct GaitResult {
     pub amplitude: f64,
     /// Length of the analysed window (s).
     pub window: f64,
+    /// Width of the band the smoothed x stayed in over the window (max - min), cm.
+    pub range: f64,
 }
 
 impl GaitResult {
@@ -129,6 +139,7 @@ impl GaitResult {
             period: f64::NAN,
             amplitude: f64::NAN,
             window: 0.0,
+            range: f64::NAN,
         }
     }
 }
@@ -203,7 +214,11 @@ pub fn classify(x: &[f64], frame_dt: f64, start: f64, p: &GaitParams) -> GaitRes
         quiet <= p.persist_factor * longest
             && (sm[sm.len() - 1] - sm[0]).abs() <= p.max_drift_fraction * travel
     };
-    let gait = if rev.len() >= p.min_reversals && amplitude >= p.min_amplitude && periodic {
+    let range = sm.iter().fold(f64::NEG_INFINITY, |m, &v| m.max(v))
+        - sm.iter().fold(f64::INFINITY, |m, &v| m.min(v));
+    let gait = if range < p.stationary_range {
+        Gait::Stationary
+    } else if rev.len() >= p.min_reversals && amplitude >= p.min_amplitude && periodic {
         Gait::Oscillation
     } else if drift.abs() >= p.translation_speed {
         Gait::Translation
@@ -218,6 +233,7 @@ pub fn classify(x: &[f64], frame_dt: f64, start: f64, p: &GaitParams) -> GaitRes
         period,
         amplitude,
         window,
+        range,
     }
 }
 
@@ -285,6 +301,33 @@ mod tests {
             let r = classify(&walk, DT, 2.0, &GaitParams::default());
             assert_eq!(r.gait, Gait::Stationary, "walk seed {seed}: {r:?}");
         }
+    }
+
+    /// A chain that swings with turning points 3 cm apart inside a 4 cm band turns by the
+    /// reversal rule but never leaves "a few cm": stationary. The same swing 3 x larger (a 9 cm
+    /// band) is an oscillation, so the band decides, not the turns.
+    #[test]
+    fn a_swing_inside_the_stationary_band_is_stationary() {
+        let swing = |a: f64| -> Vec<f64> {
+            (0..601)
+                .map(|i| a * (2.0 * std::f64::consts::PI * i as f64 * DT / 8.0).sin())
+                .collect()
+        };
+        let p = GaitParams::default();
+        let small = classify(&swing(2.0), DT, 2.0, &p);
+        assert!(
+            small.reversals >= 2 && small.amplitude >= p.min_amplitude,
+            "{small:?}"
+        );
+        assert!((small.range - 4.0).abs() < 0.3, "{small:?}");
+        assert_eq!(small.gait, Gait::Stationary, "{small:?}");
+        let large = classify(&swing(4.5), DT, 2.0, &p);
+        assert_eq!(large.gait, Gait::Oscillation, "{large:?}");
+        let off = GaitParams {
+            stationary_range: 0.0,
+            ..p
+        };
+        assert_eq!(classify(&swing(2.0), DT, 2.0, &off).gait, Gait::Oscillation);
     }
 
     #[test]

@@ -1,7 +1,10 @@
 //! The labelled set against the classifiers: runs labelled by eye from their contact sheets,
 //! blind to the classifiers (`data/labels/labels.csv`, `docs/analysis.md`, "Labelled runs"),
 //! compared with what the analysis tables say about the same runs, per class, as confusion
-//! matrices with Wilson 95 % intervals.
+//! matrices with Wilson 95 % intervals: recall (of the runs the eye put in a class, the share the
+//! classifier put there too) and precision (of the runs the classifier put in a class, the
+//! share the eye put there too). A classifier with high recall and low precision inflates its
+//! class's probability; both are held to the same floor (`tests/labels.rs`).
 //!
 //! Every classifier is compared one to one with the eye's classes, by end state where the class
 //! words are about the end (gap passage, two link-bots: `gap_outcome`, `two_chain_outcome`).
@@ -184,15 +187,16 @@ pub struct Confusion {
     pub other: usize,
 }
 
-/// Agreement on one class of the eye: runs the classifier gave the same class, of all runs
-/// the eye put in it, with the Wilson 95 % interval.
+/// Agreement on one class: runs both the eye and the classifier put in it, of all runs one
+/// side put in it (the eye for recall, the classifier for precision), with the Wilson 95 %
+/// interval.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClassAgreement {
-    /// The eye's class.
+    /// The class.
     pub class: String,
-    /// Runs the classifier agrees on.
+    /// Runs both sides put in the class.
     pub agree: usize,
-    /// Runs the eye put in the class.
+    /// Runs the eye (recall) or the classifier (precision) put in the class.
     pub runs: usize,
     /// agree / runs and its interval.
     pub p: (f64, f64, f64),
@@ -215,11 +219,23 @@ impl Confusion {
         c
     }
 
-    /// Agreement per class of the eye.
+    /// Recall per class of the eye: of the runs the eye put in the class, the share the
+    /// classifier put there too.
     pub fn per_class(&self) -> Vec<ClassAgreement> {
+        self.agreement(true)
+    }
+
+    /// Precision per class of the classifier: of the runs the classifier put in the class,
+    /// the share the eye put there too.
+    pub fn precision(&self) -> Vec<ClassAgreement> {
+        self.agreement(false)
+    }
+
+    /// Per class of the eye (`by_eye`, recall) or of the classifier (precision).
+    fn agreement(&self, by_eye: bool) -> Vec<ClassAgreement> {
         let mut by: BTreeMap<&str, (usize, usize)> = BTreeMap::new();
         for ((h, m), &n) in &self.counts {
-            let e = by.entry(h).or_default();
+            let e = by.entry(if by_eye { h } else { m }).or_default();
             e.1 += n;
             if h == m {
                 e.0 += n;
@@ -235,14 +251,15 @@ impl Confusion {
             .collect()
     }
 
-    /// The matrix (rows: eye, columns: classifier) and the per-class agreement, as Markdown.
+    /// The matrix (rows: eye, columns: classifier) with recall per row and precision per
+    /// column, as Markdown.
     pub fn markdown(&self) -> String {
         let cls = self.classes();
         let mut s = String::from("| eye \\ classifier |");
         for c in &cls {
             s.push_str(&format!(" {c} |"));
         }
-        s.push_str(" agreement (95 % interval) |\n|---|");
+        s.push_str(" recall (95 % interval) |\n|---|");
         for _ in &cls {
             s.push_str("---|");
         }
@@ -268,6 +285,22 @@ impl Confusion {
                 a.agree, a.runs, a.p.0, a.p.1, a.p.2
             ));
         }
+        let prec: BTreeMap<String, ClassAgreement> = self
+            .precision()
+            .into_iter()
+            .map(|a| (a.class.clone(), a))
+            .collect();
+        s.push_str("| precision |");
+        for m in &cls {
+            match prec.get(m) {
+                Some(a) => s.push_str(&format!(
+                    " {}/{} = {:.2} ({:.2}-{:.2}) |",
+                    a.agree, a.runs, a.p.0, a.p.1, a.p.2
+                )),
+                None => s.push_str(" - |"),
+            }
+        }
+        s.push_str(" |\n");
         if self.other > 0 {
             s.push_str(&format!(
                 "\n{} run(s) labelled `other` by eye are left out.\n",
@@ -352,6 +385,21 @@ mod tests {
         assert_eq!((per[1].agree, per[1].runs), (5, 5));
         let md = c.markdown();
         assert!(md.contains("| **push** | 8 | 2 | 8/10 = 0.80"), "{md}");
+        // Precision reads the columns: all 8 runs called push are push by eye, 5 of the 7
+        // called wrap are wrap.
+        let prec = c.precision();
+        assert_eq!(
+            (prec[0].class.as_str(), prec[0].agree, prec[0].runs),
+            ("push", 8, 8)
+        );
+        assert_eq!(
+            (prec[1].class.as_str(), prec[1].agree, prec[1].runs),
+            ("wrap", 5, 7)
+        );
+        assert!(
+            md.contains("| precision | 8/8 = 1.00 (0.68-1.00) | 5/7 = 0.71"),
+            "{md}"
+        );
     }
 
     #[test]

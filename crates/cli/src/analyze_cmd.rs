@@ -4,6 +4,8 @@
 use clap::Args;
 use linkbots_analysis::analyze::Analysis;
 use linkbots_analysis::fit::{fit_abp, read_msd_csv};
+use linkbots_analysis::gait::GaitParams;
+use linkbots_analysis::transport::TransportParams;
 use linkbots_analysis::{Options, analyze_dir};
 use std::path::PathBuf;
 
@@ -29,43 +31,46 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     max_lag: Option<f64>,
     /// Gaits: seconds discarded at the start of each run.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = GaitParams::default().transient)]
     transient: f64,
     /// Gaits: shortest window classified (s).
-    #[arg(long, default_value_t = 4.0)]
+    #[arg(long, default_value_t = GaitParams::default().min_window)]
     min_window: f64,
     /// Gaits: moving-average window of the along-wall position (s).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = GaitParams::default().smooth)]
     smooth: f64,
     /// Gaits: hysteresis speed of a reversal (cm/s).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = GaitParams::default().reversal_speed)]
     reversal_speed: f64,
     /// Gaits: reversals needed for an oscillation.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = GaitParams::default().min_reversals)]
     min_reversals: usize,
     /// Gaits: smallest oscillation amplitude (cm).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = GaitParams::default().min_amplitude)]
     min_amplitude: f64,
     /// Gaits: drift speed from which a run translates (cm/s).
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = GaitParams::default().translation_speed)]
     translation_speed: f64,
     /// Gaits: longest quiet stretch after the last reversal, in longest times between reversals.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = GaitParams::default().persist_factor)]
     persist_factor: f64,
     /// Gaits: largest net drift of an oscillation, as a fraction of the distance travelled.
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = GaitParams::default().max_drift_fraction)]
     max_drift_fraction: f64,
+    /// Gaits: width of the band along the wall within which a run is stationary (cm).
+    #[arg(long, default_value_t = GaitParams::default().stationary_range)]
+    stationary_range: f64,
     /// Transport: gap between a bot's and the object's surfaces that counts as contact (cm).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = TransportParams::default().contact_margin)]
     contact_margin: f64,
     /// Transport: net object displacement from which it was carried, push or pull (cm).
-    #[arg(long, default_value_t = 7.5)]
+    #[arg(long, default_value_t = TransportParams::default().carry_distance)]
     carry_distance: f64,
     /// Transport: fraction of post-contact frames in contact for wrap / enclosure.
-    #[arg(long, default_value_t = 0.8)]
+    #[arg(long, default_value_t = TransportParams::default().hold_fraction)]
     hold_fraction: f64,
     /// Transport: path over net displacement above which a held disc went round in loops (wrap).
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = TransportParams::default().loop_ratio)]
     loop_ratio: f64,
 }
 
@@ -95,6 +100,7 @@ pub fn run(a: AnalyzeArgs) -> Result<(), String> {
         ("min-amplitude", a.min_amplitude),
         ("translation-speed", a.translation_speed),
         ("persist-factor", a.persist_factor),
+        ("stationary-range", a.stationary_range),
         ("contact-margin", a.contact_margin),
         ("carry-distance", a.carry_distance),
         ("loop-ratio", a.loop_ratio),
@@ -132,6 +138,7 @@ pub fn run(a: AnalyzeArgs) -> Result<(), String> {
     o.gait.translation_speed = a.translation_speed;
     o.gait.persist_factor = a.persist_factor;
     o.gait.max_drift_fraction = a.max_drift_fraction;
+    o.gait.stationary_range = a.stationary_range;
     o.transport.contact_margin = a.contact_margin;
     o.transport.carry_distance = a.carry_distance;
     o.transport.hold_fraction = a.hold_fraction;

@@ -1,6 +1,7 @@
 //! `linkbots labels`: the labelled set (`data/labels/labels.csv`) against the classifiers'
-//! tables: one confusion matrix per classifier with per-class agreement and Wilson 95 %
-//! intervals, as Markdown (`docs/analysis.md`, "Labelled runs").
+//! tables: one confusion matrix per classifier with recall per class of the eye, precision per
+//! class of the classifier and Wilson 95 % intervals, as Markdown (`docs/analysis.md`,
+//! "Labelled runs").
 
 use linkbots_analysis::labels::{agreement, read_labels};
 use std::path::PathBuf;
@@ -17,16 +18,35 @@ pub struct LabelsArgs {
     /// Also write the Markdown to this file.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Only labels drawn this way (the `drawn` column, comma-separated; e.g. `random4` for the
+    /// population-proportional held-out round). Default: every label.
+    #[arg(long, value_delimiter = ',')]
+    pub drawn: Vec<String>,
 }
 
 /// Runs the command.
 pub fn run(a: LabelsArgs) -> Result<(), String> {
-    let labels = read_labels(&a.labels).map_err(|e| e.to_string())?;
+    let mut labels = read_labels(&a.labels).map_err(|e| e.to_string())?;
+    if !a.drawn.is_empty() {
+        labels.retain(|l| a.drawn.contains(&l.drawn));
+        if labels.is_empty() {
+            return Err(format!(
+                "{}: no label has drawn = {} (column `drawn`)",
+                a.labels.display(),
+                a.drawn.join(", ")
+            ));
+        }
+    }
     let by = agreement(&labels, &a.tables).map_err(|e| e.to_string())?;
     let mut md = format!(
-        "Labelled runs: {} (`{}`), classifier tables from `{}`.\n",
+        "Labelled runs: {} (`{}`{}), classifier tables from `{}`.\n",
         labels.len(),
         a.labels.display(),
+        if a.drawn.is_empty() {
+            String::new()
+        } else {
+            format!(", drawn {}", a.drawn.join(", "))
+        },
         a.tables.display()
     );
     for (k, c) in &by {
