@@ -4,6 +4,10 @@ the contact sheets alone) with the sample manifest (data/labels/sample.csv: whic
 is) into data/labels/labels.csv.
 
     python3 scripts/label-merge.py LABELLER=FILE.csv [LABELLER=FILE.csv ...]
+    python3 scripts/label-merge.py --append LABELLER=FILE.csv ...   # add a round to labels.csv
+
+`--append` (round 4 on) adds the new labellers' rows after the rows already in labels.csv,
+refusing an id that is already labelled; the per-labeller files of earlier rounds are not kept.
 
 Labels that no longer describe the shipped runs go to data/labels/superseded.csv instead, with
 the reason (SUPERSEDED below): they are kept, not used.
@@ -29,12 +33,23 @@ def superseded(row):
 def main():
     sample = {r["id"]: r for r in csv.DictReader(open("data/labels/sample.csv"))}
     rows = []
-    for arg in sys.argv[1:]:
+    append = sys.argv[1:2] == ["--append"]
+    for arg in sys.argv[2 if append else 1:]:
         who, path = arg.split("=", 1)
         for r in csv.DictReader(open(path)):
             s = sample[r["id"].strip()]
             rows.append([s["id"], s["sweep"], s["point"], s["seed_index"], s["drawn"],
                          r["label"].strip(), r["confidence"].strip(), r["reason"].strip(), who])
+    if append:
+        have = {r["id"] for r in csv.DictReader(open("data/labels/labels.csv"))}
+        again = sorted({r[0] for r in rows} & have)
+        if again:
+            sys.exit(f"already labelled: {again[:10]}")
+        rows.sort(key=lambda r: int(r[0][1:]))
+        with open("data/labels/labels.csv", "a", newline="") as f:
+            csv.writer(f).writerows(rows)
+        print(f"{len(rows)} labels appended -> data/labels/labels.csv")
+        return
     missing = sorted(set(sample) - {r[0] for r in rows})
     if missing:
         print(f"warning: {len(missing)} sampled runs have no label: {missing[:10]}", file=sys.stderr)

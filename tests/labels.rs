@@ -1,81 +1,159 @@
 //! The classifiers against the labelled set (`data/labels/labels.csv`, runs labelled by eye from
-//! their contact sheets, blind to the classifiers): every labelled sweep is run afresh with as
-//! many seeds as its highest labelled seed index needs, analysed, and each classifier's recall
-//! (per class of the eye) and precision (per class of the classifier) must stay at or above its
-//! floor: 0.90, or for a class measured below that (a documented exception, `docs/analysis.md`,
-//! "Labelled runs") its measured value less 0.05.
+//! their contact sheets, blind to the classifiers).
+//!
+//! The labels reach seed index 999 (round 4 draws from the paper profile's 1000 seeds), too many
+//! runs to simulate in CI, so the test has two halves:
+//! 1. every labelled sweep is run afresh at 64 seeds and analysed, and each run's classifier
+//!    labels must equal those of the committed study (`reports/tables/<sweep>/runs`): the
+//!    committed tables are what this code gives;
+//! 2. each classifier's recall (per class of the eye) and precision (per class of the
+//!    classifier) over all labels, read from the committed tables, must stay at or above its
+//!    floor: 0.90, or for a class measured below that (a documented exception,
+//!    `docs/analysis.md`, "Labelled runs") its measured value less 0.05.
 //!
 //! The labels describe the runs as simulated when they were labelled (the engine fingerprint in
-//! `data/labels/README.md`): an engine change that alters many labelled runs shows up here as a
-//! drop, and then the labelled runs need looking at again.
+//! `data/labels/README.md`): an engine change that alters labelled runs shows up in half 1 as a
+//! difference from the committed study (which then must be regenerated) and in half 2 as a drop.
 #![allow(clippy::unwrap_used)]
 
 mod common;
 
 use common::{bin, ok, repo};
 use linkbots_analysis::labels::{Classifier, agreement, read_labels};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
-/// Classes measured below 0.90 with the rules of 2026-12-16 (round 3 of the labels held out),
-/// with their measured agreement (classifier, eye's class, agreement); every other class is held
-/// to 0.90. Why each is low: `docs/analysis.md`, "Labelled runs". They are the open part of the
-/// classifier work, not accepted values.
-const EXCEPTIONS: &[(Classifier, &str, f64)] = &[
-    // Flat chains wandering within ~5 cm read as small oscillations (amplitude >= 1 cm), and
-    // chains that slid and then stopped for good, which the eye labels by the end.
-    (Classifier::Gait, "stationary", 42.0 / 52.0),
-    // Drifts with steps back of 2-12 cm: reversals by the rule, "small steps back" by eye.
-    (Classifier::Gait, "translation", 39.0 / 45.0),
-    // Carried, then brought back (net < 7.5 cm), and sideways carries that end just behind.
-    (Classifier::Transport, "push", 62.0 / 70.0),
+/// Seeds per labelled sweep run afresh.
+const FRESH_SEEDS: usize = 64;
+
+/// Which side of the matrix a floor is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Recall,
+    Precision,
+}
+
+/// Classes measured below 0.90 over all labels (rounds 1-4) with the rules of 2026-12-24, with
+/// their measured value (classifier, class, side, value); every other class and side is held to
+/// 0.90. Why each is low: `docs/analysis.md`, "Labelled runs". They are the open part of the
+/// classifier work, not accepted values; the claims correct for them (docs/claims.md,
+/// "Corrected probabilities").
+const EXCEPTIONS: &[(Classifier, &str, Side, f64)] = &[
+    // Drifts with steps back of 2-12 cm that the eye calls translation (round 1-3 design half).
+    (
+        Classifier::Gait,
+        "oscillation",
+        Side::Precision,
+        61.0 / 70.0,
+    ),
+    // Slow creeps of 6-10 cm over the run: stationary by the rule's 0.2 cm/s, translation by
+    // eye; and the same drifts with steps back.
+    (Classifier::Gait, "translation", Side::Recall, 68.0 / 82.0),
+    (
+        Classifier::Gait,
+        "translation",
+        Side::Precision,
+        68.0 / 76.0,
+    ),
+    // Discs held and looping together 10-26 cm from where they were touched: wrap by eye,
+    // push or pull by the loop ratio.
+    (Classifier::Transport, "wrap", Side::Recall, 42.0 / 49.0),
+    (Classifier::Transport, "pull", Side::Precision, 12.0 / 20.0),
 ];
+
+/// What a classifier says of one runs-table row, keyed by (point, seed).
+fn machine_labels(k: Classifier, table: &std::path::Path) -> BTreeMap<(String, String), String> {
+    let (header, rows) = linkbots_analysis::csv::read(table).unwrap();
+    let at = |n: &str| header.iter().position(|h| h == n).unwrap();
+    let (p, s) = (at("point"), at("seed_index"));
+    rows.iter()
+        .map(|r| {
+            let cell = |n: &str| header.iter().position(|h| h == n).map(|i| r[i].clone());
+            (
+                (r[p].clone(), r[s].clone()),
+                k.machine(&cell)
+                    .unwrap_or_else(|e| panic!("{}: {e}", table.display())),
+            )
+        })
+        .collect()
+}
 
 #[test]
 fn every_classifier_agrees_with_the_labelled_runs() {
     let labels = read_labels(&repo("data/labels/labels.csv")).unwrap();
-    assert!(labels.len() >= 200, "{} labels", labels.len());
+    assert!(labels.len() >= 800, "{} labels", labels.len());
+    let committed = repo("reports/tables");
     let dir = common::fresh_dir("labels", "runs");
-    let tables = dir.join("tables");
     let sweeps: BTreeSet<&str> = labels.iter().map(|l| l.sweep.as_str()).collect();
+    let mut differ = Vec::new();
     for s in &sweeps {
         let out = dir.join(s);
-        let seeds = labels
-            .iter()
-            .filter(|l| l.sweep == *s)
-            .map(|l| l.seed + 1)
-            .max()
-            .unwrap_or(0)
-            .max(16);
         ok(bin()
             .args(["ensemble", "run"])
             .arg(repo(&format!("pipelines/sweeps/{s}.toml")))
             .arg("--out")
             .arg(&out)
-            .args(["--seeds", &seeds.to_string()]));
-        ok(bin()
-            .arg("analyze")
-            .arg(&out)
-            .arg("--out")
-            .arg(tables.join(s)));
+            .args(["--seeds", &FRESH_SEEDS.to_string()]));
+        let tables = dir.join("tables").join(s);
+        ok(bin().arg("analyze").arg(&out).arg("--out").arg(&tables));
+        let k = Classifier::of_sweep(s).unwrap();
+        let fresh = machine_labels(k, &tables.join("runs.csv"));
+        let study = machine_labels(k, &committed.join(s).join("runs.csv"));
+        assert!(
+            !fresh.is_empty() && fresh.len().is_multiple_of(FRESH_SEEDS),
+            "{s}: {} fresh runs",
+            fresh.len()
+        );
+        for (key, m) in &fresh {
+            match study.get(key) {
+                Some(c) if c == m => {}
+                other => differ.push(format!("{s} {key:?}: fresh {m}, committed {other:?}")),
+            }
+        }
     }
-    let by = agreement(&labels, &tables).unwrap();
+    assert!(
+        differ.is_empty(),
+        "the committed study is not what this code gives (regenerate it):\n{}",
+        differ.join("\n")
+    );
+    let by = agreement(&labels, &committed).unwrap();
+    // The claims' error model (`linkbots labels --error-model`) is the one these labels and
+    // tables give.
+    let random: Vec<_> = labels
+        .iter()
+        .filter(|l| linkbots_claims::correction::RANDOM_DRAWS.contains(&l.drawn.as_str()))
+        .cloned()
+        .collect();
+    let model = linkbots_claims::correction::ErrorModel::from_confusions(
+        &agreement(&random, &committed).unwrap(),
+        "",
+    );
+    assert_eq!(
+        std::fs::read_to_string(repo("data/labels/error-model.csv")).unwrap(),
+        model.csv(),
+        "data/labels/error-model.csv is stale: run `linkbots labels --error-model data/labels/error-model.csv`"
+    );
     let mut bad = Vec::new();
     for (k, c) in &by {
         println!("{}\n{}", k.name(), c.markdown());
-        for a in c.per_class() {
-            let floor = EXCEPTIONS
-                .iter()
-                .find(|(ek, ec, _)| ek == k && *ec == a.class)
-                .map_or(0.90, |e| e.2 - 0.05);
-            if a.p.0 < floor {
-                bad.push(format!(
-                    "{} / {}: {}/{} = {:.2} < {floor:.2}",
-                    k.name(),
-                    a.class,
-                    a.agree,
-                    a.runs,
-                    a.p.0
-                ));
+        for (side, per) in [
+            (Side::Recall, c.per_class()),
+            (Side::Precision, c.precision()),
+        ] {
+            for a in per {
+                let floor = EXCEPTIONS
+                    .iter()
+                    .find(|(ek, ec, es, _)| ek == k && *ec == a.class && *es == side)
+                    .map_or(0.90, |e| e.3 - 0.05);
+                if a.p.0 < floor {
+                    bad.push(format!(
+                        "{} / {} {side:?}: {}/{} = {:.2} < {floor:.2}",
+                        k.name(),
+                        a.class,
+                        a.agree,
+                        a.runs,
+                        a.p.0
+                    ));
+                }
             }
         }
     }

@@ -54,6 +54,15 @@ pub enum Error {
         /// The ids the file has.
         known: Vec<String>,
     },
+    /// The error-model file (`linkbots labels --error-model`) is unreadable or malformed.
+    Model {
+        /// The file.
+        path: PathBuf,
+        /// Its line (0: the whole file).
+        line: usize,
+        /// What is wrong, with what is allowed.
+        problem: String,
+    },
     /// A report file could not be written.
     Write {
         /// The file.
@@ -83,6 +92,16 @@ impl fmt::Display for Error {
                 "no claim \"{id}\" in the claims file; it has: {}",
                 known.join(", ")
             ),
+            Error::Model {
+                path,
+                line: 0,
+                problem,
+            } => write!(f, "{}: {problem}", path.display()),
+            Error::Model {
+                path,
+                line,
+                problem,
+            } => write!(f, "{}:{line}: {problem}", path.display()),
             Error::Write { path, source } => {
                 write!(f, "{}: cannot write: {source}", path.display())
             }

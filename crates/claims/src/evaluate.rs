@@ -5,6 +5,7 @@
 //! "the claim is true" (a small value contradicts it). Either is 1 when the data say nothing
 //! (no runs, zero variance).
 
+use crate::correction::{self, Counts, ErrorModel, Target};
 use crate::error::Error;
 use crate::spec::{Combine, Measure, RangeStatistic, Selection, Statement, TrendMeasure};
 use crate::tables::{Point, Store, matches};
@@ -586,5 +587,133 @@ fn same_level(a: &str, b: &str) -> bool {
     match (a.parse::<f64>(), b.parse::<f64>()) {
         (Ok(x), Ok(y)) => (x - y).abs() <= 1e-9 * x.abs().max(1.0),
         _ => a == b,
+    }
+}
+
+/// Classifier counts of the runs of `points` that meet `among`, by the target's classes.
+fn class_counts(
+    store: &mut Store,
+    points: &[Point],
+    among: &[crate::condition::Condition],
+    t: &Target,
+    id: &str,
+) -> Result<Counts, Error> {
+    let mut cells = Vec::new();
+    for p in points {
+        let c = store.runs_column(p, t.column(), id)?;
+        cells.extend(store.runs(p, among, id)?.into_iter().map(|r| r[c].clone()));
+    }
+    Ok(t.counts(cells.iter().map(String::as_str)))
+}
+
+/// The claim's test on probabilities corrected for classifier error (`correction`), where its
+/// statement is a probability or an ordering of an event on one classifier's classes; `None`
+/// for every other claim (trends, equivalences, values, events the labels cannot correct).
+pub fn corrected(
+    st: &Statement,
+    store: &mut Store,
+    alpha: f64,
+    id: &str,
+    model: &ErrorModel,
+) -> Result<Option<Outcome>, Error> {
+    let labelled = |t: &Target| {
+        format!(
+            "corrected with the {} classifier's error rates from {} randomly drawn labelled runs",
+            t.classifier(),
+            t.labelled()
+        )
+    };
+    match st {
+        Statement::Probability {
+            sel,
+            event,
+            threshold,
+            above,
+            combine,
+        } => {
+            let Some(t) = model.target(event) else {
+                return Ok(None);
+            };
+            let points = store.points(sel, id)?;
+            let groups: Vec<Vec<Point>> = match combine {
+                Combine::Pooled => vec![points.clone()],
+                _ => points.iter().map(|p| vec![p.clone()]).collect(),
+            };
+            let counts = groups
+                .iter()
+                .map(|g| class_counts(store, g, &sel.among, &t, id))
+                .collect::<Result<Vec<_>, _>>()?;
+            let (est, reps) = t.bootstrap(&counts, correction::seed(id, 0));
+            let se: Vec<f64> = reps.iter().map(|r| correction::std_error(r)).collect();
+            let per: Vec<(f64, f64)> = est
+                .iter()
+                .zip(&se)
+                .map(|(e, s)| correction::tail_p(*e, *s, *threshold, *above))
+                .collect();
+            let m = per.len() as f64;
+            let (ps, pc) = match combine {
+                Combine::Pooled => per[0],
+                Combine::Each => (
+                    per.iter().map(|x| x.0).fold(0.0, f64::max),
+                    (m * per.iter().map(|x| x.1).fold(1.0, f64::min)).min(1.0),
+                ),
+                Combine::Any => (
+                    (m * per.iter().map(|x| x.0).fold(1.0, f64::min)).min(1.0),
+                    per.iter().map(|x| x.1).fold(0.0, f64::max),
+                ),
+            };
+            let idx: Vec<usize> = (0..per.len()).collect();
+            let pick = match combine {
+                Combine::Each => idx.iter().max_by(|a, b| per[**a].0.total_cmp(&per[**b].0)),
+                _ => idx.iter().min_by(|a, b| per[**a].0.total_cmp(&per[**b].0)),
+            }
+            .copied()
+            .unwrap_or(0);
+            let detail = groups
+                .iter()
+                .zip(&est)
+                .zip(&se)
+                .map(|((g, e), s)| format!("{}#{}: {e:.3} (SE {s:.3})", g[0].table, g[0].id))
+                .collect::<Vec<_>>()
+                .join("; ");
+            Ok(Some(Outcome {
+                statistic: format!("corrected P({})", event[0].text()),
+                estimate: est[pick],
+                interval: correction::interval(est[pick], se[pick], alpha, 0.0, 1.0),
+                n: counts[pick].0.iter().sum(),
+                p_support: ps,
+                p_contra: pc,
+                detail: format!("{}; {detail}", labelled(&t)),
+            }))
+        }
+        Statement::Ordering {
+            a,
+            b,
+            measure: Measure::Event(event),
+            margin,
+        } => {
+            let Some(t) = model.target(event) else {
+                return Ok(None);
+            };
+            let (pa, pb) = (store.points(a, id)?, store.points(b, id)?);
+            let counts = vec![
+                class_counts(store, &pa, &a.among, &t, id)?,
+                class_counts(store, &pb, &b.among, &t, id)?,
+            ];
+            let (est, reps) = t.bootstrap(&counts, correction::seed(id, 1));
+            let d: Vec<f64> = reps[0].iter().zip(&reps[1]).map(|(x, y)| x - y).collect();
+            let (dd, se) = (est[0] - est[1], correction::std_error(&d));
+            let (ps, pc) = correction::tail_p(dd, se, *margin, true);
+            Ok(Some(Outcome {
+                statistic: format!("corrected P({}) of a minus b > {margin}", event[0].text()),
+                estimate: dd,
+                interval: correction::interval(dd, se, alpha, -1.0, 1.0),
+                n: counts.iter().map(|c| c.0.iter().sum::<usize>()).sum(),
+                p_support: ps,
+                p_contra: pc,
+                detail: format!("{}; a: {:.4}, b: {:.4}", labelled(&t), est[0], est[1]),
+            }))
+        }
+        _ => Ok(None),
     }
 }

@@ -13,6 +13,7 @@
 //! The rules, their error rates and the log of changes to claims are in docs/claims.md.
 
 pub mod condition;
+pub mod correction;
 pub mod error;
 pub mod evaluate;
 pub mod report;
@@ -55,9 +56,15 @@ impl Verdict {
 pub struct Evaluated {
     /// The claim.
     pub claim: Claim,
-    /// Its test.
+    /// Its test on the classifiers' labels as they are.
     pub outcome: Outcome,
-    /// Holm-adjusted support p-value.
+    /// Its test on probabilities corrected for classifier error ([`correction`]), where the
+    /// claim is about a classifier's classes and an error model was given. The verdict is
+    /// drawn from this test where there is one.
+    pub corrected: Option<Outcome>,
+    /// The verdict the uncorrected test would give (Holm over the uncorrected family).
+    pub raw_verdict: Verdict,
+    /// Holm-adjusted support p-value (of the corrected test where there is one).
     pub p_support_holm: f64,
     /// Holm-adjusted contradiction p-value.
     pub p_contra_holm: f64,
@@ -72,6 +79,8 @@ pub struct Evaluation {
     pub alpha: f64,
     /// The claims in file order.
     pub claims: Vec<Evaluated>,
+    /// The error model's file, when probabilities were corrected.
+    pub model: Option<String>,
 }
 
 impl Evaluation {
@@ -84,11 +93,35 @@ impl Evaluation {
             c(Verdict::NotResolved),
         )
     }
+
+    /// The same counts for the uncorrected verdicts.
+    pub fn raw_counts(&self) -> (usize, usize, usize) {
+        let c = |v: Verdict| self.claims.iter().filter(|e| e.raw_verdict == v).count();
+        (
+            c(Verdict::Reproduced),
+            c(Verdict::Contradicted),
+            c(Verdict::NotResolved),
+        )
+    }
+
+    /// Claims whose verdict the correction changed.
+    pub fn changed(&self) -> Vec<&Evaluated> {
+        self.claims
+            .iter()
+            .filter(|e| e.verdict != e.raw_verdict)
+            .collect()
+    }
 }
 
 /// Evaluates the claims of `spec` (only those in `only` when it is not empty; the Holm family
-/// is then that subset) over the tables under `tables`.
-pub fn evaluate(spec: &Spec, tables: &Path, only: &[String]) -> Result<Evaluation, Error> {
+/// is then that subset) over the tables under `tables`; with an error model, claims about a
+/// classifier's classes are also tested on corrected probabilities, and those tests decide.
+pub fn evaluate(
+    spec: &Spec,
+    tables: &Path,
+    only: &[String],
+    model: Option<&correction::ErrorModel>,
+) -> Result<Evaluation, Error> {
     for id in only {
         if !spec.claims.iter().any(|c| &c.id == id) {
             return Err(Error::UnknownClaim {
@@ -102,36 +135,54 @@ pub fn evaluate(spec: &Spec, tables: &Path, only: &[String]) -> Result<Evaluatio
     for c in &spec.claims {
         if only.is_empty() || only.contains(&c.id) {
             let o = evaluate::evaluate(&c.statement, &mut store, spec.alpha, &c.id)?;
-            done.push((c.clone(), o));
+            let k = match model {
+                Some(m) => evaluate::corrected(&c.statement, &mut store, spec.alpha, &c.id, m)?,
+                None => None,
+            };
+            done.push((c.clone(), o, k));
         }
     }
-    Ok(verdicts(done, spec.alpha))
+    let mut e = verdicts(done, spec.alpha);
+    e.model = model.map(|m| m.source.clone());
+    Ok(e)
 }
 
-/// Holm over the family, separately for support and contradiction, then the verdicts.
-pub fn verdicts(done: Vec<(Claim, Outcome)>, alpha: f64) -> Evaluation {
-    let ps: Vec<f64> = done.iter().map(|(_, o)| o.p_support).collect();
-    let pc: Vec<f64> = done.iter().map(|(_, o)| o.p_contra).collect();
+fn verdict(support: f64, contra: f64, alpha: f64) -> Verdict {
+    if support <= alpha {
+        Verdict::Reproduced
+    } else if contra <= alpha {
+        Verdict::Contradicted
+    } else {
+        Verdict::NotResolved
+    }
+}
+
+/// Holm over the family, separately for support and contradiction, then the verdicts: once
+/// over the deciding tests (corrected where there is one), once over the uncorrected ones.
+pub fn verdicts(done: Vec<(Claim, Outcome, Option<Outcome>)>, alpha: f64) -> Evaluation {
+    let deciding = |(_, o, k): &(Claim, Outcome, Option<Outcome>)| k.as_ref().unwrap_or(o).clone();
+    let ps: Vec<f64> = done.iter().map(|d| deciding(d).p_support).collect();
+    let pc: Vec<f64> = done.iter().map(|d| deciding(d).p_contra).collect();
+    let rs: Vec<f64> = done.iter().map(|(_, o, _)| o.p_support).collect();
+    let rc: Vec<f64> = done.iter().map(|(_, o, _)| o.p_contra).collect();
     let (hs, hc) = (linkbots_stats::holm(&ps), linkbots_stats::holm(&pc));
+    let (hrs, hrc) = (linkbots_stats::holm(&rs), linkbots_stats::holm(&rc));
     let claims = done
         .into_iter()
         .enumerate()
-        .map(|(i, (claim, outcome))| {
-            let verdict = if hs[i] <= alpha {
-                Verdict::Reproduced
-            } else if hc[i] <= alpha {
-                Verdict::Contradicted
-            } else {
-                Verdict::NotResolved
-            };
-            Evaluated {
-                claim,
-                outcome,
-                p_support_holm: hs[i],
-                p_contra_holm: hc[i],
-                verdict,
-            }
+        .map(|(i, (claim, outcome, corrected))| Evaluated {
+            claim,
+            outcome,
+            corrected,
+            raw_verdict: verdict(hrs[i], hrc[i], alpha),
+            p_support_holm: hs[i],
+            p_contra_holm: hc[i],
+            verdict: verdict(hs[i], hc[i], alpha),
         })
         .collect();
-    Evaluation { alpha, claims }
+    Evaluation {
+        alpha,
+        claims,
+        model: None,
+    }
 }

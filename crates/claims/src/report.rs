@@ -29,16 +29,29 @@ fn num(x: f64) -> String {
     }
 }
 
+fn interval(o: &crate::Outcome) -> String {
+    if o.interval.0.is_finite() {
+        format!(" [{}, {}]", num(o.interval.0), num(o.interval.1))
+    } else {
+        String::new()
+    }
+}
+
 fn cell(e: &Evaluated) -> String {
     let o = &e.outcome;
-    let interval = if o.interval.0.is_finite() {
-        format!(" [{}, {}]", num(o.interval.0), num(o.interval.1))
+    let corrected = match &e.corrected {
+        Some(k) => format!("; corrected {}{}", num(k.estimate), interval(k)),
+        None => String::new(),
+    };
+    let raw = if e.verdict != e.raw_verdict {
+        format!(" (uncorrected: {})", e.raw_verdict.word())
     } else {
         String::new()
     };
     format!(
-        "{}{interval}, n = {} | {} / {} | **{}**",
+        "{}{}, n = {}{corrected} | {} / {} | **{}**{raw}",
         num(o.estimate),
+        interval(o),
         o.n,
         num(e.p_support_holm),
         num(e.p_contra_holm),
@@ -68,8 +81,40 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
             c.evaluation.claims.len(),
             c.evaluation.alpha
         );
+        if let Some(model) = &c.evaluation.model {
+            let k = c
+                .evaluation
+                .claims
+                .iter()
+                .filter(|e| e.corrected.is_some())
+                .count();
+            let (r0, x0, u0) = c.evaluation.raw_counts();
+            let changed = c.evaluation.changed();
+            let _ = writeln!(
+                s,
+                "  - {k} of them are about a classifier's classes and are decided on probabilities corrected for classifier error (`{model}`; docs/claims.md, \"Corrected probabilities\"). Uncorrected: {r0} reproduced, {x0} contradicted, {u0} not resolved; correction changes {} verdict(s){}.",
+                changed.len(),
+                if changed.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        ": {}",
+                        changed
+                            .iter()
+                            .map(|e| format!(
+                                "`{}` ({} -> {})",
+                                e.claim.id,
+                                e.raw_verdict.word(),
+                                e.verdict.word()
+                            ))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                }
+            );
+        }
     }
-    s.push_str("\nEach row: the claim and the paper's words; the statistic; its estimate with a two-sided 1 - alpha interval (for equivalences the 1 - 2 alpha interval of the least favourable comparison; none for a trend's z) and the runs it uses; the Holm-adjusted p-values against the claim (support) and for it (contradiction); the verdict.\n\n");
+    s.push_str("\nEach row: the claim and the paper's words; the statistic; its estimate with a two-sided 1 - alpha interval (for equivalences the 1 - 2 alpha interval of the least favourable comparison; none for a trend's z) and the runs it uses, then, for a claim about a classifier's classes, the estimate corrected for classifier error with its bootstrap interval; the Holm-adjusted p-values against the claim (support) and for it (contradiction), of the corrected test where there is one; the verdict, and the uncorrected verdict where it differs.\n\n");
     let first = match columns.first() {
         Some(c) => c,
         None => return s,
@@ -110,10 +155,14 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
     for e in &first.evaluation.claims {
         let _ = writeln!(
             s,
-            "- `{}`: {} Numbers: {}.",
+            "- `{}`: {} Numbers: {}.{}",
             e.claim.id,
             escape(&e.claim.why),
-            escape(&e.outcome.detail)
+            escape(&e.outcome.detail),
+            match &e.corrected {
+                Some(k) => format!(" Corrected: {}.", escape(&k.detail)),
+                None => String::new(),
+            }
         );
     }
     s
@@ -122,14 +171,16 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
 /// The CSV of one evaluation: every claim's numbers.
 pub fn csv(e: &Evaluation) -> String {
     let mut s = String::from(
-        "id,statistic,estimate,lo,hi,n,p_support,p_contra,p_support_holm,p_contra_holm,verdict\n",
+        "id,statistic,estimate,lo,hi,n,p_support,p_contra,p_support_holm,p_contra_holm,verdict,corrected_estimate,corrected_lo,corrected_hi,corrected_p_support,corrected_p_contra,uncorrected_verdict\n",
     );
     for x in &e.claims {
         let o = &x.outcome;
         let q = |t: &str| format!("\"{}\"", t.replace('"', "\"\""));
+        let k = x.corrected.as_ref();
+        let kf = |f: fn(&crate::Outcome) -> f64| k.map_or(String::new(), |k| f(k).to_string());
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             x.claim.id,
             q(&o.statistic),
             o.estimate,
@@ -140,7 +191,13 @@ pub fn csv(e: &Evaluation) -> String {
             o.p_contra,
             x.p_support_holm,
             x.p_contra_holm,
-            x.verdict.word()
+            x.verdict.word(),
+            kf(|k| k.estimate),
+            kf(|k| k.interval.0),
+            kf(|k| k.interval.1),
+            kf(|k| k.p_support),
+            kf(|k| k.p_contra),
+            x.raw_verdict.word()
         );
     }
     s

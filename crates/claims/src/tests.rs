@@ -69,7 +69,7 @@ const HEAD: &str = "quote = \"q\"\npanel = \"Fig 0\"\nfigure = \"f\"\nwhy = \"w\
 fn verdicts(root: &Root, claims: &str) -> Vec<(String, Verdict)> {
     let text = format!("alpha = 0.05\n{claims}");
     let spec = parse(&text, Path::new("claims.toml")).expect("spec parses");
-    let e = evaluate(&spec, root.path(), &[]).expect("evaluates");
+    let e = evaluate(&spec, root.path(), &[], None).expect("evaluates");
     e.claims
         .into_iter()
         .map(|c| (c.claim.id, c.verdict))
@@ -371,7 +371,7 @@ fn bad_claims_get_errors_that_name_the_claim_and_field() {
         let text = format!("alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}{claim}");
         match parse(&text, Path::new("claims.toml")) {
             Err(e) => e.to_string(),
-            Ok(spec) => match evaluate(&spec, root.path(), &[]) {
+            Ok(spec) => match evaluate(&spec, root.path(), &[], None) {
                 Err(e) => e.to_string(),
                 Ok(_) => "ok".into(),
             },
@@ -409,7 +409,7 @@ fn bad_claims_get_errors_that_name_the_claim_and_field() {
         Path::new("claims.toml"),
     )
     .expect("parses");
-    let e = evaluate(&spec, root.path(), &["c2".into()]).expect_err("unknown id");
+    let e = evaluate(&spec, root.path(), &["c2".into()], None).expect_err("unknown id");
     assert!(e.to_string().contains("c2") && e.to_string().contains("c1"));
 }
 
@@ -421,7 +421,7 @@ fn the_report_has_a_row_per_claim_and_the_counts() {
         "alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
     );
     let spec = parse(&text, Path::new("claims.toml")).expect("parses");
-    let e = evaluate(&spec, root.path(), &[]).expect("evaluates");
+    let e = evaluate(&spec, root.path(), &[], None).expect("evaluates");
     let md = crate::report::markdown(
         &[crate::report::Column {
             label: "default",
@@ -441,4 +441,45 @@ fn the_report_has_a_row_per_claim_and_the_counts() {
     let csv = crate::report::csv(&e);
     assert_eq!(csv.lines().count(), 2);
     assert!(csv.contains(",reproduced"));
+}
+
+/// A classifier that calls a fifth of the eye's stationary runs translation: a table whose runs
+/// read one third translation holds one sixth by eye. "P(translation) above 0.3" passes on
+/// the labels as they are and fails once corrected; the verdict follows the corrected test,
+/// the raw one is kept beside it, and a claim the labels cannot correct is left as it was.
+#[test]
+fn corrected_probabilities_decide_and_the_raw_verdict_is_kept() {
+    let root = Root::new("corrected");
+    root.table("walls", &[(1.0, 600, 300, vec![])]);
+    let mut model = String::from("classifier,eye,machine,runs\n");
+    model.push_str("gait,stationary,stationary,80\ngait,stationary,translation,20\n");
+    model.push_str("gait,translation,translation,100\n");
+    root.file("model", "model.csv", &model);
+    let m =
+        crate::correction::ErrorModel::read(&root.path().join("model/model.csv")).expect("model");
+    let text = format!(
+        "alpha = 0.05\n[[claim]]\nid = \"t\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gait == translation\"]\nabove = 0.3\n[[claim]]\nid = \"o\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
+    );
+    let spec = parse(&text, Path::new("claims.toml")).expect("spec");
+    let e = evaluate(&spec, root.path(), &[], Some(&m)).expect("evaluates");
+    let t = &e.claims[0];
+    assert_eq!(t.raw_verdict, Verdict::Reproduced, "{:?}", t.outcome);
+    assert_eq!(t.verdict, Verdict::Contradicted, "{:?}", t.corrected);
+    let k = t.corrected.as_ref().expect("corrected");
+    assert!((k.estimate - 1.0 / 6.0).abs() < 1e-6, "{k:?}");
+    assert!(
+        k.interval.0 < 1.0 / 6.0 && k.interval.1 > 1.0 / 6.0,
+        "{k:?}"
+    );
+    assert!(e.claims[1].corrected.is_none());
+    assert_eq!(e.changed().len(), 1);
+    let md = crate::report::markdown(
+        &[crate::report::Column {
+            label: "default",
+            source: "test",
+            evaluation: &e,
+        }],
+        "test",
+    );
+    assert!(md.contains("correction changes 1 verdict"), "{md}");
 }

@@ -21,11 +21,19 @@ pub struct ClaimsArgs {
     only: Vec<String>,
 }
 
+/// Whether a stage input is the error model (`data/labels/error-model.csv`), not a table.
+fn is_model(rel: &str) -> bool {
+    rel.ends_with(".csv")
+}
+
 /// The tables directories of a claims stage's inputs grouped by their parent (the tables root
 /// of one reading), with the manifest-relative name of that root, in order of appearance.
 fn roots(st: &Stage, ins: &[PathBuf]) -> Vec<(PathBuf, String)> {
     let mut out: Vec<(PathBuf, String)> = Vec::new();
     for (abs, rel) in ins.iter().zip(&st.inputs).skip(1) {
+        if is_model(rel) {
+            continue;
+        }
         let (Some(pa), Some(pr)) = (abs.parent(), Path::new(rel).parent()) else {
             continue;
         };
@@ -100,9 +108,24 @@ fn evaluate_all(st: &Stage, ins: &[PathBuf], only: &[String]) -> Result<Vec<Read
         ));
     }
     let labels = labels(st, roots.len())?;
+    // The classifiers' error rates (`linkbots labels --error-model`), when the stage lists them.
+    let model = ins
+        .iter()
+        .zip(&st.inputs)
+        .skip(1)
+        .find(|(_, rel)| is_model(rel))
+        .map(|(abs, rel)| {
+            linkbots_claims::correction::ErrorModel::read(abs)
+                .map(|mut m| {
+                    m.source = rel.clone();
+                    m
+                })
+                .map_err(|e| e.to_string())
+        })
+        .transpose()?;
     let mut out = Vec::new();
     for ((root, rel), label) in roots.iter().zip(labels) {
-        let e = linkbots_claims::evaluate(&spec, root, only)
+        let e = linkbots_claims::evaluate(&spec, root, only, model.as_ref())
             .map_err(|e| format!("{label} ({rel}): {e}"))?;
         let source = format!("{rel}, up to {} seeds per point", seeds(root, ins));
         out.push(Reading {
@@ -200,6 +223,19 @@ pub fn run(a: ClaimsArgs) -> Result<(), String> {
                 c.verdict.word(),
                 o.detail
             );
+            if let Some(k) = &c.corrected {
+                println!(
+                    "    {}: {:.4} [{:.4}, {:.4}]; p support {:.3e}, p contra {:.3e}; uncorrected verdict {}\n    {}",
+                    k.statistic,
+                    k.estimate,
+                    k.interval.0,
+                    k.interval.1,
+                    k.p_support,
+                    k.p_contra,
+                    c.raw_verdict.word(),
+                    k.detail
+                );
+            }
         }
     }
     Ok(())

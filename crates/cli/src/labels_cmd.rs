@@ -18,6 +18,11 @@ pub struct LabelsArgs {
     /// Also write the Markdown to this file.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write the classifiers' error model (eye class x classifier class counts of the
+    /// labels drawn in proportion to the population: `random`, `random3`, `random4`) to this
+    /// file, for the claims' corrected probabilities (`data/labels/error-model.csv`).
+    #[arg(long)]
+    pub error_model: Option<PathBuf>,
     /// Only labels drawn this way (the `drawn` column, comma-separated; e.g. `random4` for the
     /// population-proportional held-out round). Default: every label.
     #[arg(long, value_delimiter = ',')]
@@ -27,6 +32,23 @@ pub struct LabelsArgs {
 /// Runs the command.
 pub fn run(a: LabelsArgs) -> Result<(), String> {
     let mut labels = read_labels(&a.labels).map_err(|e| e.to_string())?;
+    if let Some(path) = &a.error_model {
+        use linkbots_claims::correction::{ErrorModel, RANDOM_DRAWS};
+        let random: Vec<_> = labels
+            .iter()
+            .filter(|l| RANDOM_DRAWS.contains(&l.drawn.as_str()))
+            .cloned()
+            .collect();
+        let by = agreement(&random, &a.tables).map_err(|e| e.to_string())?;
+        let m = ErrorModel::from_confusions(&by, &path.display().to_string());
+        std::fs::write(path, m.csv())
+            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+        eprintln!(
+            "wrote the error model of {} randomly drawn labels to {}",
+            random.len(),
+            path.display()
+        );
+    }
     if !a.drawn.is_empty() {
         labels.retain(|l| a.drawn.contains(&l.drawn));
         if labels.is_empty() {
