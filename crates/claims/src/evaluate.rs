@@ -375,6 +375,7 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
             by,
             measures,
             margin,
+            relative,
         } => {
             let points = store.points(sel, id)?;
             // Group points by (by level, across level).
@@ -420,6 +421,13 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
                     let (e1, s1, n1) = sample_of(store, pts, &sel.among, m, id)?.estimate();
                     let (e0, s0, n0) = sample_of(store, refs, &sel.among, m, id)?.estimate();
                     let d = e1 - e0;
+                    // A relative margin is a fraction of the reference level's estimate, taken
+                    // as known (its own error is in `se` through s0).
+                    let margin = if *relative {
+                        margin * e0.abs()
+                    } else {
+                        *margin
+                    };
                     let se = (s1 * s1 + s0 * s0).sqrt();
                     let ok = n1 > 1 && n0 > 1 && se.is_finite() && se > 0.0;
                     let tost = if ok {
@@ -465,7 +473,12 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
                 .unwrap_or((f64::NAN, f64::NAN, 1.0, 1.0, 0, String::new()));
             Ok(Outcome {
                 statistic: format!(
-                    "|difference| from {across} = {reference} < {margin} ({} comparisons, least favourable shown, 1 - 2 alpha interval)",
+                    "|difference| from {across} = {reference} < {}{margin} ({} comparisons, least favourable shown, 1 - 2 alpha interval)",
+                    if *relative {
+                        "the reference level's estimate x "
+                    } else {
+                        ""
+                    },
                     comparisons.len()
                 ),
                 estimate: worst.0,

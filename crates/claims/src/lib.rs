@@ -25,7 +25,7 @@ mod tests;
 
 pub use error::Error;
 pub use evaluate::Outcome;
-pub use spec::{Claim, Spec, Statement, load, parse};
+pub use spec::{Claim, Family, Spec, Statement, load, parse};
 
 use std::path::Path;
 
@@ -87,6 +87,21 @@ impl Evaluation {
     /// (reproduced, contradicted, not resolved).
     pub fn counts(&self) -> (usize, usize, usize) {
         let c = |v: Verdict| self.claims.iter().filter(|e| e.verdict == v).count();
+        (
+            c(Verdict::Reproduced),
+            c(Verdict::Contradicted),
+            c(Verdict::NotResolved),
+        )
+    }
+
+    /// (reproduced, contradicted, not resolved) of one family.
+    pub fn family_counts(&self, f: Family) -> (usize, usize, usize) {
+        let c = |v: Verdict| {
+            self.claims
+                .iter()
+                .filter(|e| e.claim.family == f && e.verdict == v)
+                .count()
+        };
         (
             c(Verdict::Reproduced),
             c(Verdict::Contradicted),

@@ -81,6 +81,18 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
             c.evaluation.claims.len(),
             c.evaluation.alpha
         );
+        let fam: Vec<String> = crate::Family::ALL
+            .iter()
+            .filter_map(|&f| {
+                let (r, x, u) = c.evaluation.family_counts(f);
+                (r + x + u > 0).then(|| format!("{} {}: {r} / {x} / {u}", r + x + u, f.word()))
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "  - by family (reproduced / contradicted / not resolved): {}.",
+            fam.join("; ")
+        );
         if let Some(model) = &c.evaluation.model {
             let k = c
                 .evaluation
@@ -134,9 +146,14 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
         let c = &e.claim;
         let _ = write!(
             s,
-            "| `{}` ([figure](figures/{}.png)) | {}: \"{}\" | {} |",
+            "| `{}` ([figure](figures/{}.png)){} | {}: \"{}\" | {} |",
             c.id,
             c.figure,
+            if c.family == crate::Family::Registered {
+                String::new()
+            } else {
+                format!(" ({})", c.family.word())
+            },
             escape(&c.panel),
             escape(&c.quote),
             escape(&e.outcome.statistic)
@@ -171,7 +188,7 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
 /// The CSV of one evaluation: every claim's numbers.
 pub fn csv(e: &Evaluation) -> String {
     let mut s = String::from(
-        "id,statistic,estimate,lo,hi,n,p_support,p_contra,p_support_holm,p_contra_holm,verdict,corrected_estimate,corrected_lo,corrected_hi,corrected_p_support,corrected_p_contra,uncorrected_verdict\n",
+        "id,statistic,estimate,lo,hi,n,p_support,p_contra,p_support_holm,p_contra_holm,verdict,corrected_estimate,corrected_lo,corrected_hi,corrected_p_support,corrected_p_contra,uncorrected_verdict,family\n",
     );
     for x in &e.claims {
         let o = &x.outcome;
@@ -180,7 +197,7 @@ pub fn csv(e: &Evaluation) -> String {
         let kf = |f: fn(&crate::Outcome) -> f64| k.map_or(String::new(), |k| f(k).to_string());
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             x.claim.id,
             q(&o.statistic),
             o.estimate,
@@ -197,7 +214,8 @@ pub fn csv(e: &Evaluation) -> String {
             kf(|k| k.interval.1),
             kf(|k| k.p_support),
             kf(|k| k.p_contra),
-            x.raw_verdict.word()
+            x.raw_verdict.word(),
+            x.claim.family.word()
         );
     }
     s

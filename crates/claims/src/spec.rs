@@ -56,6 +56,7 @@ struct RawClaim {
     panel: String,
     figure: String,
     why: String,
+    family: Option<String>,
     kind: String,
     #[serde(alias = "tables")]
     table: Option<Names>,
@@ -72,6 +73,7 @@ struct RawClaim {
     scores: Option<BTreeMap<String, f64>>,
     mode: Option<String>,
     margin: Option<f64>,
+    relative_margin: Option<bool>,
     along: Option<String>,
     direction: Option<String>,
     across: Option<String>,
@@ -105,8 +107,39 @@ pub struct Claim {
     pub figure: String,
     /// How the threshold or margin reads the paper's words.
     pub why: String,
+    /// When and why it was registered, for the report's separate counts.
+    pub family: Family,
     /// The statement.
     pub statement: Statement,
+}
+
+/// When a claim entered the file: the headline counts each family on its own, so checks added
+/// after contradictions were seen and restatements of weak readings do not mix with the first
+/// registration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Family {
+    /// Registered before the first 1000-seed evaluation (6a6a7dc).
+    Registered,
+    /// A pre-registered test of an explanation of a contradiction, added after the
+    /// contradiction was seen (`family = "check"`).
+    Check,
+    /// A registered claim restated at the strength of the paper's words, or an outcome the
+    /// paper states that had no claim (`family = "restated"`).
+    Restated,
+}
+
+impl Family {
+    /// Every family, in report order.
+    pub const ALL: [Family; 3] = [Family::Registered, Family::Check, Family::Restated];
+
+    /// The word in the file and the report.
+    pub fn word(self) -> &'static str {
+        match self {
+            Family::Registered => "registered",
+            Family::Check => "check",
+            Family::Restated => "restated",
+        }
+    }
 }
 
 /// Points of one or more tables: `select` matches points.csv columns; `among` filters runs.
@@ -204,8 +237,12 @@ pub enum Statement {
         by: Option<String>,
         /// The measures, each compared.
         measures: Vec<Measure>,
-        /// The equivalence margin (probability or the value's unit).
+        /// The equivalence margin (probability or the value's unit; with `relative`, a
+        /// fraction of the reference level's estimate).
         margin: f64,
+        /// Whether `margin` is relative to the reference level's estimate ("independent of"
+        /// read as "within a fraction of", whatever the level's size).
+        relative: bool,
     },
     /// An estimate from the MSD table inside [lo, hi].
     Range {
@@ -261,12 +298,26 @@ pub fn parse(text: &str, path: &Path) -> Result<Spec, Error> {
             ));
         }
         let statement = statement(&raw, path)?;
+        let family = match raw.family.as_deref() {
+            None | Some("registered") => Family::Registered,
+            Some("check") => Family::Check,
+            Some("restated") => Family::Restated,
+            Some(other) => {
+                return Err(bad(
+                    path,
+                    &raw.id,
+                    "family",
+                    &format!("\"{other}\": allowed registered, check, restated"),
+                ));
+            }
+        };
         claims.push(Claim {
             id: raw.id,
             quote: raw.quote,
             panel: raw.panel,
             figure: raw.figure,
             why: raw.why,
+            family,
             statement,
         });
     }
@@ -473,6 +524,7 @@ fn statement(raw: &RawClaim, path: &Path) -> Result<Statement, Error> {
                 by: raw.by.clone(),
                 measures,
                 margin,
+                relative: raw.relative_margin.unwrap_or(false),
             })
         }
         "range" => {

@@ -483,3 +483,24 @@ fn corrected_probabilities_decide_and_the_raw_verdict_is_kept() {
     );
     assert!(md.contains("correction changes 1 verdict"), "{md}");
 }
+
+/// A relative margin scales with the reference level: 0.1 against 0.2 is within an absolute
+/// 0.15 but twice the reference, far outside 20 % of it.
+#[test]
+fn a_relative_margin_reads_the_reference_level() {
+    let root = Root::new("relative");
+    root.table("s", &[(7.0, 100, 900, vec![]), (9.0, 200, 800, vec![])]);
+    let c = |id: &str, margin: &str| {
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"equivalence\"\ntables = [\"s\"]\nselect = {{ x = [7, 9] }}\nacross = \"x\"\nreference = 7\nevent = [\"outcome == yes\"]\n{margin}\n"
+        )
+    };
+    let got = verdicts(
+        &root,
+        &(c("abs", "margin = 0.15") + &c("rel", "margin = 0.2\nrelative_margin = true")),
+    );
+    want(
+        &got,
+        &[("abs", Verdict::Reproduced), ("rel", Verdict::Contradicted)],
+    );
+}
