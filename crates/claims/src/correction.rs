@@ -196,7 +196,10 @@ impl ErrorModel {
         let [c] = event else { return None };
         let kind = KINDS.iter().find(|k| k.column == c.column)?;
         let counts = self.counts.get(kind.key)?;
+        // Every class the table can hold is an eye class too: one no labelled run has (say
+        // `none`, never touched) is taken as always classified right, so its runs stay its own.
         let mut eye: Vec<String> = counts.keys().map(|(e, _)| e.clone()).collect();
+        eye.extend(kind.cells.iter().map(|(_, e)| e.to_string()));
         eye.sort();
         eye.dedup();
         // Every eye class's cell values must all satisfy the condition or all fail it.
@@ -544,6 +547,20 @@ mod tests {
             std::iter::repeat_n("oscillation", 600).chain(std::iter::repeat_n("stationary", 400)),
         );
         assert_eq!(t.bootstrap(&[q], 7).1, reps);
+    }
+
+    /// Runs of a class no labelled run has (transport `none`: never touched) keep their share
+    /// instead of being spread over the labelled classes.
+    #[test]
+    fn an_unlabelled_class_keeps_its_runs() {
+        let m = model(&[
+            ("transport", "push", "push", 30),
+            ("transport", "pass", "pass", 30),
+        ]);
+        let t = m.target(&cond("transport == none")).unwrap();
+        let q = t.counts(["none", "push", "pass", "pass"].into_iter());
+        let (est, _) = t.bootstrap(&[q], 3);
+        assert!((est[0] - 0.25).abs() < 1e-9, "{est:?}");
     }
 
     #[test]
