@@ -8,9 +8,9 @@
 //! p is the point of the simplex whose image M p is nearest to q (least squares, projected
 //! gradient), which is M^-1 q where that lies in the simplex. The interval carries both
 //! uncertainties: a bootstrap resamples the labelled runs (a new M) and the claim's runs (a new
-//! q, multinomial) together, 1000 times, and the replicates' standard deviation is the
-//! estimate's standard error, from which the interval and the two one-sided p-values follow as
-//! for a normal estimate (a tail share of 1000 replicates cannot go below 1/1001, while Holm
+//! q, multinomial from Jeffreys-smoothed shares) together, 1000 times, and the replicates'
+//! standard deviation is the estimate's standard error, from which the interval and the two
+//! one-sided p-values follow as for a normal estimate (a tail share of 1000 replicates cannot go below 1/1001, while Holm
 //! over the claims family needs p-values down to alpha / 64).
 //!
 //! The assumption, stated in the report: the error rates per eye class are the same at every
@@ -353,7 +353,11 @@ impl Target<'_> {
                     out.push(f64::NAN);
                     continue;
                 }
-                let q = multinomial(&mut rng, n, &g.0);
+                // Runs are redrawn from Jeffreys-smoothed shares, (k + 1/2) / (n + K/2): a
+                // class seen in every run (or in none) still varies, as the raw tests'
+                // Agresti-Caffo SE does, so 8 of 8 runs is not read as certainty.
+                let smoothed: Vec<usize> = g.0.iter().map(|&k| 2 * k + 1).collect();
+                let q = multinomial(&mut rng, n, &smoothed);
                 let qs: Vec<f64> = q.iter().map(|&k| k as f64 / n as f64).collect();
                 out.push(self.share(&m, &qs));
             }
@@ -474,6 +478,27 @@ pub fn tail_p(estimate: f64, se: f64, threshold: f64, above: bool) -> (f64, f64)
     }
 }
 
+/// The corrected probability of `n` runs as an effective binomial count (k, n_eff): n_eff is
+/// the number of runs whose binomial variance equals the corrected estimate's (Kish's effective
+/// sample size, from Jeffreys-smoothed shares so that 0 or n of n still has a variance), at
+/// most `n`, and k = estimate x n_eff. A probability claim tests it exactly as the uncorrected
+/// test does its own count, so with a perfect, perfectly known classifier the two agree, and
+/// the labels' uncertainty enters as fewer effective runs.
+pub fn effective(estimate: f64, se: f64, n: usize) -> (u64, u64) {
+    if !estimate.is_finite() || n == 0 {
+        return (0, 0);
+    }
+    let nf = n as f64;
+    let q = (estimate * nf + 0.5) / (nf + 1.0);
+    let n_eff = if se > 0.0 {
+        (q * (1.0 - q) / (se * se)).min(nf)
+    } else {
+        nf
+    };
+    let n_eff = n_eff.round().max(1.0);
+    ((estimate * n_eff).round() as u64, n_eff as u64)
+}
+
 /// The two-sided 1 - alpha interval estimate +- z se, inside [lo, hi].
 pub fn interval(estimate: f64, se: f64, alpha: f64, lo: f64, hi: f64) -> (f64, f64) {
     let z = linkbots_stats::normal_quantile(1.0 - alpha / 2.0);
@@ -561,6 +586,44 @@ mod tests {
         let q = t.counts(["none", "push", "pass", "pass"].into_iter());
         let (est, _) = t.bootstrap(&[q], 3);
         assert!((est[0] - 0.25).abs() < 1e-9, "{est:?}");
+    }
+
+    /// Every one of 8 runs in the class, by a perfect classifier: the raw binomial test cannot
+    /// call P > 0.9 at n = 8 (P(8 of 8 | 0.9) = 0.43), and neither may the corrected one.
+    #[test]
+    fn eight_of_eight_is_not_certainty() {
+        let m = model(&[
+            ("gait", "stationary", "stationary", 50),
+            ("gait", "translation", "translation", 50),
+        ]);
+        let t = m.target(&cond("gait == stationary")).unwrap();
+        let q = t.counts(std::iter::repeat_n("stationary", 8));
+        let (est, reps) = t.bootstrap(&[q], 5);
+        assert!((est[0] - 1.0).abs() < 1e-9);
+        let se = std_error(&reps[0]);
+        assert!(se > 0.03, "{se}");
+        let (ps, _) = tail_p(est[0], se, 0.9, true);
+        assert!(ps > 0.01, "{ps}");
+    }
+
+    /// With a perfect classifier known from many labels the effective count is the count.
+    #[test]
+    fn the_effective_count_of_a_perfect_classifier_is_the_count() {
+        let m = model(&[
+            ("gait", "stationary", "stationary", 5000),
+            ("gait", "translation", "translation", 5000),
+        ]);
+        let t = m.target(&cond("gait == stationary")).unwrap();
+        let cells =
+            std::iter::repeat_n("stationary", 300).chain(std::iter::repeat_n("translation", 700));
+        let q = t.counts(cells);
+        let (est, reps) = t.bootstrap(&[q], 9);
+        let (k, n) = effective(est[0], std_error(&reps[0]), 1000);
+        assert!((900..=1000).contains(&n), "{n}");
+        assert!((k as f64 / n as f64 - 0.3).abs() < 0.01, "{k}/{n}");
+        // Eight of eight: a handful of effective runs, not certainty.
+        let (k, n) = effective(1.0, 0.08, 8);
+        assert!(n <= 8 && k == n, "{k}/{n}");
     }
 
     #[test]

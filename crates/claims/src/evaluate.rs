@@ -151,6 +151,24 @@ fn describe(m: &Measure) -> String {
     }
 }
 
+/// The exact binomial p-values of "P above (`above`) or below `threshold`" for k of n:
+/// (support, contradiction); (1, 1) without runs.
+fn tails(k: usize, n: usize, threshold: f64, above: bool) -> (f64, f64) {
+    let (k, n) = (k as u64, n as u64);
+    if n == 0 {
+        return (1.0, 1.0);
+    }
+    let (ge, le) = (
+        binomial_at_least(k, n, threshold),
+        binomial_at_most(k, n, threshold),
+    );
+    if above {
+        (p1(ge), p1(le))
+    } else {
+        (p1(le), p1(ge))
+    }
+}
+
 /// Evaluates one statement at family level `alpha` (for the shown interval).
 pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Result<Outcome, Error> {
     let zq = normal_quantile(1.0 - alpha / 2.0);
@@ -164,21 +182,7 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
         } => {
             let points = store.points(sel, id)?;
             let measure = Measure::Event(event.clone());
-            let tails = |k: usize, n: usize| {
-                let (k, n) = (k as u64, n as u64);
-                if n == 0 {
-                    return (1.0, 1.0);
-                }
-                let (ge, le) = (
-                    binomial_at_least(k, n, *threshold),
-                    binomial_at_most(k, n, *threshold),
-                );
-                if *above {
-                    (p1(ge), p1(le))
-                } else {
-                    (p1(le), p1(ge))
-                }
-            };
+            let tails = |k: usize, n: usize| tails(k, n, *threshold, *above);
             let groups: Vec<Vec<Point>> = match combine {
                 Combine::Pooled => vec![points.clone()],
                 _ => points.iter().map(|p| vec![p.clone()]).collect(),
@@ -658,10 +662,16 @@ pub fn corrected(
                 .collect::<Result<Vec<_>, _>>()?;
             let (est, reps) = t.bootstrap(&counts, correction::seed(id, 0));
             let se: Vec<f64> = reps.iter().map(|r| correction::std_error(r)).collect();
-            let per: Vec<(f64, f64)> = est
+            // Tested as the uncorrected count is, exactly, on the effective count.
+            let eff: Vec<(u64, u64)> = est
                 .iter()
                 .zip(&se)
-                .map(|(e, s)| correction::tail_p(*e, *s, *threshold, *above))
+                .zip(&counts)
+                .map(|((e, s), c)| correction::effective(*e, *s, c.0.iter().sum()))
+                .collect();
+            let per: Vec<(f64, f64)> = eff
+                .iter()
+                .map(|&(k, n)| tails(k as usize, n as usize, *threshold, *above))
                 .collect();
             let m = per.len() as f64;
             let (ps, pc) = match combine {
@@ -686,13 +696,19 @@ pub fn corrected(
                 .iter()
                 .zip(&est)
                 .zip(&se)
-                .map(|((g, e), s)| format!("{}#{}: {e:.3} (SE {s:.3})", g[0].table, g[0].id))
+                .zip(&eff)
+                .map(|(((g, e), s), (k, n))| {
+                    format!(
+                        "{}#{}: {e:.3} (SE {s:.3}; {k} of {n} effective runs)",
+                        g[0].table, g[0].id
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join("; ");
             Ok(Some(Outcome {
                 statistic: format!("corrected P({})", event[0].text()),
                 estimate: est[pick],
-                interval: correction::interval(est[pick], se[pick], alpha, 0.0, 1.0),
+                interval: clopper_pearson(eff[pick].0, eff[pick].1, alpha),
                 n: counts[pick].0.iter().sum(),
                 p_support: ps,
                 p_contra: pc,
