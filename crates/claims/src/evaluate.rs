@@ -372,6 +372,85 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
                 }
             }
         }
+        Statement::Monotone {
+            sel,
+            along,
+            measure,
+            increasing,
+            step_margin,
+            effect,
+        } => {
+            let points = store.points(sel, id)?;
+            let mut levels: Vec<(f64, Vec<Point>)> = Vec::new();
+            for p in &points {
+                let x = store
+                    .point_cell(p, along, id)?
+                    .parse::<f64>()
+                    .unwrap_or(f64::NAN);
+                match levels
+                    .iter_mut()
+                    .find(|(l, _)| (*l - x).abs() <= 1e-9 * x.abs().max(1.0))
+                {
+                    Some((_, v)) => v.push(p.clone()),
+                    None => levels.push((x, vec![p.clone()])),
+                }
+            }
+            levels.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if levels.len() < 2 {
+                return Err(Error::Data {
+                    id: id.to_string(),
+                    path: std::path::PathBuf::from(&sel.tables[0]),
+                    problem: format!("a monotone claim needs two levels of {along} or more"),
+                });
+            }
+            let mut est = Vec::new();
+            for (_, pts) in &levels {
+                est.push(sample_of(store, pts, &sel.among, measure, id)?.estimate());
+            }
+            let sign = if *increasing { 1.0 } else { -1.0 };
+            // (support, contradiction) of "d > bound", d with standard error se.
+            let test = |d: f64, se: f64, bound: f64| {
+                if se.is_finite() && se > 0.0 {
+                    (upper_tail((d - bound) / se), upper_tail((bound - d) / se))
+                } else {
+                    (1.0, 1.0)
+                }
+            };
+            let mut ps = Vec::new();
+            let mut detail = Vec::new();
+            for (i, w) in est.windows(2).enumerate() {
+                let d = sign * (w[1].0 - w[0].0);
+                let se = (w[0].1 * w[0].1 + w[1].1 * w[1].1).sqrt();
+                ps.push(test(d, se, -step_margin));
+                detail.push(format!(
+                    "{along} {} -> {}: {:.4} -> {:.4}",
+                    levels[i].0,
+                    levels[i + 1].0,
+                    w[0].0,
+                    w[1].0
+                ));
+            }
+            let (first, last) = (est[0], est[est.len() - 1]);
+            let total = sign * (last.0 - first.0);
+            let se_total = (first.1 * first.1 + last.1 * last.1).sqrt();
+            ps.push(test(total, se_total, *effect));
+            let k = ps.len() as f64;
+            let dir = if *increasing { "rises" } else { "falls" };
+            Ok(Outcome {
+                statistic: format!(
+                    "{} {dir} along {along} at every step (none the other way by more than {step_margin}) and by more than {effect} in all",
+                    describe(measure)
+                ),
+                estimate: total,
+                interval: (total - zq * se_total, total + zq * se_total),
+                n: est.iter().map(|e| e.2).sum(),
+                // Intersection-union: the claim holds only if every part does; it fails if any
+                // part fails (Bonferroni over the parts).
+                p_support: ps.iter().map(|p| p.0).fold(0.0, f64::max),
+                p_contra: (k * ps.iter().map(|p| p.1).fold(1.0, f64::min)).min(1.0),
+                detail: detail.join("; "),
+            })
+        }
         Statement::Equivalence {
             sel,
             across,

@@ -74,6 +74,8 @@ struct RawClaim {
     mode: Option<String>,
     margin: Option<f64>,
     relative_margin: Option<bool>,
+    step_margin: Option<f64>,
+    effect: Option<f64>,
     along: Option<String>,
     direction: Option<String>,
     across: Option<String>,
@@ -224,6 +226,23 @@ pub enum Statement {
         measure: TrendMeasure,
         /// Rising or falling.
         increasing: bool,
+    },
+    /// The measure moves one way along a points.csv column at every step and by at least
+    /// `effect` from the first level to the last: no adjacent step goes the other way by more
+    /// than `step_margin` (an intersection-union test over the steps and the total).
+    Monotone {
+        /// The runs.
+        sel: Selection,
+        /// The swept column.
+        along: String,
+        /// What moves.
+        measure: Measure,
+        /// Rising or falling.
+        increasing: bool,
+        /// The largest step the other way that still counts as monotone.
+        step_margin: f64,
+        /// The smallest change from the first level to the last that counts as the effect.
+        effect: f64,
     },
     /// Every level of `across` within `margin` of the reference level (per `by` level).
     Equivalence {
@@ -499,6 +518,23 @@ fn statement(raw: &RawClaim, path: &Path) -> Result<Statement, Error> {
                 increasing: direction()?,
             })
         }
+        "monotone" => Ok(Statement::Monotone {
+            sel: sel()?,
+            along: raw
+                .along
+                .clone()
+                .ok_or_else(|| bad(path, id, "along", "missing: the points.csv column swept"))?,
+            measure: measure(raw, path)?,
+            increasing: direction()?,
+            step_margin: raw
+                .step_margin
+                .filter(|m| m.is_finite() && *m >= 0.0)
+                .ok_or_else(|| bad(path, id, "step_margin", "missing or negative"))?,
+            effect: raw
+                .effect
+                .filter(|m| m.is_finite() && *m > 0.0)
+                .ok_or_else(|| bad(path, id, "effect", "missing or not positive"))?,
+        }),
         "equivalence" => {
             let margin = raw
                 .margin
@@ -561,7 +597,9 @@ fn statement(raw: &RawClaim, path: &Path) -> Result<Statement, Error> {
             path,
             id,
             "kind",
-            &format!("\"{other}\" is not one of probability, ordering, trend, equivalence, range"),
+            &format!(
+                "\"{other}\" is not one of probability, ordering, trend, monotone, equivalence, range"
+            ),
         )),
     }
 }

@@ -504,3 +504,49 @@ fn a_relative_margin_reads_the_reference_level() {
         &[("abs", Verdict::Reproduced), ("rel", Verdict::Contradicted)],
     );
 }
+
+/// A monotone claim: a steady rise is reproduced; the non-monotone response (0.10, 0.56,
+/// 0.92, 0.70, 0.68), which a pooled trend test passes, is contradicted by its falling steps; a
+/// flat response is contradicted by its missing effect.
+#[test]
+fn monotone_needs_every_step_and_the_effect() {
+    let root = Root::new("monotone");
+    let mk = |ps: &[f64]| -> Vec<(f64, usize, usize, Vec<f64>)> {
+        ps.iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let yes = (p * 1000.0).round() as usize;
+                (i as f64, yes, 1000 - yes, vec![])
+            })
+            .collect()
+    };
+    root.table("rise", &mk(&[0.1, 0.4, 0.6, 0.9]));
+    root.table("hump", &mk(&[0.10, 0.56, 0.92, 0.70, 0.68]));
+    root.table("flat", &mk(&[0.5, 0.5, 0.5]));
+    let c = |id: &str, kind: &str, t: &str| {
+        let extra = if kind == "monotone" {
+            "step_margin = 0.05\neffect = 0.1\n"
+        } else {
+            ""
+        };
+        format!(
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"{kind}\"\ntable = \"{t}\"\nselect = {{}}\nalong = \"x\"\nevent = [\"outcome == yes\"]\ndirection = \"increasing\"\n{extra}"
+        )
+    };
+    let got = verdicts(
+        &root,
+        &(c("rise", "monotone", "rise")
+            + &c("hump", "monotone", "hump")
+            + &c("flat", "monotone", "flat")
+            + &c("hump-trend", "trend", "hump")),
+    );
+    want(
+        &got,
+        &[
+            ("rise", Verdict::Reproduced),
+            ("hump", Verdict::Contradicted),
+            ("flat", Verdict::Contradicted),
+            ("hump-trend", Verdict::Reproduced),
+        ],
+    );
+}
