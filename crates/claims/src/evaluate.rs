@@ -151,6 +151,31 @@ fn describe(m: &Measure) -> String {
     }
 }
 
+/// The points grouped by their value of `along` (equal to 1e-9 relative), in rising order.
+fn levels(
+    store: &mut Store,
+    points: &[Point],
+    along: &str,
+    id: &str,
+) -> Result<Vec<(f64, Vec<Point>)>, Error> {
+    let mut levels: Vec<(f64, Vec<Point>)> = Vec::new();
+    for p in points {
+        let x = store
+            .point_cell(p, along, id)?
+            .parse::<f64>()
+            .unwrap_or(f64::NAN);
+        match levels
+            .iter_mut()
+            .find(|(l, _)| (*l - x).abs() <= 1e-9 * x.abs().max(1.0))
+        {
+            Some((_, v)) => v.push(p.clone()),
+            None => levels.push((x, vec![p.clone()])),
+        }
+    }
+    levels.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(levels)
+}
+
 /// The exact binomial p-values of "P above (`above`) or below `threshold`" for k of n:
 /// (support, contradiction); (1, 1) without runs.
 fn tails(k: usize, n: usize, threshold: f64, above: bool) -> (f64, f64) {
@@ -281,21 +306,7 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
             increasing,
         } => {
             let points = store.points(sel, id)?;
-            let mut levels: Vec<(f64, Vec<Point>)> = Vec::new();
-            for p in &points {
-                let x = store
-                    .point_cell(p, along, id)?
-                    .parse::<f64>()
-                    .unwrap_or(f64::NAN);
-                match levels
-                    .iter_mut()
-                    .find(|(l, _)| (*l - x).abs() <= 1e-9 * x.abs().max(1.0))
-                {
-                    Some((_, v)) => v.push(p.clone()),
-                    None => levels.push((x, vec![p.clone()])),
-                }
-            }
-            levels.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let levels = levels(store, &points, along, id)?;
             let dir = if *increasing { "rises" } else { "falls" };
             match measure {
                 TrendMeasure::Runs(m) => {
@@ -381,21 +392,7 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
             effect,
         } => {
             let points = store.points(sel, id)?;
-            let mut levels: Vec<(f64, Vec<Point>)> = Vec::new();
-            for p in &points {
-                let x = store
-                    .point_cell(p, along, id)?
-                    .parse::<f64>()
-                    .unwrap_or(f64::NAN);
-                match levels
-                    .iter_mut()
-                    .find(|(l, _)| (*l - x).abs() <= 1e-9 * x.abs().max(1.0))
-                {
-                    Some((_, v)) => v.push(p.clone()),
-                    None => levels.push((x, vec![p.clone()])),
-                }
-            }
-            levels.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let levels = levels(store, &points, along, id)?;
             if levels.len() < 2 {
                 return Err(Error::Data {
                     id: id.to_string(),
