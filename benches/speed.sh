@@ -3,7 +3,8 @@
 # session (so both see the same machine state), plus the LAMMPS anchor run back to back.
 #   bash benches/speed.sh OLD_BINARY NEW_BINARY [REPEATS]
 # Rows: every standard scene of `linkbots bench` (1 thread, the machine's best instruction set
-# and AVX2), the closed broken-walls maze and its open-ended variant, and a recorded gait sweep
+# and AVX2), the closed broken-walls maze (sweep broken-walls) and its open-ended variant
+# (broken-walls-open), and a recorded gait sweep
 # (`ensemble run`, 1 thread: bot-steps per CPU second = closing line's bot-steps / user time).
 # The anchor needs `pip install lammps numpy` and Debian's libmpich12 (see
 # ../shared/peers/lammps_chains.py); it is skipped when the module is missing. Raw rows go to
@@ -35,8 +36,11 @@ for rep in $(seq 1 "$reps"); do
     done
     rate=$("$bin" bench --scene n7-wall --threads 1 --isa avx2 --work 20000000 | awk '{print $2}')
     echo "$which,n7-wall-avx2,$rep,$rate" >> "$out"
-    echo "$which,broken-walls-closed,$rep,$(ensemble_rate "$bin" broken-walls-closed 8)" >> "$out"
-    echo "$which,broken-walls,$rep,$(ensemble_rate "$bin" broken-walls 8)" >> "$out"
+    # The closed maze (sweep broken-walls since 2026-12-24, 15 designs) and the open-ended one
+    # (broken-walls-open); results before that date name them broken-walls-closed (3 designs)
+    # and broken-walls.
+    echo "$which,maze-closed,$rep,$(ensemble_rate "$bin" broken-walls 8)" >> "$out"
+    echo "$which,maze-open,$rep,$(ensemble_rate "$bin" broken-walls-open 8)" >> "$out"
     echo "$which,gaits-phase-ensemble,$rep,$(ensemble_rate "$bin" gaits-phase 8)" >> "$out"
     echo "$which,wall-theta-c-ensemble,$rep,$(ensemble_rate "$bin" wall-theta-c 16)" >> "$out"
   done
@@ -66,7 +70,7 @@ if ("lammps", "lammps-64x7") in med:
         print(f"{c} / LAMMPS | old {med['old', c] / lam:.2f} | new {med['new', c] / lam:.2f}")
 for b in ("old", "new"):
     print(f"ensemble run wall-theta-c / bench n7-wall ({b}) | {med[b, 'wall-theta-c-ensemble'] / med[b, 'n7-wall']:.2f}")
-bwc, bw = "broken-walls-closed", "broken-walls"
+bwc, bw = "maze-closed", "maze-open"
 print(f"open / closed maze cost per bot-step | old {med['old', bw] / med['old', bwc]:.2f} | new {med['new', bw] / med['new', bwc]:.2f}")
 PY
 echo "raw: $out"

@@ -25,7 +25,9 @@ import sys
 PLAN = {
     "gaits-phase": (2, "gait", 8),
     "gap-width": (5, "passage", 0),
-    "broken-walls": (1, "passage", 6),
+    # The open-ended broken walls, named broken-walls until 2026-12-24 (when the closed maze
+    # became the default broken-walls sweep); the labels carry the new name.
+    "broken-walls-open": (1, "passage", 6),
     "broken-walls-z": (1, "passage", 4),
     "curved-r2": (2, "leave", 2),
     "curved-r2.8": (2, "leave", 2),
@@ -140,7 +142,7 @@ def round3(tables):
 ROUND4 = [
     ("gait", ["gaits-phase", "gaits-theta-s", "gaits-n-l", "gaits-n"], 120),
     ("gap", ["gap-width"], 40),
-    ("broken walls", ["broken-walls", "broken-walls-z"], 40),
+    ("broken walls", ["broken-walls-open", "broken-walls-z"], 40),  # open far ends (see PLAN)
     ("curved", ["curved-three", "curved-r3.5", "curved-r2.8", "curved-r2"], 40),
     ("transport", ["transport", "enclosure"], 60),
     ("two link-bots", ["two-linkbots"], 40),

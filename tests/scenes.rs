@@ -37,6 +37,7 @@ fn the_paper_scenes_are_all_there() {
         "gap",
         "channel",
         "broken-walls",
+        "broken-walls-open",
         "curved-r3.5",
         "curved-r2.8",
         "curved-r2",

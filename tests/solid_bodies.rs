@@ -2,14 +2,23 @@
 //! wall, inside an object or across another link, and no link may be more than 2 % off its
 //! length.
 //!
-//! Every point of every sweep in `pipelines/sweeps/` and `pipelines/check/` whose scene has
-//! walls, objects or several chains runs `LINKBOTS_SOLID_SEEDS` seeds (default 64) with the
-//! sweep's own duration, time step and record interval, and every recorded frame of every bot is
-//! checked by `linkbots_analysis::solid`, which works from the recorded positions alone (not the
-//! engine's contact code). The per-scene counts are printed (`--nocapture`).
+//! Every sweep in `pipelines/sweeps/` and `pipelines/check/` whose scene has walls, objects or
+//! several chains runs `LINKBOTS_SOLID_SEEDS` seeds (default 64) at each of its points, or at
+//! `LINKBOTS_SOLID_POINTS` of them (default 64) spread evenly through a larger sweep (every k-th
+//! point; `all` for every point), with the sweep's own duration, time step and record interval.
+//! Every recorded frame of every bot is checked by `linkbots_analysis::solid`, which works from
+//! the recorded positions alone (not the engine's contact code). The per-scene counts are
+//! printed (`--nocapture`).
+//!
+//! Why a cap: the 306-cell `phase-diagram-full` alone was half of this test's time (about 250 s
+//! of CI on 2 cores), and its cells are the straight-wall scene of `gaits-phase` and the theta_s
+//! panels at other angles; 62 of them (every 5th: all 18 theta_c and all 17 alpha_s values
+//! occur, 5 being coprime to both) keep every angle in the audit. The hand-run 1000-seed audit
+//! covers every point (`docs/scenes.md`).
 //!
 //! Run: `cargo test --release -p linkbots --test solid_bodies -- --nocapture`; at 1000 seeds for
-//! some sweeps: `LINKBOTS_SOLID_SEEDS=1000 LINKBOTS_SOLID_ONLY=gap-width.toml,two-linkbots.toml ...`.
+//! some sweeps: `LINKBOTS_SOLID_SEEDS=1000 LINKBOTS_SOLID_POINTS=all
+//! LINKBOTS_SOLID_ONLY=gap-width.toml,two-linkbots.toml ...`.
 #![allow(clippy::unwrap_used)]
 
 mod common;
@@ -82,6 +91,11 @@ fn no_link_crosses_a_wall_an_object_or_another_link_in_any_shipped_sweep() {
     let only: Option<Vec<String>> = std::env::var("LINKBOTS_SOLID_ONLY")
         .ok()
         .map(|s| s.split(',').map(|x| x.trim().to_string()).collect());
+    let max_points: usize = match std::env::var("LINKBOTS_SOLID_POINTS").ok().as_deref() {
+        Some("all") => usize::MAX,
+        Some(s) => s.parse().expect("LINKBOTS_SOLID_POINTS: a count or `all`"),
+        None => 64,
+    };
     let mut jobs = Vec::new();
     for file in sweep_files() {
         let fname = file.file_name().unwrap().to_string_lossy().into_owned();
@@ -89,7 +103,8 @@ fn no_link_crosses_a_wall_an_object_or_another_link_in_any_shipped_sweep() {
             continue;
         }
         let sweep = linkbots_ensemble::sweep::load(&file, Some(seeds)).unwrap();
-        for p in &sweep.points {
+        let stride = sweep.points.len().div_ceil(max_points.max(1));
+        for p in sweep.points.iter().step_by(stride) {
             let s = &p.scene;
             if s.walls.is_empty()
                 && s.objects.is_empty()

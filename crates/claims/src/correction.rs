@@ -100,6 +100,24 @@ const KINDS: &[Kind] = &[
     },
 ];
 
+/// The error-model key of a classifier the claims read.
+pub fn key_of(c: Classifier) -> Option<&'static str> {
+    KINDS.iter().find(|k| k.classifier == c).map(|k| k.key)
+}
+
+/// The classifier key of a runs.csv class column and the eye classes whose cells satisfy
+/// `cond` (every class of the column without one), in the order of the column's cells.
+pub fn classes_of(column: &str, cond: Option<&Condition>) -> Option<(&'static str, Vec<String>)> {
+    let kind = KINDS.iter().find(|k| k.column == column)?;
+    let mut out: Vec<String> = Vec::new();
+    for (cell, eye) in kind.cells {
+        if cond.is_none_or(|c| c.holds(cell)) && !out.iter().any(|x| x == eye) {
+            out.push(eye.to_string());
+        }
+    }
+    Some((kind.key, out))
+}
+
 /// The misclassification counts of every classifier the claims read, from randomly drawn
 /// labelled runs: classifier key -> (eye class, classifier class) -> runs.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -139,35 +157,13 @@ impl ErrorModel {
     /// Reads the file [`ErrorModel::csv`] writes; an unknown classifier or a bad count is an
     /// error naming the line.
     pub fn read(path: &Path) -> Result<ErrorModel, Error> {
-        let bad = |line: usize, problem: String| Error::Model {
-            path: path.to_path_buf(),
-            line,
-            problem,
-        };
-        let text =
-            std::fs::read_to_string(path).map_err(|e| bad(0, format!("cannot read: {e}")))?;
-        let mut lines = text.lines().enumerate();
-        match lines.next() {
-            Some((_, "classifier,eye,machine,runs")) => {}
-            _ => {
-                return Err(bad(
-                    1,
-                    "header must be `classifier,eye,machine,runs`".into(),
-                ));
-            }
-        }
+        let header = "classifier,eye,machine,runs";
         let mut counts: BTreeMap<String, BTreeMap<(String, String), usize>> = BTreeMap::new();
-        for (i, l) in lines {
-            if l.trim().is_empty() {
-                continue;
-            }
-            let f: Vec<&str> = l.split(',').collect();
-            if f.len() != 4 {
-                return Err(bad(i + 1, format!("{} fields, need 4", f.len())));
-            }
+        for (line, f) in csv_lines(path, header)? {
             if !KINDS.iter().any(|k| k.key == f[0]) {
-                return Err(bad(
-                    i + 1,
+                return Err(model_error(
+                    path,
+                    line,
                     format!(
                         "classifier \"{}\": allowed {}",
                         f[0],
@@ -175,13 +171,11 @@ impl ErrorModel {
                     ),
                 ));
             }
-            let n: usize = f[3]
-                .parse()
-                .map_err(|_| bad(i + 1, format!("runs \"{}\": need a count >= 0", f[3])))?;
+            let n = count(path, line, header, &f, 3)?;
             *counts
-                .entry(f[0].to_string())
+                .entry(f[0].clone())
                 .or_default()
-                .entry((f[1].to_string(), f[2].to_string()))
+                .entry((f[1].clone(), f[2].clone()))
                 .or_default() += n;
         }
         Ok(ErrorModel {
@@ -242,6 +236,64 @@ impl ErrorModel {
             pairs,
         })
     }
+}
+
+/// An error in a labels-derived CSV (the error model, the classes' reliability) at a line.
+pub(crate) fn model_error(path: &Path, line: usize, problem: String) -> Error {
+    Error::Model {
+        path: path.to_path_buf(),
+        line,
+        problem,
+    }
+}
+
+/// The data lines of a labels-derived CSV that must start with exactly `header`, as (line
+/// number, fields), each with as many fields as the header; blank lines are skipped.
+pub(crate) fn csv_lines(path: &Path, header: &str) -> Result<Vec<(usize, Vec<String>)>, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| model_error(path, 0, format!("cannot read: {e}")))?;
+    let mut lines = text.lines().enumerate();
+    if lines.next().map(|(_, l)| l) != Some(header) {
+        return Err(model_error(path, 1, format!("header must be `{header}`")));
+    }
+    let want = header.split(',').count();
+    let mut out = Vec::new();
+    for (i, l) in lines {
+        if l.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<String> = l.split(',').map(str::to_string).collect();
+        if f.len() != want {
+            return Err(model_error(
+                path,
+                i + 1,
+                format!("{} fields, need {want}", f.len()),
+            ));
+        }
+        out.push((i + 1, f));
+    }
+    Ok(out)
+}
+
+/// Field `j` of a line of [`csv_lines`] as a count; the error names the header's column.
+pub(crate) fn count(
+    path: &Path,
+    line: usize,
+    header: &str,
+    f: &[String],
+    j: usize,
+) -> Result<usize, Error> {
+    f[j].parse().map_err(|_| {
+        model_error(
+            path,
+            line,
+            format!(
+                "{} \"{}\": need a count >= 0",
+                header.split(',').nth(j).unwrap_or(""),
+                f[j]
+            ),
+        )
+    })
 }
 
 /// One event's correction: the eye classes it selects and the labelled (eye, classifier)

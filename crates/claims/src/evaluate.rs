@@ -700,8 +700,9 @@ fn class_counts(
 }
 
 /// The claim's test on probabilities corrected for classifier error (`correction`), where its
-/// statement is a probability or an ordering of an event on one classifier's classes; `None`
-/// for every other claim (trends, equivalences, values, events the labels cannot correct).
+/// statement is a probability, an ordering or a monotone change of an event on one
+/// classifier's classes; `None` for every other claim (Jonckheere trends, which rank runs and
+/// have no corrected runs to rank; equivalences, values, events the labels cannot correct).
 pub fn corrected(
     st: &Statement,
     store: &mut Store,
@@ -817,6 +818,64 @@ pub fn corrected(
                 p_support: ps,
                 p_contra: pc,
                 detail: format!("{}; a: {:.4}, b: {:.4}", labelled(&t), est[0], est[1]),
+            }))
+        }
+        Statement::Monotone {
+            sel,
+            along,
+            measure: Measure::Event(event),
+            increasing,
+            step_margin,
+            effect,
+        } => {
+            let Some(t) = model.target(event) else {
+                return Ok(None);
+            };
+            let points = store.points(sel, id)?;
+            let levels = levels(store, &points, along, id)?;
+            if levels.len() < 2 {
+                return Ok(None);
+            }
+            let counts = levels
+                .iter()
+                .map(|(_, pts)| class_counts(store, pts, &sel.among, &t, id))
+                .collect::<Result<Vec<_>, _>>()?;
+            // One bootstrap for every level: the replicates share each M, so a step's
+            // difference carries the labels' uncertainty once.
+            let (est, reps) = t.bootstrap(&counts, correction::seed(id, 2));
+            let sign = if *increasing { 1.0 } else { -1.0 };
+            let diff = |i: usize, j: usize| -> (f64, f64) {
+                let d: Vec<f64> = reps[j].iter().zip(&reps[i]).map(|(y, x)| y - x).collect();
+                (sign * (est[j] - est[i]), correction::std_error(&d))
+            };
+            let mut ps = Vec::new();
+            let mut detail = Vec::new();
+            for i in 0..est.len() - 1 {
+                let (d, se) = diff(i, i + 1);
+                ps.push(correction::tail_p(d, se, -step_margin, true));
+                detail.push(format!(
+                    "{along} {} -> {}: {:.4} -> {:.4}",
+                    levels[i].0,
+                    levels[i + 1].0,
+                    est[i],
+                    est[i + 1]
+                ));
+            }
+            let (total, se_total) = diff(0, est.len() - 1);
+            ps.push(correction::tail_p(total, se_total, *effect, true));
+            let k = ps.len() as f64;
+            let dir = if *increasing { "rises" } else { "falls" };
+            Ok(Some(Outcome {
+                statistic: format!(
+                    "corrected P({}) {dir} along {along} at every step (none the other way by more than {step_margin}) and by more than {effect} in all",
+                    event[0].text()
+                ),
+                estimate: total,
+                interval: correction::interval(total, se_total, alpha, -1.0, 1.0),
+                n: counts.iter().map(|c| c.0.iter().sum::<usize>()).sum(),
+                p_support: ps.iter().map(|p| p.0).fold(0.0, f64::max),
+                p_contra: (k * ps.iter().map(|p| p.1).fold(1.0, f64::min)).min(1.0),
+                detail: format!("{}; {}", labelled(&t), detail.join("; ")),
             }))
         }
         _ => Ok(None),

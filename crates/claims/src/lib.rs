@@ -16,6 +16,7 @@ pub mod condition;
 pub mod correction;
 pub mod error;
 pub mod evaluate;
+pub mod reliability;
 pub mod report;
 pub mod spec;
 pub mod tables;
@@ -70,6 +71,9 @@ pub struct Evaluated {
     pub p_contra_holm: f64,
     /// The verdict.
     pub verdict: Verdict,
+    /// The classes it reads that miss the recall or precision floor on the held-out labelled
+    /// round ([`reliability`]); empty when none does or no reliability file was given.
+    pub weak: Vec<reliability::Weak>,
 }
 
 /// Every evaluated claim of a spec over one tables directory.
@@ -81,6 +85,8 @@ pub struct Evaluation {
     pub claims: Vec<Evaluated>,
     /// The error model's file, when probabilities were corrected.
     pub model: Option<String>,
+    /// The reliability file, when claims were marked ([`Evaluation::mark`]).
+    pub reliability: Option<String>,
 }
 
 impl Evaluation {
@@ -117,6 +123,32 @@ impl Evaluation {
             c(Verdict::Contradicted),
             c(Verdict::NotResolved),
         )
+    }
+
+    /// Marks every claim that reads a class below the floor of `r`.
+    pub fn mark(&mut self, r: &reliability::Reliability) {
+        for e in &mut self.claims {
+            e.weak = r.weak(&e.claim.statement);
+        }
+        self.reliability = Some(r.source.clone());
+    }
+
+    /// (reproduced, contradicted, not resolved) of the claims that read no class below the
+    /// floor, and of those that do.
+    pub fn reliable_counts(&self) -> [(usize, usize, usize); 2] {
+        let c = |weak: bool, v: Verdict| {
+            self.claims
+                .iter()
+                .filter(|e| e.weak.is_empty() != weak && e.verdict == v)
+                .count()
+        };
+        [false, true].map(|w| {
+            (
+                c(w, Verdict::Reproduced),
+                c(w, Verdict::Contradicted),
+                c(w, Verdict::NotResolved),
+            )
+        })
     }
 
     /// Claims whose verdict the correction changed.
@@ -193,11 +225,13 @@ pub fn verdicts(done: Vec<(Claim, Outcome, Option<Outcome>)>, alpha: f64) -> Eva
             p_support_holm: hs[i],
             p_contra_holm: hc[i],
             verdict: verdict(hs[i], hc[i], alpha),
+            weak: Vec::new(),
         })
         .collect();
     Evaluation {
         alpha,
         claims,
         model: None,
+        reliability: None,
     }
 }

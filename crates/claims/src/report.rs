@@ -125,6 +125,17 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
                 }
             );
         }
+        if let Some(rel) = &c.evaluation.reliability {
+            let [(r1, x1, u1), (r2, x2, u2)] = c.evaluation.reliable_counts();
+            let _ = writeln!(
+                s,
+                "  - {} claim(s) read a class whose recall or precision on the held-out labelled round is below {} or rests on fewer than {} runs (`{rel}`; docs/claims.md, \"Classes below the floor\"), marked *weak class* in the table: {r2} reproduced, {x2} contradicted, {u2} not resolved. The {} others: {r1} reproduced, {x1} contradicted, {u1} not resolved.",
+                r2 + x2 + u2,
+                crate::reliability::FLOOR,
+                crate::reliability::MIN_RUNS,
+                r1 + x1 + u1
+            );
+        }
     }
     s.push_str("\nEach row: the claim and the paper's words; the statistic; its estimate with a two-sided 1 - alpha interval (for equivalences the 1 - 2 alpha interval of the least favourable comparison; none for a trend's z) and the runs it uses, then, for a claim about a classifier's classes, the estimate corrected for classifier error with its bootstrap interval; the Holm-adjusted p-values against the claim (support) and for it (contradiction), of the corrected test where there is one; the verdict, and the uncorrected verdict where it differs.\n\n");
     let first = match columns.first() {
@@ -146,13 +157,18 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
         let c = &e.claim;
         let _ = write!(
             s,
-            "| `{}` ([figure](figures/{}.png)){} | {}: \"{}\" | {} |",
+            "| `{}` ([figure](figures/{}.png)){}{} | {}: \"{}\" | {} |",
             c.id,
             c.figure,
             if c.family == crate::Family::Registered {
                 String::new()
             } else {
                 format!(" ({})", c.family.word())
+            },
+            if e.weak.is_empty() {
+                ""
+            } else {
+                " *weak class*"
             },
             escape(&c.panel),
             escape(&c.quote),
@@ -172,13 +188,25 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
     for e in &first.evaluation.claims {
         let _ = writeln!(
             s,
-            "- `{}`: {} Numbers: {}.{}",
+            "- `{}`: {} Numbers: {}.{}{}",
             e.claim.id,
             escape(&e.claim.why),
             escape(&e.outcome.detail),
             match &e.corrected {
                 Some(k) => format!(" Corrected: {}.", escape(&k.detail)),
                 None => String::new(),
+            },
+            if e.weak.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " Weak class(es) on the held-out round: {}.",
+                    e.weak
+                        .iter()
+                        .map(|w| w.describe())
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                )
             }
         );
     }
@@ -188,7 +216,7 @@ pub fn markdown(columns: &[Column], generated_by: &str) -> String {
 /// The CSV of one evaluation: every claim's numbers.
 pub fn csv(e: &Evaluation) -> String {
     let mut s = String::from(
-        "id,statistic,estimate,lo,hi,n,p_support,p_contra,p_support_holm,p_contra_holm,verdict,corrected_estimate,corrected_lo,corrected_hi,corrected_p_support,corrected_p_contra,uncorrected_verdict,family\n",
+        "id,statistic,estimate,lo,hi,n,p_support,p_contra,p_support_holm,p_contra_holm,verdict,corrected_estimate,corrected_lo,corrected_hi,corrected_p_support,corrected_p_contra,uncorrected_verdict,family,weak_classes\n",
     );
     for x in &e.claims {
         let o = &x.outcome;
@@ -197,7 +225,7 @@ pub fn csv(e: &Evaluation) -> String {
         let kf = |f: fn(&crate::Outcome) -> f64| k.map_or(String::new(), |k| f(k).to_string());
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             x.claim.id,
             q(&o.statistic),
             o.estimate,
@@ -215,7 +243,12 @@ pub fn csv(e: &Evaluation) -> String {
             kf(|k| k.p_support),
             kf(|k| k.p_contra),
             x.raw_verdict.word(),
-            x.claim.family.word()
+            x.claim.family.word(),
+            q(&x.weak
+                .iter()
+                .map(|w| format!("{} {}", w.classifier, w.class))
+                .collect::<Vec<_>>()
+                .join("; "))
         );
     }
     s

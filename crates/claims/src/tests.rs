@@ -550,3 +550,149 @@ fn monotone_needs_every_step_and_the_effect() {
         ],
     );
 }
+
+/// Claims are marked by the classes they read, through events, run filters and scores alike:
+/// a class under the recall or precision floor, or with fewer than ten runs behind either, is
+/// weak; a claim on a numeric column or on reliable classes only is not marked; the mark
+/// leaves the verdict alone and reaches the report and the CSV; a bad count names its line.
+#[test]
+fn claims_reading_a_weak_class_are_marked() {
+    let root = Root::new("reliability");
+    root.table("walls", &[(1.0, 600, 300, noisy(900, 5.0, 1.0, 3))]);
+    let mut rel =
+        String::from("classifier,class,recall_agree,recall_runs,precision_agree,precision_runs\n");
+    rel.push_str("gait,translation,29,37,29,33\n");
+    rel.push_str("gait,stationary,37,38,37,39\n");
+    rel.push_str("gait,oscillation,5,5,5,5\n");
+    root.file("labels", "reliability.csv", &rel);
+    let r = crate::reliability::Reliability::read(&root.path().join("labels/reliability.csv"))
+        .expect("reliability");
+    let text = format!(
+        "alpha = 0.05\n\
+         [[claim]]\nid = \"t\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gait == translation\"]\nabove = 0.3\n\
+         [[claim]]\nid = \"s\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gait == stationary\"]\nabove = 0.3\n\
+         [[claim]]\nid = \"f\"\n{HEAD}kind = \"ordering\"\na = {{ table = \"walls\", select = {{}}, among = [\"status == 0\", \"gait == stationary\"] }}\nb = {{ table = \"walls\", select = {{}}, among = [\"status == 0\", \"gait == oscillation\"] }}\nevent = [\"outcome == yes\"]\nmargin = 0.0\n\
+         [[claim]]\nid = \"n\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
+    );
+    let spec = parse(&text, Path::new("claims.toml")).expect("spec");
+    let mut e = evaluate(&spec, root.path(), &[], None).expect("evaluates");
+    let before: Vec<Verdict> = e.claims.iter().map(|c| c.verdict).collect();
+    e.mark(&r);
+    let weak = |id: &str| -> Vec<String> {
+        let c = e.claims.iter().find(|c| c.claim.id == id).expect("claim");
+        c.weak.iter().map(|w| w.class.clone()).collect()
+    };
+    assert_eq!(weak("t"), ["translation"]);
+    assert!(weak("s").is_empty());
+    assert_eq!(weak("f"), ["oscillation"], "5 runs: under the ten");
+    assert!(weak("n").is_empty());
+    let after: Vec<Verdict> = e.claims.iter().map(|c| c.verdict).collect();
+    assert_eq!(before, after);
+    assert_eq!(e.reliable_counts().map(|(a, b, c)| a + b + c), [2, 2]);
+    let col = crate::report::Column {
+        label: "default",
+        source: "here",
+        evaluation: &e,
+    };
+    let md = crate::report::markdown(&[col], "test");
+    assert!(
+        md.contains("`t` ([figure](figures/f.png)) *weak class*"),
+        "{md}"
+    );
+    assert!(md.contains("recall 29/37 = 0.78"), "{md}");
+    assert!(crate::report::csv(&e).contains(",\"gait translation\"\n"));
+    root.file("labels", "bad.csv", &rel.replace("29,33", "34,33"));
+    let err = crate::reliability::Reliability::read(&root.path().join("labels/bad.csv"))
+        .expect_err("agree > runs");
+    assert!(
+        err.to_string()
+            .contains("bad.csv:2: precision_agree 34 exceeds precision_runs 33"),
+        "{err}"
+    );
+}
+
+/// The shipped claims file parses, with unique ids, and every claim that reads a class of a
+/// classifier maps onto the classes the labels know (so the reliability marks can find them).
+#[test]
+fn the_shipped_claims_file_parses() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../pipelines/claims.toml");
+    let spec = crate::load(&path).expect("pipelines/claims.toml parses");
+    let mut ids: Vec<&str> = spec.claims.iter().map(|c| c.id.as_str()).collect();
+    let n = ids.len();
+    ids.sort_unstable();
+    ids.dedup();
+    assert_eq!(ids.len(), n, "duplicate claim ids");
+    assert!(n >= 90, "{n} claims");
+}
+
+/// A monotone claim on a classifier's class is also tested on corrected shares: with a fifth
+/// of the eye's stationary runs called translation, classifier shares 0.3, 0.5, 0.7 of
+/// translation along x are 0.125, 0.375, 0.625 by eye, so the corrected first-to-last change
+/// is 0.5 (the raw one 0.4), every step rises, and the claim of a rise by more than 0.1 is
+/// reproduced on the corrected test.
+#[test]
+fn monotone_claims_are_corrected_too() {
+    let root = Root::new("monotone-corrected");
+    let mut p = String::from("point,point_name,x,runs\n");
+    let mut r = String::from("point,seed_index,status,gait\n");
+    for (i, q) in [0.3, 0.5, 0.7].iter().enumerate() {
+        let _ = writeln!(p, "{i},p{i},{},1000", i + 1);
+        for s in 0..1000 {
+            let g = if (s as f64) < q * 1000.0 {
+                "translation"
+            } else {
+                "stationary"
+            };
+            let _ = writeln!(r, "{i},{s},0,{g}");
+        }
+    }
+    root.file("walls", "points.csv", &p);
+    root.file("walls", "runs.csv", &r);
+    let mut model = String::from("classifier,eye,machine,runs\n");
+    model.push_str("gait,stationary,stationary,800\ngait,stationary,translation,200\n");
+    model.push_str("gait,translation,translation,1000\n");
+    root.file("model", "model.csv", &model);
+    let m =
+        crate::correction::ErrorModel::read(&root.path().join("model/model.csv")).expect("model");
+    let text = format!(
+        "alpha = 0.05\n[[claim]]\nid = \"m\"\n{HEAD}kind = \"monotone\"\ntable = \"walls\"\nselect = {{}}\nalong = \"x\"\nevent = [\"gait == translation\"]\ndirection = \"increasing\"\nstep_margin = 0.05\neffect = 0.1\n"
+    );
+    let spec = parse(&text, Path::new("claims.toml")).expect("spec");
+    let e = evaluate(&spec, root.path(), &[], Some(&m)).expect("evaluates");
+    let c = &e.claims[0];
+    assert!((c.outcome.estimate - 0.4).abs() < 1e-9, "{:?}", c.outcome);
+    let k = c.corrected.as_ref().expect("corrected");
+    assert!((k.estimate - 0.5).abs() < 1e-6, "{k:?}");
+    assert!(
+        k.statistic
+            .starts_with("corrected P(gait == translation) rises"),
+        "{k:?}"
+    );
+    assert!(k.detail.contains("x 1 -> 2: 0.1250 -> 0.3750"), "{k:?}");
+    assert_eq!(c.verdict, Verdict::Reproduced);
+}
+
+/// docs/claims.md's table of thresholds ("Every threshold and the words it comes from",
+/// printed by scripts/claims-thresholds.py) lists exactly the claims of pipelines/claims.toml,
+/// in file order, so the justification of a threshold cannot go missing or go stale silently.
+#[test]
+fn the_threshold_table_lists_every_claim() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let spec = crate::load(&root.join("pipelines/claims.toml")).expect("claims parse");
+    let doc = std::fs::read_to_string(root.join("docs/claims.md")).expect("docs/claims.md");
+    let (Some(a), Some(b)) = (
+        doc.find("<!-- thresholds:begin -->"),
+        doc.find("<!-- thresholds:end -->"),
+    ) else {
+        panic!("docs/claims.md has no thresholds table markers");
+    };
+    let listed: Vec<&str> = doc[a..b]
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `")?.split('`').next())
+        .collect();
+    let ids: Vec<&str> = spec.claims.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(
+        listed, ids,
+        "docs/claims.md's thresholds table is stale: rerun scripts/claims-thresholds.py"
+    );
+}

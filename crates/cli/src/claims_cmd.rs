@@ -21,9 +21,22 @@ pub struct ClaimsArgs {
     only: Vec<String>,
 }
 
-/// Whether a stage input is the error model (`data/labels/error-model.csv`), not a table.
+/// Whether a stage input is a labels file (the error model `data/labels/error-model.csv` or the
+/// classes' reliability `data/labels/reliability.csv`), not a table.
 fn is_model(rel: &str) -> bool {
     rel.ends_with(".csv")
+}
+
+/// The stage input whose file name is `name`, if it lists one.
+fn input_named<'a>(
+    st: &'a Stage,
+    ins: &'a [PathBuf],
+    name: &str,
+) -> Option<(&'a PathBuf, &'a String)> {
+    ins.iter()
+        .zip(&st.inputs)
+        .skip(1)
+        .find(|(_, rel)| is_model(rel) && Path::new(rel).file_name().is_some_and(|f| f == name))
 }
 
 /// The tables directories of a claims stage's inputs grouped by their parent (the tables root
@@ -109,11 +122,7 @@ fn evaluate_all(st: &Stage, ins: &[PathBuf], only: &[String]) -> Result<Vec<Read
     }
     let labels = labels(st, roots.len())?;
     // The classifiers' error rates (`linkbots labels --error-model`), when the stage lists them.
-    let model = ins
-        .iter()
-        .zip(&st.inputs)
-        .skip(1)
-        .find(|(_, rel)| is_model(rel))
+    let model = input_named(st, ins, "error-model.csv")
         .map(|(abs, rel)| {
             linkbots_claims::correction::ErrorModel::read(abs)
                 .map(|mut m| {
@@ -123,10 +132,24 @@ fn evaluate_all(st: &Stage, ins: &[PathBuf], only: &[String]) -> Result<Vec<Read
                 .map_err(|e| e.to_string())
         })
         .transpose()?;
+    // Recall and precision per class on the held-out round (`linkbots labels --reliability`).
+    let reliability = input_named(st, ins, "reliability.csv")
+        .map(|(abs, rel)| {
+            linkbots_claims::reliability::Reliability::read(abs)
+                .map(|mut r| {
+                    r.source = rel.clone();
+                    r
+                })
+                .map_err(|e| e.to_string())
+        })
+        .transpose()?;
     let mut out = Vec::new();
     for ((root, rel), label) in roots.iter().zip(labels) {
-        let e = linkbots_claims::evaluate(&spec, root, only, model.as_ref())
+        let mut e = linkbots_claims::evaluate(&spec, root, only, model.as_ref())
             .map_err(|e| format!("{label} ({rel}): {e}"))?;
+        if let Some(r) = &reliability {
+            e.mark(r);
+        }
         let source = format!("{rel}, up to {} seeds per point", seeds(root, ins));
         out.push(Reading {
             label,

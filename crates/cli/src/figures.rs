@@ -56,11 +56,15 @@ pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
         "Fig 3C",
         broken_walls::broken_walls_trajectories,
     ),
-    ("broken-walls", "Fig 3C", broken_walls::broken_walls),
     (
-        "broken-walls-closed",
-        "Fig 3C, Fig S12 (far ends closed)",
-        broken_walls::broken_walls_closed,
+        "broken-walls",
+        "Fig 3C, Fig S12",
+        broken_walls::broken_walls,
+    ),
+    (
+        "broken-walls-open",
+        "Fig 3C, Fig S12 (far ends open)",
+        broken_walls::broken_walls_open,
     ),
     (
         "broken-walls-z",

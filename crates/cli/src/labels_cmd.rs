@@ -27,6 +27,11 @@ pub struct LabelsArgs {
     /// population-proportional held-out round). Default: every label.
     #[arg(long, value_delimiter = ',')]
     pub drawn: Vec<String>,
+    /// Also write recall and precision counts per class of the labels kept by `--drawn` (the
+    /// held-out round: `--drawn random4`) to this file, for the claims' marks on classes below
+    /// the 0.90 floor (`data/labels/reliability.csv`).
+    #[arg(long)]
+    pub reliability: Option<PathBuf>,
 }
 
 /// Runs the command.
@@ -60,6 +65,19 @@ pub fn run(a: LabelsArgs) -> Result<(), String> {
         }
     }
     let by = agreement(&labels, &a.tables).map_err(|e| e.to_string())?;
+    if let Some(path) = &a.reliability {
+        let r = linkbots_claims::reliability::Reliability::from_confusions(
+            &by,
+            &path.display().to_string(),
+        );
+        std::fs::write(path, r.csv())
+            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+        eprintln!(
+            "wrote recall and precision per class of {} labels to {}",
+            labels.len(),
+            path.display()
+        );
+    }
     let mut md = format!(
         "Labelled runs: {} (`{}`{}), classifier tables from `{}`.\n",
         labels.len(),

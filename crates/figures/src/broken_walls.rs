@@ -10,7 +10,8 @@ use linkbots_analysis::labels::read_labels;
 use linkbots_analysis::stats::wilson;
 use linkbots_report::{Axis, Condition, Plot, StackedProbabilities, Trajectories};
 
-/// Inputs: `[runs/broken-walls, tables/broken-walls, data/labels/labels.csv]`.
+/// Inputs: `[runs/broken-walls-open, tables/broken-walls-open, data/labels/labels.csv]`: the
+/// variant with open far ends, because the labelled broken-wall runs are from it.
 pub fn broken_walls_trajectories(c: &Inputs) -> Result<Figure, Error> {
     let pts = load_all(c.input(0)?)?;
     let t = Tables::read(c.input(1)?)?;
@@ -22,7 +23,7 @@ pub fn broken_walls_trajectories(c: &Inputs) -> Result<Figure, Error> {
     let mut notes = Vec::new();
     let mut snapshots = Vec::new();
     for (class, passed) in [("passed", true), ("trapped", false)] {
-        let agreed = agreed_runs(&labels, &t, "broken-walls", class, |r| {
+        let agreed = agreed_runs(&labels, &t, "broken-walls-open", class, |r| {
             t.runs.num(r, "passage_time_s").is_finite() == passed
         });
         let Some((point, seed, id)) = agreed.iter().min_by_key(|a| (a.1, a.0)).cloned() else {
@@ -59,7 +60,7 @@ pub fn broken_walls_trajectories(c: &Inputs) -> Result<Figure, Error> {
     let z = first.wall_span_y();
     let fig = Trajectories {
         title: format!(
-            "Broken walls z = {}d: passing and trapped",
+            "Broken walls z = {}d, open far ends: passing and trapped",
             fmt_num(z / first.d())
         ),
         tracks,
@@ -71,10 +72,12 @@ pub fn broken_walls_trajectories(c: &Inputs) -> Result<Figure, Error> {
         Plot::Trajectories(fig),
         format!(
             "Centre-bot tracks (first 10 s) of two link-bots meeting staggered walls z = {}d = {} \
-         cm apart (paper Fig 3C): one that gets past both walls (a passage time in the runs \
+         cm apart with open far ends (pipelines/scenes/broken-walls-open.toml; paper Fig 3C): one \
+         that gets past both walls (a passage time in the runs \
          table) and one that stays trapped, each a run of the labelled set \
          (data/labels/labels.csv) that the eye and the classifier agree on ({}). The \
-         probabilities are in the next figure, from the {} runs per design.",
+         probabilities of this variant are in figure broken-walls-open, from the {} runs per \
+         design; the default, closed maze is figure broken-walls.",
             fmt_num(z / first.d()),
             fmt_num(z),
             notes.join("; "),
@@ -83,15 +86,17 @@ pub fn broken_walls_trajectories(c: &Inputs) -> Result<Figure, Error> {
     ))
 }
 
-/// Inputs: `[tables/broken-walls, runs/broken-walls]` (the ensemble gives the walls' spacing).
+/// Inputs: `[tables/broken-walls, runs/broken-walls]` (the ensemble gives the walls' spacing):
+/// the default scene, whose far ends meet the arena, so the only way past is the paper's maze
+/// route.
 pub fn broken_walls(c: &Inputs) -> Result<Figure, Error> {
-    broken_walls_of(c, false)
+    broken_walls_of(c, true)
 }
 
-/// The same with the walls' far ends closed by the arena (`broken-walls-closed`), where the
-/// only way past is the paper's maze route. Inputs as [`broken_walls`].
-pub fn broken_walls_closed(c: &Inputs) -> Result<Figure, Error> {
-    broken_walls_of(c, true)
+/// The same with the walls' far ends open (`broken-walls-open`), where a chain can also walk
+/// round a far end. Inputs as [`broken_walls`], of that sweep.
+pub fn broken_walls_open(c: &Inputs) -> Result<Figure, Error> {
+    broken_walls_of(c, false)
 }
 
 fn broken_walls_of(c: &Inputs, closed: bool) -> Result<Figure, Error> {
@@ -148,7 +153,11 @@ fn broken_walls_of(c: &Inputs, closed: bool) -> Result<Figure, Error> {
         title: format!(
             "Broken walls (offset z = {}d{}): outcome per design ({runs} runs each)",
             fmt_num(p.wall_span_y() / p.d()),
-            if closed { ", far ends closed" } else { "" }
+            if closed {
+                ", far ends closed"
+            } else {
+                ", far ends open"
+            }
         ),
         x: Axis::dimensionless("design (θc, αs in degrees)"),
         y: prob_axis(),
@@ -162,11 +171,12 @@ fn broken_walls_of(c: &Inputs, closed: bool) -> Result<Figure, Error> {
                   {} s, trapped (no passage, stationary gait) or still moving without passing, counted \
          from the runs table; whiskers: Wilson 95 % interval of passing. {}",
             if closed {
-                " whose far ends meet the 45 cm arena (pipelines/scenes/broken-walls-closed.toml: \
+                " whose far ends meet the 45 cm arena (pipelines/scenes/broken-walls.toml: \
                  the only way past is round the lower wall's inner end, along the offset between \
                  the walls and out past the upper wall's inner end)"
             } else {
-                " with open far ends (a chain can also walk round a far end, docs/claims.md)"
+                " with open far ends (pipelines/scenes/broken-walls-open.toml: a chain can also walk \
+                 round a far end, docs/claims.md)"
             },
             fmt_num(t.points.num(0, "duration_s")),
             size_note(runs, t.points.rows.len(), true)
