@@ -39,6 +39,23 @@ fn input_named<'a>(
         .find(|(_, rel)| is_model(rel) && Path::new(rel).file_name().is_some_and(|f| f == name))
 }
 
+/// The stage input named `name` read by `read`, with its manifest-relative path; `None` when
+/// the stage does not list it.
+fn read_input<T, E: std::fmt::Display>(
+    st: &Stage,
+    ins: &[PathBuf],
+    name: &str,
+    read: impl Fn(&Path) -> Result<T, E>,
+) -> Result<Option<(T, String)>, String> {
+    input_named(st, ins, name)
+        .map(|(abs, rel)| {
+            read(abs)
+                .map(|t| (t, rel.clone()))
+                .map_err(|e| e.to_string())
+        })
+        .transpose()
+}
+
 /// The tables directories of a claims stage's inputs grouped by their parent (the tables root
 /// of one reading), with the manifest-relative name of that root, in order of appearance.
 fn roots(st: &Stage, ins: &[PathBuf]) -> Vec<(PathBuf, String)> {
@@ -121,28 +138,23 @@ fn evaluate_all(st: &Stage, ins: &[PathBuf], only: &[String]) -> Result<Vec<Read
         ));
     }
     let labels = labels(st, roots.len())?;
-    // The classifiers' error rates (`linkbots labels --error-model`), when the stage lists them.
-    let model = input_named(st, ins, "error-model.csv")
-        .map(|(abs, rel)| {
-            linkbots_claims::correction::ErrorModel::read(abs)
-                .map(|mut m| {
-                    m.source = rel.clone();
-                    m
-                })
-                .map_err(|e| e.to_string())
-        })
-        .transpose()?;
-    // Recall and precision per class on the held-out round (`linkbots labels --reliability`).
-    let reliability = input_named(st, ins, "reliability.csv")
-        .map(|(abs, rel)| {
-            linkbots_claims::reliability::Reliability::read(abs)
-                .map(|mut r| {
-                    r.source = rel.clone();
-                    r
-                })
-                .map_err(|e| e.to_string())
-        })
-        .transpose()?;
+    // The classifiers' error rates (`linkbots labels --error-model`) and the recall and
+    // precision per class on the held-out round (`linkbots labels --reliability`), when the
+    // stage lists them; each named in the report by its manifest-relative path.
+    let model = read_input(st, ins, "error-model.csv", |p| {
+        linkbots_claims::correction::ErrorModel::read(p)
+    })?
+    .map(|(mut m, rel)| {
+        m.source = rel;
+        m
+    });
+    let reliability = read_input(st, ins, "reliability.csv", |p| {
+        linkbots_claims::reliability::Reliability::read(p)
+    })?
+    .map(|(mut r, rel)| {
+        r.source = rel;
+        r
+    });
     let mut out = Vec::new();
     for ((root, rel), label) in roots.iter().zip(labels) {
         let mut e = linkbots_claims::evaluate(&spec, root, only, model.as_ref())
