@@ -18,6 +18,7 @@ pub mod error;
 pub mod evaluate;
 pub mod reliability;
 pub mod report;
+pub mod runs;
 pub mod spec;
 pub mod tables;
 

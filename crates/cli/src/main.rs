@@ -6,6 +6,7 @@ mod audit_cmd;
 mod bench;
 mod check_cmd;
 mod claims_cmd;
+mod design_cmd;
 mod ensemble_cmd;
 mod ensemble_slurm;
 mod export_cmd;
@@ -192,6 +193,10 @@ enum Command {
     Claims(claims_cmd::ClaimsArgs),
     /// Regenerate the stored baseline of `linkbots check` (`baseline update --reason "..."`).
     Baseline(check_cmd::BaselineArgs),
+    /// Inverse design: search a goal file's design space (pipelines/designs/*.toml) for the
+    /// link parameters that meet its targets, racing adaptive ensembles, and certify the best
+    /// on fresh seeds; writes DIR/design.md, the tables and the figure.
+    Design(design_cmd::DesignArgs),
     /// Fit D_t, D_r and v0 to a measured MSD curve (CSV: lag, msd[, se]) and print them as a
     /// `[physics]` snippet for a scene file.
     Calibrate {
@@ -378,6 +383,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Check(a) => check_cmd::check(a),
         Command::Baseline(a) => check_cmd::baseline(a),
         Command::Claims(a) => claims_cmd::run(a),
+        Command::Design(a) => design_cmd::run(a),
     }
 }
 

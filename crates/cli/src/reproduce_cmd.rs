@@ -43,6 +43,13 @@ pub(crate) fn code_version(kind: &str) -> String {
             env!("LINKBOTS_CODE_STATS"),
             env!("LINKBOTS_CODE_ANALYSIS"),
         ],
+        "design" => &[
+            engine,
+            env!("LINKBOTS_CODE_DESIGN"),
+            env!("LINKBOTS_CODE_CLAIMS"),
+            env!("LINKBOTS_CODE_ANALYSIS"),
+            env!("LINKBOTS_CODE_STATS"),
+        ],
         _ => &["unknown"],
     };
     parts.join("-")
@@ -239,8 +246,15 @@ pub(crate) fn run_stage(
             crate::claims_cmd::stage(st, ins, outs, profile_name)
         }
         "movie" => crate::movie_cmd::stage(st, ins, outs),
+        // inputs: the goal file, then optionally the error model; output: the report directory.
+        "design" => crate::design_cmd::stage(
+            st,
+            ins,
+            outs,
+            param(st, profile_name, profile, "budget").as_ref(),
+        ),
         other => Err(format!(
-            "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index, claims, movie",
+            "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index, claims, movie, design",
             st.name
         )),
     }

@@ -1,0 +1,118 @@
+//! `linkbots design` and the pipeline's `design` stage: argument parsing and printing around
+//! `linkbots_design` (the goal file, the search, the certification and the report).
+
+use clap::Args;
+use linkbots_claims::correction::ErrorModel;
+use linkbots_pipeline::Stage;
+use std::path::{Path, PathBuf};
+
+/// `linkbots design`.
+#[derive(Args)]
+pub struct DesignArgs {
+    /// Goal file (pipelines/designs/*.toml).
+    goal: PathBuf,
+    /// Bot-steps the search and the certification may spend together (e.g. 2e10).
+    #[arg(long)]
+    budget: f64,
+    /// Output directory: design.md, designs.csv, certified.csv, design.png/svg, batches/.
+    #[arg(long)]
+    out: PathBuf,
+    /// Worker threads (default: all cores); the result does not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// The classifiers' error model, for certifying corrected class probabilities (default
+    /// data/labels/error-model.csv when it exists).
+    #[arg(long)]
+    error_model: Option<PathBuf>,
+    /// Also run every design at this many seeds (the reference grid) and compare.
+    #[arg(long)]
+    grid: Option<u64>,
+}
+
+fn model(path: Option<&Path>) -> Result<Option<ErrorModel>, String> {
+    let default = Path::new("data/labels/error-model.csv");
+    match path {
+        Some(p) => ErrorModel::read(p).map(Some).map_err(|e| e.to_string()),
+        None if default.exists() => ErrorModel::read(default)
+            .map(Some)
+            .map_err(|e| e.to_string()),
+        None => Ok(None),
+    }
+}
+
+fn budget(v: f64) -> Result<u64, String> {
+    if (1.0..1e18).contains(&v) {
+        Ok(v as u64)
+    } else {
+        Err(format!("--budget {v}: expected bot-steps in [1, 1e18)"))
+    }
+}
+
+fn go(
+    goal: &Path,
+    budget: u64,
+    out: &Path,
+    threads: Option<usize>,
+    model: Option<ErrorModel>,
+    grid: Option<u64>,
+) -> Result<(), String> {
+    let g = linkbots_design::load(goal).map_err(|e| e.to_string())?;
+    let opts = linkbots_design::Options {
+        budget,
+        error_model: model,
+    };
+    let say = |l: &str| eprintln!("design: {l}");
+    let (o, _) = linkbots_design::run_engine(&g, out, &opts, threads, grid, &say)
+        .map_err(|e| e.to_string())?;
+    match o.answer() {
+        Some(a) => println!("{}: {}", goal.display(), g.space.label(a.design)),
+        None => println!("{}: no design meets every target", goal.display()),
+    }
+    println!(
+        "search {:.3e} + certification {:.3e} bot-steps; report {}",
+        o.search.bot_steps as f64,
+        o.certify_bot_steps as f64,
+        out.join("design.md").display()
+    );
+    Ok(())
+}
+
+/// `linkbots design GOAL --budget N --out DIR`.
+pub fn run(a: DesignArgs) -> Result<(), String> {
+    let m = model(a.error_model.as_deref())?;
+    go(&a.goal, budget(a.budget)?, &a.out, a.threads, m, a.grid)
+}
+
+/// The `design` stage: inputs the goal file, then optionally the error model; output the
+/// report directory; `budget = N` (bot-steps) in the stage or its profile.
+pub fn stage(
+    st: &Stage,
+    ins: &[PathBuf],
+    outs: &[PathBuf],
+    budget_param: Option<&toml::Value>,
+) -> Result<(), String> {
+    let goal = ins.first().ok_or_else(|| {
+        format!(
+            "stage \"{}\" (design) needs the goal file as input",
+            st.name
+        )
+    })?;
+    let out = outs
+        .first()
+        .ok_or_else(|| format!("stage \"{}\" (design) needs an output directory", st.name))?;
+    let b = match budget_param {
+        Some(toml::Value::Integer(v)) => *v as f64,
+        Some(toml::Value::Float(v)) => *v,
+        _ => {
+            return Err(format!(
+                "stage \"{}\" (design) needs `budget = BOT_STEPS`",
+                st.name
+            ));
+        }
+    };
+    let m = match ins.get(1) {
+        Some(p) => Some(ErrorModel::read(p).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    go(goal, budget(b)?, out, None, m, None)
+}

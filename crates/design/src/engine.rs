@@ -1,0 +1,342 @@
+//! The engine evaluator: a batch is one generated sweep per scene (one `[[point]]` per design,
+//! `seeds` seeds, the batch's engine seed), run by the ensemble runner into
+//! `DIR/batches/KEY/SCENE/`, analysed point by point by the analysis crate, and counted with the
+//! claims' statements. The tally is written to `DIR/batches/KEY-FINGERPRINT.tally` (write, then
+//! rename; the fingerprint is of the goal text and the batch) and
+//! the batch's point files are removed: a killed search resumes from the tallies it has and the
+//! ensemble blocks it had written, and never mixes a batch with another goal's.
+
+use crate::error::{Error, io};
+use crate::goal::{Goal, Objective};
+use crate::search::{Batch, Count, Evaluator, Moments, Tally};
+use linkbots_analysis::analyze::{V, analyze_point};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use toml::{Table, Value};
+
+/// Runs a goal's batches with the engine.
+pub struct Engine<'a> {
+    goal: &'a Goal,
+    dir: PathBuf,
+    threads: Option<usize>,
+    costs: BTreeMap<usize, Option<u64>>,
+    on_line: &'a (dyn Fn(&str) + Sync),
+}
+
+impl<'a> Engine<'a> {
+    /// An evaluator writing under `dir`, with `threads` worker threads (`None`: all cores);
+    /// `on_line` gets one progress line per batch.
+    pub fn new(
+        goal: &'a Goal,
+        dir: &Path,
+        threads: Option<usize>,
+        on_line: &'a (dyn Fn(&str) + Sync),
+    ) -> Engine<'a> {
+        Engine {
+            goal,
+            dir: dir.to_path_buf(),
+            threads,
+            costs: BTreeMap::new(),
+            on_line,
+        }
+    }
+
+    /// The sweep text of one scene of a batch.
+    fn sweep_text(&self, scene: usize, batch: &Batch) -> Result<String, Error> {
+        let sc = &self.goal.scenes[scene];
+        let abs =
+            std::fs::canonicalize(&sc.file).map_err(io(&sc.file, "reading the scene file"))?;
+        let mut root = Table::new();
+        root.insert(
+            "description".into(),
+            Value::String(format!("design {}: {}", batch.key, sc.name)),
+        );
+        root.insert("scene".into(), Value::String(abs.display().to_string()));
+        root.insert("seeds".into(), Value::Integer(batch.seeds as i64));
+        root.insert("base_seed".into(), Value::Integer(batch.base_seed as i64));
+        root.insert("duration".into(), Value::Float(sc.duration));
+        root.insert(
+            "record_every".into(),
+            Value::Integer(sc.record_every as i64),
+        );
+        root.insert("full_tracks".into(), Value::Integer(0));
+        if let Some(e) = &sc.events {
+            root.insert("events".into(), Value::Table(e.clone()));
+        }
+        let points = batch
+            .designs
+            .iter()
+            .map(|&d| {
+                let mut t = Table::new();
+                t.insert("name".into(), Value::String(format!("d{d}")));
+                for (k, v) in sc.set.iter().cloned().chain(self.goal.space.values(d)) {
+                    t.insert(k, v);
+                }
+                Value::Table(t)
+            })
+            .collect();
+        root.insert("point".into(), Value::Array(points));
+        Ok(root.to_string())
+    }
+
+    /// The fingerprint a batch's tally carries: the goal text and the batch.
+    fn fingerprint(&self, batch: &Batch) -> String {
+        let mut h = linkbots_fingerprint::Hasher::new();
+        h.write(self.goal.text.as_bytes());
+        h.write(
+            format!(
+                "\0{}\0{}\0{}\0{:?}",
+                batch.key, batch.base_seed, batch.seeds, batch.designs
+            )
+            .as_bytes(),
+        );
+        h.hex()
+    }
+}
+
+/// A table cell as the claims read runs.csv: numbers as Rust prints them, null as "".
+fn cell(v: &V) -> String {
+    match v {
+        V::F(x) if x.is_finite() => format!("{x}"),
+        V::F(_) => String::new(),
+        V::I(i) => i.to_string(),
+        V::S(s) => s.clone(),
+    }
+}
+
+impl Evaluator for Engine<'_> {
+    fn cost_per_seed(&mut self, design: usize) -> Result<Option<u64>, Error> {
+        if let Some(&c) = self.costs.get(&design) {
+            return Ok(c);
+        }
+        let probe = Batch {
+            key: "cost".into(),
+            base_seed: 0,
+            seeds: 1,
+            designs: vec![design],
+        };
+        let mut c = 0;
+        for s in 0..self.goal.scenes.len() {
+            let text = self.sweep_text(s, &probe)?;
+            let sweep = match linkbots_ensemble::sweep::parse(&text, &self.goal.file, None) {
+                Ok(s) => s,
+                // The design itself is not a valid scene (every other error is the goal's).
+                Err(linkbots_ensemble::Error::Rejected { .. }) => {
+                    self.costs.insert(design, None);
+                    return Ok(None);
+                }
+                Err(e) => return Err(e.into()),
+            };
+            for p in &sweep.points {
+                let (plan, _) = linkbots_ensemble::record::plan_point(p);
+                c += plan.steps * plan.topo.bots as u64;
+            }
+        }
+        self.costs.insert(design, Some(c));
+        Ok(Some(c))
+    }
+
+    fn run(&mut self, batch: &Batch) -> Result<Vec<Tally>, Error> {
+        // The fingerprint is in the names: a rerun with another budget shares every batch it
+        // makes the same decisions for, and never meets another batch's file under its key.
+        let bdir = self.dir.join("batches");
+        let fp = self.fingerprint(batch);
+        let name = format!("{}-{fp}", batch.key);
+        let tally_path = bdir.join(format!("{name}.tally"));
+        if tally_path.exists() {
+            return read_tally(&tally_path, &fp, batch, self.goal.targets.len());
+        }
+        let g = self.goal;
+        let mut tallies = vec![Tally::empty(g.targets.len()); batch.designs.len()];
+        let started = std::time::Instant::now();
+        let mut steps = 0u64;
+        for (s, sc) in g.scenes.iter().enumerate() {
+            let dir = bdir.join(&name).join(&sc.name);
+            std::fs::create_dir_all(&dir).map_err(io(&dir, "creating the batch directory"))?;
+            let text = self.sweep_text(s, batch)?;
+            let file = dir.join("sweep.toml");
+            std::fs::write(&file, &text).map_err(io(&file, "writing the batch's sweep"))?;
+            let sweep = linkbots_ensemble::sweep::parse(&text, &file, None)?;
+            let opts = linkbots_ensemble::Options {
+                threads: self.threads,
+                ..Default::default()
+            };
+            let sum = linkbots_ensemble::run(&sweep, &dir, &opts, &|_| {})?;
+            steps += sum.bot_steps;
+            let targets: Vec<usize> = (0..g.targets.len())
+                .filter(|&j| g.targets[j].scene == s)
+                .collect();
+            let mean = match &g.objective {
+                Objective::Mean {
+                    scene,
+                    column,
+                    among,
+                } if *scene == s => Some((column, among)),
+                _ => None,
+            };
+            for (p, t) in tallies.iter_mut().enumerate() {
+                let pd =
+                    linkbots_analysis::point::load(&linkbots_ensemble::store::point_path(&dir, p))?;
+                let out = analyze_point(&pd, &linkbots_analysis::Options::default())?;
+                for row in &out.runs {
+                    let cells: BTreeMap<&str, String> =
+                        row.iter().map(|(k, v)| (k.as_str(), cell(v))).collect();
+                    let get = |c: &str| cells.get(c).map_or("", |s| s.as_str());
+                    for &j in &targets {
+                        let st = &g.targets[j].statement;
+                        let (among, hit) = st.classify(get);
+                        let c: &mut Count = &mut t.targets[j];
+                        if among {
+                            c.among += 1;
+                            c.hits += hit as u64;
+                            if let [one] = st.event.as_slice() {
+                                *c.cells.entry(get(&one.column).to_string()).or_default() += 1;
+                            }
+                        }
+                    }
+                    if let Some((column, among)) = mean
+                        && among.iter().all(|c| c.holds(get(&c.column)))
+                        && let Ok(x) = get(column).parse::<f64>()
+                        && x.is_finite()
+                    {
+                        t.moments.add(x);
+                    }
+                }
+            }
+        }
+        write_tally(&tally_path, &fp, batch, &tallies)?;
+        let _ = std::fs::remove_dir_all(bdir.join(&name));
+        (self.on_line)(&format!(
+            "batch {}: {} designs x {} seeds, {:.3e} bot-steps in {:.1} s",
+            batch.key,
+            batch.designs.len(),
+            batch.seeds,
+            steps as f64,
+            started.elapsed().as_secs_f64()
+        ));
+        Ok(tallies)
+    }
+}
+
+/// Writes a tally file: a header with the fingerprint, then one line per design and target
+/// (`d J among A hits H cells v=c;v=c`) and one per design's moments (`m D n sum sum2`).
+fn write_tally(path: &Path, fp: &str, batch: &Batch, tallies: &[Tally]) -> Result<(), Error> {
+    let mut s = format!("linkbots design tally {fp}\n");
+    for (&d, t) in batch.designs.iter().zip(tallies) {
+        for (j, c) in t.targets.iter().enumerate() {
+            let cells: Vec<String> = c.cells.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            let _ = writeln!(s, "t {d} {j} {} {} {}", c.among, c.hits, cells.join(";"));
+        }
+        let m: Moments = t.moments;
+        let _ = writeln!(s, "m {d} {} {:?} {:?}", m.n, m.sum, m.sum2);
+    }
+    let part = path.with_extension("tally.partial");
+    std::fs::write(&part, s).map_err(io(&part, "writing the batch tally"))?;
+    std::fs::rename(&part, path).map_err(io(path, "renaming the batch tally"))
+}
+
+fn read_tally(path: &Path, fp: &str, batch: &Batch, targets: usize) -> Result<Vec<Tally>, Error> {
+    let bad = |problem: String| Error::Tally {
+        path: path.to_path_buf(),
+        problem,
+    };
+    let text = std::fs::read_to_string(path).map_err(io(path, "reading the batch tally"))?;
+    let mut lines = text.lines();
+    if lines.next() != Some(&format!("linkbots design tally {fp}")) {
+        return Err(bad(
+            "written for another goal file or batch (fingerprint differs)".into(),
+        ));
+    }
+    let mut out = vec![Tally::empty(targets); batch.designs.len()];
+    let slot = |d: &str| -> Result<usize, Error> {
+        let d: usize = d
+            .parse()
+            .map_err(|_| bad(format!("bad design number {d}")))?;
+        batch
+            .designs
+            .iter()
+            .position(|&x| x == d)
+            .ok_or_else(|| bad(format!("design {d} is not in this batch")))
+    };
+    for line in lines {
+        let f: Vec<&str> = line.splitn(6, ' ').collect();
+        let num = |s: &str| {
+            s.parse::<u64>()
+                .map_err(|_| bad(format!("bad count in \"{line}\"")))
+        };
+        match f.as_slice() {
+            ["t", d, j, among, hits, cells] => {
+                let i = slot(d)?;
+                let j: usize = j
+                    .parse()
+                    .map_err(|_| bad(format!("bad target in \"{line}\"")))?;
+                let c = out[i]
+                    .targets
+                    .get_mut(j)
+                    .ok_or_else(|| bad(format!("target {j} out of range")))?;
+                c.among = num(among)?;
+                c.hits = num(hits)?;
+                for kv in cells.split(';').filter(|x| !x.is_empty()) {
+                    let (k, v) = kv
+                        .rsplit_once('=')
+                        .ok_or_else(|| bad(format!("bad cell count {kv}")))?;
+                    c.cells.insert(k.to_string(), num(v)?);
+                }
+            }
+            ["m", d, n, sum, sum2] => {
+                let i = slot(d)?;
+                let fl = |s: &str| {
+                    s.parse::<f64>()
+                        .map_err(|_| bad(format!("bad number in \"{line}\"")))
+                };
+                out[i].moments = Moments {
+                    n: num(n)?,
+                    sum: fl(sum)?,
+                    sum2: fl(sum2)?,
+                };
+            }
+            _ => return Err(bad(format!("unreadable line \"{line}\""))),
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tallies_round_trip_and_refuse_another_batch() {
+        let dir =
+            std::env::temp_dir().join(format!("linkbots-design-tally-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let path = dir.join("b.tally");
+        let batch = Batch {
+            key: "r001-n16".into(),
+            base_seed: 7,
+            seeds: 16,
+            designs: vec![3, 9],
+        };
+        let mut t = Tally::empty(2);
+        t.targets[0] = Count {
+            among: 15,
+            hits: 4,
+            cells: [("blocked".to_string(), 4), ("slid away".to_string(), 11)].into(),
+        };
+        t.moments.add(0.1);
+        t.moments.add(1.0 / 3.0);
+        let tallies = vec![t, Tally::empty(2)];
+        write_tally(&path, "abc", &batch, &tallies).expect("write");
+        assert_eq!(read_tally(&path, "abc", &batch, 2).expect("read"), tallies);
+        let e = read_tally(&path, "abd", &batch, 2).expect_err("other fingerprint");
+        assert!(e.to_string().contains("delete it to recompute"), "{e}");
+        std::fs::write(&path, "linkbots design tally abc\nt 4 0 1 1 \n").expect("edit");
+        let e = read_tally(&path, "abc", &batch, 2).expect_err("design not in batch");
+        assert!(
+            e.to_string().contains("design 4 is not in this batch"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
