@@ -90,6 +90,16 @@ fn design_runs_resumes_and_is_thread_count_independent() {
     assert!(again.status.success(), "{}", stderr(&again));
     assert!(!stderr(&again).contains("batch "), "{}", stderr(&again));
     assert_eq!(read(&one.join("designs.csv")), csv);
+    // Tallies of another code version (or scene) are cleared and rerun, like ensembles.
+    std::fs::write(one.join("code-version"), "code other\n").expect("marker");
+    let o = design(&g, &one, "2", "2e7");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("cleared") && stderr(&o).contains("batch r000-n8"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(read(&one.join("designs.csv")), csv);
     // Two threads from nothing: the same bytes.
     let o = design(&g, &two, "2", "2e7");
     assert!(o.status.success(), "{}", stderr(&o));

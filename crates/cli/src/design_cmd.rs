@@ -60,6 +60,7 @@ fn go(
     let opts = linkbots_design::Options {
         budget,
         error_model: model,
+        code_version: results_version(),
     };
     let say = |l: &str| eprintln!("design: {l}");
     let (o, _) = linkbots_design::run_engine(&g, out, &opts, threads, grid, &say)
@@ -75,6 +76,18 @@ fn go(
         out.join("design.md").display()
     );
     Ok(())
+}
+
+/// The code that decides a design batch's tally: the engine (its probe version), the point
+/// files and their analysis, and the claims' conditions. The design crate's own version is in
+/// the stage's (its report), not here: a report edit keeps the tallies.
+fn results_version() -> String {
+    format!(
+        "{}-{}-{}",
+        crate::reproduce_cmd::code_version("ensemble"),
+        crate::reproduce_cmd::code_version("analyze"),
+        env!("LINKBOTS_CODE_CLAIMS")
+    )
 }
 
 /// `linkbots design GOAL --budget N --out DIR`.

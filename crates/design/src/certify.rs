@@ -8,7 +8,7 @@
 //! binomial count (`linkbots_claims::correction::effective`), and the verdict uses it.
 
 use crate::goal::{Goal, Objective};
-use crate::search::{Count, Tally};
+use crate::search::{Count, Tally, worst};
 use linkbots_claims::correction::{self, ErrorModel};
 use linkbots_claims::runs::Side;
 
@@ -88,15 +88,15 @@ pub fn certify(
                 })
                 .collect();
             let objective = match &goal.objective {
-                Objective::Probability(j) => (
-                    targets[*j].p,
-                    one_sided(
-                        t.targets[*j].hits,
-                        t.targets[*j].among,
-                        level,
-                        Side::Above(0.0),
-                    ),
-                ),
+                // The corrected value where the claims layer corrects the target, as its verdict.
+                Objective::Probability(j) => {
+                    let b = &targets[*j];
+                    let lower = match goal.targets[*j].side {
+                        Side::Above(_) => b.corrected.map_or(b.bound, |c| c.1),
+                        Side::Below(_) => one_sided(b.hits, b.among, level, Side::Above(0.0)),
+                    };
+                    (b.corrected.map_or(b.p, |c| c.0), lower)
+                }
                 Objective::Mean { .. } => {
                     let (m, se) = t.moments.mean_se();
                     (m, m - linkbots_stats::normal_quantile(1.0 - level) * se)
@@ -107,13 +107,13 @@ pub fn certify(
                         .iter()
                         .zip(&targets)
                         .map(|(g, b)| g.side.margin(b.corrected.map_or(b.p, |c| c.0)))
-                        .fold(f64::INFINITY, f64::min);
+                        .fold(f64::INFINITY, worst);
                     let lo = goal
                         .targets
                         .iter()
                         .zip(&targets)
                         .map(|(g, b)| g.side.margin(b.corrected.map_or(b.bound, |c| c.1)))
-                        .fold(f64::INFINITY, f64::min);
+                        .fold(f64::INFINITY, worst);
                     (e, lo)
                 }
             };
@@ -162,7 +162,9 @@ fn bound(
         );
         let est = *est.first()?;
         let se = correction::std_error(reps.first()?);
-        if !est.is_finite() {
+        // No estimate, or no spread to carry the labels' uncertainty: no correction (a NaN
+        // standard error would count the classifier as perfectly known).
+        if !est.is_finite() || !se.is_finite() {
             return None;
         }
         let (k, n) = correction::effective(est, se, c.among as usize);

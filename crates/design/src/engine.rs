@@ -121,10 +121,20 @@ impl Evaluator for Engine<'_> {
             let text = self.sweep_text(s, &probe)?;
             let sweep = match linkbots_ensemble::sweep::parse(&text, &self.goal.file, None) {
                 Ok(s) => s,
-                // The design itself is not a valid scene (every other error is the goal's).
-                Err(linkbots_ensemble::Error::Rejected { .. }) => {
+                // The design as a whole is not a valid scene (bots that overlap at the start).
+                Err(linkbots_ensemble::Error::Rejected { field, .. })
+                    if field.starts_with("point ") =>
+                {
                     self.costs.insert(design, None);
                     return Ok(None);
+                }
+                // One value alone is out of the scene's range: the goal's mistake, named.
+                Err(e @ linkbots_ensemble::Error::Rejected { .. }) => {
+                    return Err(Error::Goal {
+                        file: self.goal.file.clone(),
+                        field: format!("space or scene[{s}].set"),
+                        problem: e.to_string(),
+                    });
                 }
                 Err(e) => return Err(e.into()),
             };
@@ -249,6 +259,9 @@ fn read_tally(path: &Path, fp: &str, batch: &Batch, targets: usize) -> Result<Ve
         ));
     }
     let mut out = vec![Tally::empty(targets); batch.designs.len()];
+    // Every (design, target) line and every design's moments line exactly once.
+    let mut seen_t = vec![vec![false; targets]; batch.designs.len()];
+    let mut seen_m = vec![false; batch.designs.len()];
     let slot = |d: &str| -> Result<usize, Error> {
         let d: usize = d
             .parse()
@@ -275,8 +288,17 @@ fn read_tally(path: &Path, fp: &str, batch: &Batch, targets: usize) -> Result<Ve
                     .targets
                     .get_mut(j)
                     .ok_or_else(|| bad(format!("target {j} out of range")))?;
+                if std::mem::replace(&mut seen_t[i][j], true) {
+                    return Err(bad(format!("design {d} target {j} is given twice")));
+                }
                 c.among = num(among)?;
                 c.hits = num(hits)?;
+                if c.hits > c.among || c.among > batch.seeds {
+                    return Err(bad(format!(
+                        "impossible counts in \"{line}\" (hits <= among <= {} seeds)",
+                        batch.seeds
+                    )));
+                }
                 for kv in cells.split(';').filter(|x| !x.is_empty()) {
                     let (k, v) = kv
                         .rsplit_once('=')
@@ -286,6 +308,9 @@ fn read_tally(path: &Path, fp: &str, batch: &Batch, targets: usize) -> Result<Ve
             }
             ["m", d, n, sum, sum2] => {
                 let i = slot(d)?;
+                if std::mem::replace(&mut seen_m[i], true) {
+                    return Err(bad(format!("design {d}'s moments are given twice")));
+                }
                 let fl = |s: &str| {
                     s.parse::<f64>()
                         .map_err(|_| bad(format!("bad number in \"{line}\"")))
@@ -298,6 +323,11 @@ fn read_tally(path: &Path, fp: &str, batch: &Batch, targets: usize) -> Result<Ve
             }
             _ => return Err(bad(format!("unreadable line \"{line}\""))),
         }
+    }
+    if seen_m.iter().any(|s| !s) || seen_t.iter().flatten().any(|s| !s) {
+        return Err(bad(
+            "some designs or targets are missing (a truncated file)".into(),
+        ));
     }
     Ok(out)
 }
@@ -331,6 +361,14 @@ mod tests {
         assert_eq!(read_tally(&path, "abc", &batch, 2).expect("read"), tallies);
         let e = read_tally(&path, "abd", &batch, 2).expect_err("other fingerprint");
         assert!(e.to_string().contains("delete it to recompute"), "{e}");
+        let full = std::fs::read_to_string(&path).expect("read");
+        let cut: String = full.lines().take(3).map(|l| format!("{l}\n")).collect();
+        std::fs::write(&path, cut).expect("truncate");
+        let e = read_tally(&path, "abc", &batch, 2).expect_err("truncated");
+        assert!(e.to_string().contains("missing"), "{e}");
+        std::fs::write(&path, full.replace("t 3 0 15 4", "t 3 0 15 16")).expect("edit");
+        let e = read_tally(&path, "abc", &batch, 2).expect_err("hits above among");
+        assert!(e.to_string().contains("impossible counts"), "{e}");
         std::fs::write(&path, "linkbots design tally abc\nt 4 0 1 1 \n").expect("edit");
         let e = read_tally(&path, "abc", &batch, 2).expect_err("design not in batch");
         assert!(

@@ -173,7 +173,8 @@ pub fn parse(text: &str, path: &Path) -> Result<Goal, Error> {
         }
     };
     let settings = Settings {
-        seed: int("seed", 1, 0, u32::MAX as u64)?,
+        // seed x 2^32 + 2^31 + 2^30 must stay below 2^63 (the sweeps' base_seed is a TOML integer).
+        seed: int("seed", 1, 0, (1 << 31) - 2)?,
         confidence,
         initial_seeds: int("initial_seeds", 16, 2, 100_000)?,
         max_seeds: int("max_seeds", 512, 2, 1_000_000)?,
@@ -290,6 +291,12 @@ fn parse_space(v: Option<&Value>, err: &ErrFn) -> Result<Space, Error> {
             ));
         }
         params.push(p);
+    }
+    let designs = params
+        .iter()
+        .try_fold(1usize, |acc, p| acc.checked_mul(p.values.len()));
+    if designs.is_none_or(|n| n > 1_000_000) {
+        return Err(err("space", "more than 1000000 designs".into()));
     }
     let space = Space { params };
     if space.len() > 1_000_000 {
@@ -514,6 +521,9 @@ fn parse_targets(
         let scene = scene_index(t.get("scene"), scenes, &f("scene"), err)?;
         let event = strings(t.get("event"), &f("event"), err)?.unwrap_or_default();
         let among = strings(t.get("among"), &f("among"), err)?;
+        // Each list on its own first, so an error names the list it is in.
+        RunStatement::parse(&["status == 0".to_string()], among.as_deref())
+            .map_err(|p| err(&f("among"), p))?;
         let statement =
             RunStatement::parse(&event, among.as_deref()).map_err(|p| err(&f("event"), p))?;
         let prob = |k: &str| match t.get(k) {

@@ -37,6 +37,9 @@ pub struct Options {
     pub budget: u64,
     /// The classifiers' error model, for certifying corrected class probabilities.
     pub error_model: Option<ErrorModel>,
+    /// The version of the code that decides a batch's tally (the engine, the analysis, the
+    /// claims' conditions): stored tallies of another version are cleared, as ensembles are.
+    pub code_version: String,
 }
 
 /// The reference grid: every design at the same seeds, for checking the search against.
@@ -80,6 +83,20 @@ impl Outcome {
                 .total_cmp(&b.objective.0)
                 .then(b.design.cmp(&a.design))
         })
+    }
+
+    /// The same by the classifier's own labels, uncorrected (what a grid of point estimates is
+    /// compared with).
+    pub fn answer_uncorrected(&self) -> Option<&Certified> {
+        self.certified
+            .iter()
+            .filter(|c| c.meets_raw)
+            .max_by(|a, b| {
+                a.objective
+                    .0
+                    .total_cmp(&b.objective.0)
+                    .then(b.design.cmp(&a.design))
+            })
     }
 }
 
@@ -156,7 +173,10 @@ pub fn run(goal: &Goal, opts: &Options, ev: &mut dyn Evaluator) -> Result<Outcom
         .iter()
         .map(|d| tallies[sorted.iter().position(|x| x == d).unwrap_or(0)].clone())
         .collect();
-    let level = (1.0 - s.confidence) / (designs.len() as f64 * goal.targets.len().max(1) as f64);
+    // Bonferroni over every bound the report states: each target's, and a mean objective's.
+    let bounds =
+        goal.targets.len() + usize::from(matches!(goal.objective, goal::Objective::Mean { .. }));
+    let level = (1.0 - s.confidence) / (designs.len() * bounds.max(1)) as f64;
     let certified = certify::certify(
         goal,
         &designs,
@@ -211,9 +231,12 @@ pub fn grid(goal: &Goal, seeds: u64, ev: &mut dyn Evaluator) -> Result<Grid, Err
     })
 }
 
-/// The grid's own answer: the designs whose point estimates meet every target, and the best of
-/// them by the objective's point estimate (or, when none does, the one nearest to meeting).
-pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, usize) {
+/// The grid's own answer, by the classifier's labels: whether some design's point estimates
+/// meet every target, and the designs tied for best by the objective (those whose 95 % upper
+/// bound reaches the best one's 95 % lower bound; ties are common where many designs block or
+/// pass in every run), best first. When none meets, the designs nearest to meeting instead.
+pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, Vec<usize>) {
+    const Z: f64 = 1.96;
     let p = |t: &Tally, j: usize| {
         let c = &t.targets[j];
         if c.among == 0 {
@@ -227,12 +250,25 @@ pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, usize) {
             .iter()
             .enumerate()
             .map(|(j, x)| x.side.margin(p(t, j)))
-            .fold(f64::INFINITY, f64::min)
+            .fold(f64::INFINITY, search::worst)
     };
-    let score = |t: &Tally| match &goal.objective {
-        goal::Objective::Margin => margin(t),
-        goal::Objective::Probability(j) => p(t, *j),
-        goal::Objective::Mean { .. } => t.moments.mean_se().0,
+    // (estimate, lo, hi) of what is maximised.
+    let prob = |c: &search::Count| {
+        let (lo, hi) = search::wilson(c.hits as f64, c.among as f64, Z);
+        (c.hits as f64 / c.among.max(1) as f64, lo, hi)
+    };
+    let bounds = |t: &Tally, by_margin: bool| -> (f64, f64, f64) {
+        if by_margin {
+            return bounds_margin(goal, t, &prob);
+        }
+        match &goal.objective {
+            goal::Objective::Probability(j) => prob(&t.targets[*j]),
+            goal::Objective::Mean { .. } => {
+                let (m, se) = t.moments.mean_se();
+                (m, m - Z * se, m + Z * se)
+            }
+            goal::Objective::Margin => bounds_margin(goal, t, &prob),
+        }
     };
     let run = |d: &usize| {
         g.tallies[*d].targets.iter().any(|c| c.among > 0) || g.tallies[*d].moments.n > 0
@@ -241,21 +277,91 @@ pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, usize) {
         .filter(run)
         .filter(|&d| goal.targets.is_empty() || margin(&g.tallies[d]) >= 0.0)
         .collect();
-    let best_of = |ds: &[usize], f: &dyn Fn(&Tally) -> f64| {
-        ds.iter()
-            .copied()
-            .max_by(|&a, &b| {
-                let (x, y) = (f(&g.tallies[a]), f(&g.tallies[b]));
-                x.total_cmp(&y).then(b.cmp(&a))
-            })
-            .unwrap_or(0)
-    };
-    if meets.is_empty() {
-        let all: Vec<usize> = (0..g.tallies.len()).filter(run).collect();
-        (false, best_of(&all, &margin))
+    let feasible = !meets.is_empty();
+    let pool: Vec<usize> = if feasible {
+        meets
     } else {
-        (true, best_of(&meets, &score))
+        (0..g.tallies.len()).filter(run).collect()
+    };
+    let by_margin = !feasible;
+    let b: Vec<(usize, (f64, f64, f64))> = pool
+        .iter()
+        .map(|&d| (d, bounds(&g.tallies[d], by_margin)))
+        .collect();
+    let Some(&(_, best)) = b
+        .iter()
+        .max_by(|x, y| x.1.0.total_cmp(&y.1.0).then(y.0.cmp(&x.0)))
+    else {
+        return (false, Vec::new());
+    };
+    let mut tied: Vec<(usize, f64)> = b
+        .iter()
+        .filter(|(_, v)| v.2 >= best.1)
+        .map(|&(d, v)| (d, v.0))
+        .collect();
+    tied.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(&y.0)));
+    (feasible, tied.into_iter().map(|x| x.0).collect())
+}
+
+/// (estimate, lo, hi) of the smallest margin over the targets.
+fn bounds_margin(
+    goal: &Goal,
+    t: &Tally,
+    prob: &dyn Fn(&search::Count) -> (f64, f64, f64),
+) -> (f64, f64, f64) {
+    goal.targets.iter().zip(&t.targets).fold(
+        (f64::INFINITY, f64::INFINITY, f64::INFINITY),
+        |acc, (x, c)| {
+            let (e, lo, hi) = prob(c);
+            let (a, b) = match x.side {
+                linkbots_claims::runs::Side::Above(_) => (x.side.margin(lo), x.side.margin(hi)),
+                linkbots_claims::runs::Side::Below(_) => (x.side.margin(hi), x.side.margin(lo)),
+            };
+            (
+                search::worst(acc.0, x.side.margin(e)),
+                search::worst(acc.1, a),
+                search::worst(acc.2, b),
+            )
+        },
+    )
+}
+
+/// What decides a tally besides its goal text and batch: the code version and every scene
+/// file's text (a scene edit changes every run).
+fn results_version(goal: &Goal, code: &str) -> Result<String, Error> {
+    let mut h = linkbots_fingerprint::Hasher::new();
+    for sc in &goal.scenes {
+        let text =
+            std::fs::read(&sc.file).map_err(error::io(&sc.file, "reading the scene file"))?;
+        h.write(&text);
+        h.write(b"\0");
     }
+    Ok(format!("code {code}\nscenes {}\n", h.hex()))
+}
+
+/// Clears `out/batches` when its tallies were made by another code version or from other
+/// scene files (`out/code-version` says which), like a stale ensemble directory.
+fn clear_stale(
+    goal: &Goal,
+    out: &Path,
+    code: &str,
+    on_line: &(dyn Fn(&str) + Sync),
+) -> Result<(), Error> {
+    let want = results_version(goal, code)?;
+    let marker = out.join("code-version");
+    let batches = out.join("batches");
+    let same = std::fs::read_to_string(&marker).is_ok_and(|m| m == want);
+    if !same && batches.exists() {
+        std::fs::remove_dir_all(&batches).map_err(error::io(
+            &batches,
+            "clearing the tallies of another code version or scene",
+        ))?;
+        on_line(&format!(
+            "{}: cleared: made by another code version or from other scene files",
+            batches.display()
+        ));
+    }
+    std::fs::write(&marker, want).map_err(error::io(&marker, "writing"))
 }
 
 /// Runs a goal with the engine under `out` and writes its report there.
@@ -268,6 +374,7 @@ pub fn run_engine(
     on_line: &(dyn Fn(&str) + Sync),
 ) -> Result<(Outcome, Option<Grid>), Error> {
     std::fs::create_dir_all(out).map_err(error::io(out, "creating the output directory"))?;
+    clear_stale(goal, out, &opts.code_version, on_line)?;
     let mut ev = engine::Engine::new(goal, out, threads, on_line);
     let outcome = run(goal, opts, &mut ev)?;
     let g = match grid_seeds {

@@ -110,8 +110,8 @@ pub fn designs_csv(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
                     .targets
                     .iter()
                     .zip(&t.targets)
-                    .map(|(g, c)| g.side.margin(c.hits as f64 / c.among.max(1) as f64))
-                    .fold(f64::INFINITY, f64::min),
+                    .map(|(g, c)| g.side.margin(c.hits as f64 / c.among as f64))
+                    .fold(f64::INFINITY, crate::search::worst),
             };
             let _ = write!(s, ",{}", num(obj));
         }
@@ -190,9 +190,15 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
             );
         }
         None => {
+            let not_run = o
+                .search
+                .designs
+                .iter()
+                .filter(|r| r.status == Status::NotRun)
+                .count();
             let _ = writeln!(
                 m,
-                "**No design found meets every target.** None of the {} design(s) certified on {} fresh seeds has every bound on the required side at {conf:.0} % confidence (family-wise over {} bound(s)); the search excluded {} of the {} designs it ran, each at family-wise {conf:.0} % confidence, and did not run {} (the surrogate ruled them out, which is not a certificate).\n",
+                "**No design found meets every target.** None of the {} design(s) certified on {} fresh seeds has every bound on the required side at {conf:.0} % confidence (family-wise over {} bound(s)); the search excluded {} of the {} designs it ran, each at family-wise {conf:.0} % confidence, and did not run {} ({} ruled out by the surrogate, which is not a certificate; {} proposed but cut off by the budget).\n",
                 o.certified.len(),
                 s.certify_seeds,
                 o.certified.len() * goal.targets.len().max(1),
@@ -202,11 +208,9 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
                     .filter(|r| r.status == Status::Excluded)
                     .count(),
                 o.search.designs.iter().filter(|r| r.seeds > 0).count(),
-                o.search
-                    .designs
-                    .iter()
-                    .filter(|r| r.status == Status::NotRun)
-                    .count(),
+                not_run,
+                not_run - o.search.cut_by_budget,
+                o.search.cut_by_budget,
             );
         }
     }
@@ -307,7 +311,9 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
         match sr.stop {
             crate::search::Stop::Decided =>
                 "every design was decided, at max_seeds, or ruled out by the surrogate",
-            crate::search::Stop::Budget => "the next round did not fit in the budget",
+            crate::search::Stop::Budget => {
+                "the budget ran out (the part of the next round that fit was run, the rest was not)"
+            }
         }
     );
     let _ = writeln!(
@@ -358,22 +364,36 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
         );
     }
     if let Some(g) = grid {
-        let (feasible, best) = grid_answer(goal, g);
-        let ans = o.answer().map(|a| a.design);
+        let (feasible, tied) = grid_answer(goal, g);
+        let best = tied.first().copied().unwrap_or(0);
+        // Compared by the classifier's labels on both sides: the grid has point estimates of
+        // the classifier's classes, not corrected ones.
+        let ans = o.answer_uncorrected().map(|a| a.design);
         let same = ans.is_some() == feasible;
-        let close = ans.map_or(!feasible, |a| goal.space.steps(a, best) <= 1);
+        let near = ans.map(|a| {
+            tied.iter()
+                .map(|&t| goal.space.steps(a, t))
+                .min()
+                .unwrap_or(usize::MAX)
+        });
         let _ = writeln!(
             m,
-            "\n## Against the full grid\n\nEvery design at {} seeds ({:.3e} bot-steps, measured): {} by point estimates, best design **{}**. The search's verdict is {}, and its answer is {} of the grid's best. The search and certification used {:.1} % of the grid's bot-steps.\n",
+            "\n## Against the full grid\n\nEvery design at {} seeds ({:.3e} bot-steps, measured in the same run): {} by point estimates of the classifier's labels; best design **{}**, with {} design(s) tied with it (95 % Wilson bounds overlapping the best's). The search's verdict by the same labels (uncorrected bounds) is **{}** ({}){}. The search and its certification used **{:.1} %** of the grid's bot-steps.\n",
             g.seeds,
             g.bot_steps as f64,
             if feasible { "feasible" } else { "infeasible" },
             goal.space.label(best),
+            tied.len(),
             if same { "the same" } else { "different" },
-            if close {
-                "within one grid step"
-            } else {
-                "more than one grid step away"
+            match ans {
+                Some(a) => format!("answer {}", goal.space.label(a)),
+                None => "no design".into(),
+            },
+            match near {
+                Some(0) => ", one of the grid's tied best designs".to_string(),
+                Some(1) => ", within one grid step of a tied best design".to_string(),
+                Some(k) => format!(", {k} grid steps from the nearest tied best design"),
+                None => String::new(),
             },
             100.0 * total as f64 / g.bot_steps.max(1) as f64
         );

@@ -231,6 +231,9 @@ pub struct Search {
     pub stop: Stop,
     /// The racing level (per test).
     pub alpha_race: f64,
+    /// Designs never run that the surrogate proposed but the budget cut off (the rest of the
+    /// never-run designs it ruled out).
+    pub cut_by_budget: usize,
     /// Designs to certify, best first.
     pub candidates: Vec<usize>,
 }
@@ -247,6 +250,16 @@ pub fn wilson(k: f64, n: f64, z: f64) -> (f64, f64) {
     let centre = (p + z2 / (2.0 * n)) / denom;
     let half = z / denom * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).max(0.0).sqrt();
     ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// The smaller of two margins, a NaN (a target with no runs to count) counting as the worst:
+/// a design cannot meet a target nobody measured.
+pub fn worst(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NEG_INFINITY
+    } else {
+        a.min(b)
+    }
 }
 
 /// Tests the search can make per target and design: one per doubling of seeds.
@@ -288,8 +301,8 @@ fn objective(goal: &Goal, t: &Tally, z: f64) -> (f64, f64, f64) {
                     Side::Above(_) => (g.side.margin(lo), g.side.margin(hi)),
                     Side::Below(_) => (g.side.margin(hi), g.side.margin(lo)),
                 };
-                let e = if p.is_nan() { 0.0 } else { g.side.margin(p) };
-                (acc.0.min(e), acc.1.min(a), acc.2.min(b))
+                let e = g.side.margin(p);
+                (worst(acc.0, e), worst(acc.1, a), worst(acc.2, b))
             },
         ),
         Objective::Mean { .. } => {
@@ -464,6 +477,7 @@ pub fn search(goal: &Goal, ev: &mut dyn Evaluator, budget: u64) -> Result<Search
         .collect();
     let mut rounds = Vec::new();
     let mut spent = 0u64;
+    let mut cut_by_budget;
     let stop = loop {
         // Keep the prefix of the plan that fits.
         let mut cost = 0u64;
@@ -476,6 +490,11 @@ pub fn search(goal: &Goal, ev: &mut dyn Evaluator, budget: u64) -> Result<Search
             cost += c;
             keep.push((d, extra));
         }
+        // What the budget cuts off of designs never run (the rest of the plan, after `keep`).
+        cut_by_budget = plan[keep.len()..]
+            .iter()
+            .filter(|(d, _)| recs[*d].seeds == 0)
+            .count();
         if keep.is_empty() {
             break if plan.is_empty() {
                 Stop::Decided
@@ -556,6 +575,7 @@ pub fn search(goal: &Goal, ev: &mut dyn Evaluator, budget: u64) -> Result<Search
         bot_steps: spent,
         stop,
         alpha_race: alpha,
+        cut_by_budget,
         candidates,
     })
 }
@@ -589,7 +609,7 @@ fn candidates(goal: &Goal, recs: &[Record]) -> Vec<usize> {
                         g.side.margin(c.hits as f64 / c.among as f64)
                     }
                 })
-                .fold(f64::INFINITY, f64::min)
+                .fold(f64::INFINITY, worst)
         };
         alive = (0..recs.len()).filter(|&d| recs[d].seeds > 0).collect();
         alive.sort_by(|&a, &b| margin(b).total_cmp(&margin(a)).then(a.cmp(&b)));

@@ -117,7 +117,14 @@ impl Space {
         self.coords(a)
             .iter()
             .zip(self.coords(b))
-            .map(|(x, y)| x.abs_diff(y))
+            .zip(&self.params)
+            .map(|((x, y), p)| {
+                if p.numeric {
+                    x.abs_diff(y)
+                } else {
+                    usize::from(*x != y)
+                }
+            })
             .max()
             .unwrap_or(0)
     }

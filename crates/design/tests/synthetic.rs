@@ -62,6 +62,7 @@ fn certified_bounds_hold_and_the_optimum_is_found() {
         let opts = Options {
             budget: grid / 5,
             error_model: None,
+            code_version: String::new(),
         };
         let o = run(&g, &opts, &mut ev).expect("search");
         spent += (o.search.bot_steps + o.certify_bot_steps) as f64 / grid as f64;
@@ -118,6 +119,7 @@ fn an_infeasible_goal_is_answered_no_design() {
         let opts = Options {
             budget: g.space.len() as u64 * 200,
             error_model: None,
+            code_version: String::new(),
         };
         let o = run(&g, &opts, &mut ev).expect("search");
         if o.answer().is_none() {
