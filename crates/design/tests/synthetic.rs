@@ -32,15 +32,15 @@ maximize = "hit"
     )
 }
 
-/// p(design): a Gaussian bump of height `peak`, 3 grid steps wide, at (theta_c 12, alpha_s 5)
-/// in grid coordinates (alpha_s is the first parameter in path order).
-fn model(g: &goal::Goal, peak: f64) -> (Synthetic, usize) {
+/// p(design): a Gaussian bump of height `peak` and width `width` grid steps at (theta_c 12,
+/// alpha_s 5) in grid coordinates (alpha_s is the first parameter in path order).
+fn model(g: &goal::Goal, peak: f64, width: f64) -> (Synthetic, usize) {
     let (i0, j0) = (5usize, 12usize);
     let p = (0..g.space.len())
         .map(|d| {
             let c = g.space.coords(d);
             let r2 = (c[0] as f64 - i0 as f64).powi(2) + (c[1] as f64 - j0 as f64).powi(2);
-            vec![peak * (-r2 / 18.0).exp()]
+            vec![peak * (-r2 / (2.0 * width * width)).exp()]
         })
         .collect();
     (Synthetic { p, cost: 1 }, g.space.index(&[i0, j0]))
@@ -50,6 +50,16 @@ const SEARCHES: u64 = 1000;
 
 #[test]
 fn certified_bounds_hold_and_the_optimum_is_found() {
+    searches(3.0);
+}
+
+/// A bump half as wide: the optimum falls between the first round's designs.
+#[test]
+fn a_narrow_optimum_is_found_too() {
+    searches(1.5);
+}
+
+fn searches(width: f64) {
     let mut misses = 0u64;
     let mut near = 0u64;
     let mut gap = 0.0;
@@ -57,7 +67,7 @@ fn certified_bounds_hold_and_the_optimum_is_found() {
     let mut spent = 0.0;
     for seed in 0..SEARCHES {
         let g = goal::parse(&goal_text(0.7, seed), Path::new("synthetic.toml")).expect("goal");
-        let (mut ev, best) = model(&g, 0.9);
+        let (mut ev, best) = model(&g, 0.9, width);
         let grid = g.space.len() as u64 * 1000;
         let opts = Options {
             budget: grid / 5,
@@ -105,7 +115,7 @@ fn certified_bounds_hold_and_the_optimum_is_found() {
     let mean_spent = spent / SEARCHES as f64;
     assert!(mean_spent <= 0.2, "mean cost {mean_spent} of the grid");
     println!(
-        "misses {misses} ({rate:.3}), p = {p_value:.3}; mean gap {mean_gap:.4}; near {near}; mean cost {:.1} % of the grid",
+        "width {width}: misses {misses} ({rate:.3}), p = {p_value:.3}; mean gap {mean_gap:.4}; near {near}; mean cost {:.1} % of the grid",
         100.0 * mean_spent
     );
 }
@@ -115,7 +125,7 @@ fn an_infeasible_goal_is_answered_no_design() {
     let mut none = 0u64;
     for seed in 0..SEARCHES {
         let g = goal::parse(&goal_text(0.7, seed), Path::new("synthetic.toml")).expect("goal");
-        let (mut ev, _) = model(&g, 0.6);
+        let (mut ev, _) = model(&g, 0.6, 3.0);
         let opts = Options {
             budget: g.space.len() as u64 * 200,
             error_model: None,
