@@ -97,12 +97,14 @@ pub fn run(a: DesignArgs) -> Result<(), String> {
 }
 
 /// The `design` stage: inputs the goal file, then optionally the error model; output the
-/// report directory; `budget = N` (bot-steps) in the stage or its profile.
+/// report directory; `budget = N` (bot-steps) in the stage or its profile, and optionally
+/// `grid = SEEDS` (also run every design at SEEDS seeds and compare).
 pub fn stage(
     st: &Stage,
     ins: &[PathBuf],
     outs: &[PathBuf],
     budget_param: Option<&toml::Value>,
+    grid_param: Option<&toml::Value>,
 ) -> Result<(), String> {
     let goal = ins.first().ok_or_else(|| {
         format!(
@@ -127,5 +129,15 @@ pub fn stage(
         Some(p) => Some(ErrorModel::read(p).map_err(|e| e.to_string())?),
         None => None,
     };
-    go(goal, budget(b)?, out, None, m, None)
+    let grid = match grid_param {
+        None => None,
+        Some(toml::Value::Integer(v)) if *v >= 1 => Some(*v as u64),
+        Some(v) => {
+            return Err(format!(
+                "stage \"{}\" (design): `grid` must be a seed count >= 1, found {v}",
+                st.name
+            ));
+        }
+    };
+    go(goal, budget(b)?, out, None, m, grid)
 }

@@ -252,6 +252,7 @@ pub(crate) fn run_stage(
             ins,
             outs,
             param(st, profile_name, profile, "budget").as_ref(),
+            param(st, profile_name, profile, "grid").as_ref(),
         ),
         other => Err(format!(
             "stage \"{}\": unknown kind \"{other}\"; known: ensemble, accuracy, analyze, figure, index, claims, movie, design",

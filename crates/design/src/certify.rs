@@ -40,6 +40,9 @@ pub struct Certified {
     pub targets: Vec<Bound>,
     /// Objective estimate and its one-sided lower bound (`Mean` and `Probability` objectives).
     pub objective: (f64, f64),
+    /// The objective's estimate by the classifier's labels, uncorrected: what breaks a tie of
+    /// corrected estimates (a correction can push several designs to the same 1.0).
+    pub objective_raw: f64,
     /// Every target met (by the corrected bound where there is one).
     pub meets: bool,
     /// Every target met by the classifier's own labels, uncorrected.
@@ -117,8 +120,19 @@ pub fn certify(
                     (e, lo)
                 }
             };
+            let objective_raw = match &goal.objective {
+                Objective::Probability(j) => targets[*j].p,
+                Objective::Mean { .. } => objective.0,
+                Objective::Margin => goal
+                    .targets
+                    .iter()
+                    .zip(&targets)
+                    .map(|(g, b)| g.side.margin(b.p))
+                    .fold(f64::INFINITY, worst),
+            };
             Certified {
                 design: d,
+                objective_raw,
                 meets: targets.iter().all(|b| b.meets),
                 meets_raw: targets.iter().all(|b| b.meets_raw),
                 targets,

@@ -81,6 +81,7 @@ impl Outcome {
             a.objective
                 .0
                 .total_cmp(&b.objective.0)
+                .then(a.objective_raw.total_cmp(&b.objective_raw))
                 .then(b.design.cmp(&a.design))
         })
     }
@@ -92,9 +93,8 @@ impl Outcome {
             .iter()
             .filter(|c| c.meets_raw)
             .max_by(|a, b| {
-                a.objective
-                    .0
-                    .total_cmp(&b.objective.0)
+                a.objective_raw
+                    .total_cmp(&b.objective_raw)
                     .then(b.design.cmp(&a.design))
             })
     }

@@ -178,6 +178,16 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
     let _ = writeln!(m, "Goal file: `{}`.\n", goal.file.display());
     m.push_str("## Answer\n\n");
     match o.answer() {
+        Some(a) if goal.targets.is_empty() => {
+            let _ = writeln!(
+                m,
+                "**{}** has the largest objective estimate of the {} design(s) certified on {} fresh seeds (each objective's one-sided bound at {conf:.0} % confidence, family-wise, {:.2e} each). The designs are not ranked with a certificate: compare the bounds.\n",
+                goal.space.label(a.design),
+                o.certified.len(),
+                s.certify_seeds,
+                o.certify_level
+            );
+        }
         Some(a) => {
             let _ = writeln!(
                 m,
@@ -287,7 +297,8 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
             t.why
         );
     }
-    let _ = writeln!(m, "- Objective: maximise {}.\n", objective_words(goal));
+    let _ = writeln!(m, "- Objective: maximise {}.", objective_words(goal));
+    m.push('\n');
     m.push_str("## How it was found\n\n");
     let sr = &o.search;
     let run = sr.designs.iter().filter(|r| r.seeds > 0).count();

@@ -478,6 +478,7 @@ pub fn search(goal: &Goal, ev: &mut dyn Evaluator, budget: u64) -> Result<Search
     let mut rounds = Vec::new();
     let mut spent = 0u64;
     let mut cut_by_budget;
+    let mut screened_all = false;
     let stop = loop {
         // Keep the prefix of the plan that fits.
         let mut cost = 0u64;
@@ -564,6 +565,17 @@ pub fn search(goal: &Goal, ev: &mut dyn Evaluator, budget: u64) -> Result<Search
             .map(|&(d, _)| (d, recs[d].seeds.min(s.max_seeds - recs[d].seeds)))
             .chain(explore.iter().map(|&(u, _)| (u, s.initial_seeds)))
             .collect();
+        // No design met and nothing left to try: screen the designs the surrogate ruled out
+        // too, once, so "no design meets this" rests on every design's own runs and not only
+        // on the designs the search happened to run.
+        let none_left = !recs.iter().any(|r| r.status == Status::Met);
+        if plan.is_empty() && none_left && !screened_all {
+            screened_all = true;
+            plan = (0..nd)
+                .filter(|&u| recs[u].status == Status::NotRun)
+                .map(|u| (u, s.initial_seeds))
+                .collect();
+        }
         if plan.is_empty() {
             break Stop::Decided;
         }

@@ -135,8 +135,13 @@ fn an_infeasible_goal_is_answered_no_design() {
         if o.answer().is_none() {
             none += 1;
         }
-        // The nearest designs are certified and bounded even so.
+        // The nearest designs are certified and bounded even so, and with no design met
+        // the rest of the space is screened too: the answer covers every design.
         assert!(!o.certified.is_empty());
+        assert!(
+            o.search.designs.iter().all(|r| r.seeds > 0),
+            "search {seed} left designs unrun"
+        );
     }
     // A "meets" needs a 95 %-level bound above 0.7 for a design whose truth is at most 0.6.
     assert!(
