@@ -429,6 +429,7 @@ pub fn figure(goal: &Goal, o: &Outcome, out: &Path) -> Result<(), Error> {
     };
     let classes = [
         "certified",
+        "certified uncorrected only",
         "met",
         "open",
         "beaten",
@@ -440,13 +441,16 @@ pub fn figure(goal: &Goal, o: &Outcome, out: &Path) -> Result<(), Error> {
         if o.certified.iter().any(|c| c.design == d && c.meets) {
             return 0;
         }
+        if o.certified.iter().any(|c| c.design == d && c.meets_raw) {
+            return 1;
+        }
         match o.search.designs[d].status {
-            Status::Met => 1,
-            Status::Open => 2,
-            Status::Beaten => 3,
-            Status::Excluded => 4,
-            Status::NotRun => 5,
-            Status::Invalid => 6,
+            Status::Met => 2,
+            Status::Open => 3,
+            Status::Beaten => 4,
+            Status::Excluded => 5,
+            Status::NotRun => 6,
+            Status::Invalid => 7,
         }
     };
     let (px, py) = (&goal.space.params[kx], &goal.space.params[ky]);
@@ -472,9 +476,12 @@ pub fn figure(goal: &Goal, o: &Outcome, out: &Path) -> Result<(), Error> {
     let plot = Plot::PhaseDiagram(PhaseDiagram {
         title: format!(
             "{}: what the search concluded{}",
-            goal.description,
+            goal.file.file_stem().map_or_else(
+                || goal.description.clone(),
+                |f| f.to_string_lossy().into_owned()
+            ),
             if others {
-                " (best over the other parameters)"
+                " (the best over the other parameters)"
             } else {
                 ""
             }

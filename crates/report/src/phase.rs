@@ -1,6 +1,7 @@
 //! Phase diagram over a grid of two parameters (theta_c, alpha_s) where each cell shows the whole
 //! class distribution, not only the dominant class: the cell is one bar stacked from the class
 //! probabilities (bottom to top, in class order), with the dominant probability written on it.
+//! A diagram whose every cell holds one class is drawn as a map of classes, without numbers.
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -164,7 +165,14 @@ impl Draw for PhaseDiagram {
         let (pw, ph) = chart.plotting_area().dim_in_pixel();
         let cell_px = (pw as f64 / nx, ph as f64 / ny);
         let text_size = m.annotation().min(cell_px.1 * 0.35);
-        let show_text = text_width("0.00", text_size) < 0.8 * cell_px.0 && text_size >= m.px(7.0);
+        // A map of classes (every cell one class, as a design search's conclusions) has no
+        // proportions to read: no numbers, and a legend note that says so.
+        let one_class = self
+            .cells
+            .iter()
+            .all(|c| c.probabilities.iter().filter(|p| **p > 0.0).count() == 1);
+        let show_text =
+            !one_class && text_width("0.00", text_size) < 0.8 * cell_px.0 && text_size >= m.px(7.0);
         let pad = 0.04;
         for c in &self.cells {
             let (Some(i), Some(j)) = (index_of(&xs, c.x), index_of(&ys, c.y)) else {
@@ -217,7 +225,13 @@ impl Draw for PhaseDiagram {
         }
         // The number line of the legend only where numbers were drawn (cells too small for them
         // show the bars alone).
-        let shown = if show_text { &note[..] } else { &note[..1] };
+        let shown: &[&str] = if one_class {
+            &["cell: its one class"]
+        } else if show_text {
+            &note[..]
+        } else {
+            &note[..1]
+        };
         draw_class_legend(&legend_area, &self.classes, shown, m)?;
         Ok(())
     }
