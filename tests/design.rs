@@ -39,6 +39,12 @@ id = "blocks"
 event = ["gap_outcome == blocked"]
 above = 0.5
 why = "CI-sized"
+
+[[target]]
+id = "angle"
+value = "v_angle_end_deg"
+above = 10
+why = "a mean target: the V angle at the end of the run (every run's is above 10 degrees)"
 "#,
         scene.display()
     );
@@ -79,9 +85,12 @@ fn design_runs_resumes_and_is_thread_count_independent() {
     let csv = read(&one.join("designs.csv"));
     assert_eq!(csv.lines().count(), 1 + 4, "{csv}");
     assert!(
-        csv.lines().next().is_some_and(|h| h.contains("blocks_p")),
+        csv.lines()
+            .next()
+            .is_some_and(|h| h.contains("blocks_p") && h.contains("angle_p")),
         "{csv}"
     );
+    assert!(md.contains("mean(`v_angle_end_deg`"), "{md}");
     for f in ["design.png", "design.svg", "certified.csv"] {
         assert!(one.join(f).exists(), "{f}");
     }

@@ -80,6 +80,9 @@ pub fn certify(
                 .zip(&t.targets)
                 .enumerate()
                 .map(|(j, (g, c))| {
+                    if g.mean.is_some() {
+                        return mean_bound(g.side, c, level);
+                    }
                     bound(
                         g.side,
                         c,
@@ -92,6 +95,13 @@ pub fn certify(
                 .collect();
             let objective = match &goal.objective {
                 // The corrected value where the claims layer corrects the target, as its verdict.
+                Objective::Probability(j) if goal.targets[*j].mean.is_some() => {
+                    let b = &targets[*j];
+                    (
+                        b.p,
+                        mean_bound(Side::Above(0.0), &t.targets[*j], level).bound,
+                    )
+                }
                 Objective::Probability(j) => {
                     let b = &targets[*j];
                     let lower = match goal.targets[*j].side {
@@ -141,6 +151,32 @@ pub fn certify(
             }
         })
         .collect()
+}
+
+/// A mean target's one-sided normal bound (mean -/+ z se; -inf/+inf below two values): `p` is
+/// the mean, `among` the runs with a value, `hits` 0.
+fn mean_bound(side: Side, c: &Count, level: f64) -> Bound {
+    let (m, se) = c.moments.mean_se();
+    let z = linkbots_stats::normal_quantile(1.0 - level);
+    let b = match (side, se.is_finite()) {
+        (Side::Above(_), true) => m - z * se,
+        (Side::Below(_), true) => m + z * se,
+        (Side::Above(_), false) => f64::NEG_INFINITY,
+        (Side::Below(_), false) => f64::INFINITY,
+    };
+    let meets = match side {
+        Side::Above(t) => b >= t,
+        Side::Below(t) => b <= t,
+    };
+    Bound {
+        among: c.among,
+        hits: 0,
+        p: m,
+        bound: b,
+        corrected: None,
+        meets,
+        meets_raw: meets,
+    }
 }
 
 fn bound(

@@ -197,6 +197,17 @@ impl Evaluator for Engine<'_> {
                         let st = &g.targets[j].statement;
                         let (among, hit) = st.classify(get);
                         let c: &mut Count = &mut t.targets[j];
+                        // A mean target counts the runs with a finite value of its column.
+                        if let Some(column) = &g.targets[j].mean {
+                            if among
+                                && let Ok(x) = get(column).parse::<f64>()
+                                && x.is_finite()
+                            {
+                                c.among += 1;
+                                c.moments.add(x);
+                            }
+                            continue;
+                        }
                         if among {
                             c.among += 1;
                             c.hits += hit as u64;
@@ -237,6 +248,10 @@ fn write_tally(path: &Path, fp: &str, batch: &Batch, tallies: &[Tally]) -> Resul
         for (j, c) in t.targets.iter().enumerate() {
             let cells: Vec<String> = c.cells.iter().map(|(k, v)| format!("{k}={v}")).collect();
             let _ = writeln!(s, "t {d} {j} {} {} {}", c.among, c.hits, cells.join(";"));
+            if c.moments.n > 0 {
+                let m = c.moments;
+                let _ = writeln!(s, "v {d} {j} {} {:?} {:?}", m.n, m.sum, m.sum2);
+            }
         }
         let m: Moments = t.moments;
         let _ = writeln!(s, "m {d} {} {:?} {:?}", m.n, m.sum, m.sum2);
@@ -306,6 +321,31 @@ fn read_tally(path: &Path, fp: &str, batch: &Batch, targets: usize) -> Result<Ve
                     c.cells.insert(k.to_string(), num(v)?);
                 }
             }
+            // A mean target's values (only where it has some).
+            ["v", d, j, n, sum, sum2] => {
+                let i = slot(d)?;
+                let j: usize = j
+                    .parse()
+                    .map_err(|_| bad(format!("bad target in \"{line}\"")))?;
+                let fl = |s: &str| {
+                    s.parse::<f64>()
+                        .map_err(|_| bad(format!("bad number in \"{line}\"")))
+                };
+                let c = out[i]
+                    .targets
+                    .get_mut(j)
+                    .ok_or_else(|| bad(format!("target {j} out of range")))?;
+                if c.moments.n > 0 {
+                    return Err(bad(format!(
+                        "design {d} target {j}'s values are given twice"
+                    )));
+                }
+                c.moments = Moments {
+                    n: num(n)?,
+                    sum: fl(sum)?,
+                    sum2: fl(sum2)?,
+                };
+            }
             ["m", d, n, sum, sum2] => {
                 let i = slot(d)?;
                 if std::mem::replace(&mut seen_m[i], true) {
@@ -353,7 +393,12 @@ mod tests {
             among: 15,
             hits: 4,
             cells: [("blocked".to_string(), 4), ("slid away".to_string(), 11)].into(),
+            moments: Moments::default(),
         };
+        // A mean target's values travel as a `v` line.
+        t.targets[1].among = 2;
+        t.targets[1].moments.add(2.5);
+        t.targets[1].moments.add(0.1);
         t.moments.add(0.1);
         t.moments.add(1.0 / 3.0);
         let tallies = vec![t, Tally::empty(2)];

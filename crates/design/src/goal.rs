@@ -43,15 +43,19 @@ pub struct SceneSpec {
     pub events: Option<Table>,
 }
 
-/// One target: a probability of an event among runs of a scene, above or below a threshold.
+/// One target: a probability of an event among runs of a scene, or the mean of a runs column
+/// over them, above or below a threshold.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Target {
     /// Its id.
     pub id: String,
     /// Index into [`Goal::scenes`].
     pub scene: usize,
-    /// The event and its denominator, in the claims' condition language.
+    /// The event and its denominator, in the claims' condition language (a mean target's
+    /// event is empty: its runs are those meeting `among`).
     pub statement: RunStatement,
+    /// For a mean target, the runs column averaged (`value = "channel_speed"`).
+    pub mean: Option<String>,
     /// The required side of the threshold.
     pub side: Side,
     /// How the threshold reads the task's words.
@@ -504,10 +508,15 @@ fn parse_targets(
             return Err(err(&format!("target[{i}]"), "expected a table".into()));
         };
         for k in t.keys() {
-            if !["id", "scene", "event", "among", "above", "below", "why"].contains(&k.as_str()) {
+            if ![
+                "id", "scene", "event", "value", "among", "above", "below", "why",
+            ]
+            .contains(&k.as_str())
+            {
                 return Err(err(
                     &f(k),
-                    "unknown key; allowed: id, scene, event, among, above, below, why".into(),
+                    "unknown key; allowed: id, scene, event or value, among, above, below, why"
+                        .into(),
                 ));
             }
         }
@@ -524,12 +533,40 @@ fn parse_targets(
         // Each list on its own first, so an error names the list it is in.
         RunStatement::parse(&["status == 0".to_string()], among.as_deref())
             .map_err(|p| err(&f("among"), p))?;
-        let statement =
-            RunStatement::parse(&event, among.as_deref()).map_err(|p| err(&f("event"), p))?;
+        let mean = match t.get("value") {
+            None => None,
+            Some(Value::String(c)) if !c.is_empty() && event.is_empty() => Some(c.clone()),
+            Some(Value::String(_)) => {
+                return Err(err(
+                    &f("value"),
+                    "a target has an event (a probability) or a value (a mean), not both".into(),
+                ));
+            }
+            Some(v) => {
+                return Err(err(
+                    &f("value"),
+                    format!("expected a runs column name, found {v}"),
+                ));
+            }
+        };
+        let statement = if mean.is_some() {
+            let mut s = RunStatement::parse(&["status == 0".to_string()], among.as_deref())
+                .map_err(|p| err(&f("among"), p))?;
+            s.event.clear();
+            s
+        } else {
+            RunStatement::parse(&event, among.as_deref()).map_err(|p| err(&f("event"), p))?
+        };
+        // A probability's threshold lies in [0, 1]; a mean's is any finite number.
         let prob = |k: &str| match t.get(k) {
             None => Ok(None),
+            Some(Value::Float(x)) if mean.is_some() && x.is_finite() => Ok(Some(*x)),
+            Some(Value::Integer(x)) if mean.is_some() => Ok(Some(*x as f64)),
             Some(Value::Float(x)) if (0.0..=1.0).contains(x) => Ok(Some(*x)),
             Some(Value::Integer(x)) if (0..=1).contains(x) => Ok(Some(*x as f64)),
+            Some(v) if mean.is_some() => {
+                Err(err(&f(k), format!("expected a finite number, found {v}")))
+            }
             Some(v) => Err(err(
                 &f(k),
                 format!("expected a probability in [0, 1], found {v}"),
@@ -558,6 +595,7 @@ fn parse_targets(
             id,
             scene,
             statement,
+            mean,
             side,
             why,
         });
@@ -669,5 +707,21 @@ why = "the paper's blocker"
         assert!(bad("gap_outcome == blocked", "gap_outcome blocked").contains("target[0].event"));
         assert!(bad("linkbot.0.n = 15", "linkbot.0.n = 9").contains("paper"));
         assert!(bad("description", "descr").starts_with("g.toml: descr: unknown key"));
+        // A mean target: any finite threshold, no event.
+        let mean = GOAL.replace(
+            "event = [\"gap_outcome == blocked\"]\nabove = 0.9",
+            "value = \"channel_speed\"\nabove = 6.5",
+        );
+        let g = parse(&mean, Path::new("g.toml")).expect("mean target");
+        assert_eq!(g.targets[0].mean.as_deref(), Some("channel_speed"));
+        assert_eq!(g.targets[0].side, Side::Above(6.5));
+        assert!(g.targets[0].statement.event.is_empty());
+        let both = mean.replace("value = ", "event = [\"gait == translation\"]\nvalue = ");
+        let e = parse(&both, Path::new("g.toml")).expect_err("both");
+        assert!(
+            e.to_string()
+                .contains("target[0].value: a target has an event"),
+            "{e}"
+        );
     }
 }

@@ -237,14 +237,7 @@ pub fn grid(goal: &Goal, seeds: u64, ev: &mut dyn Evaluator) -> Result<Grid, Err
 /// pass in every run), best first. When none meets, the designs nearest to meeting instead.
 pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, Vec<usize>) {
     const Z: f64 = 1.96;
-    let p = |t: &Tally, j: usize| {
-        let c = &t.targets[j];
-        if c.among == 0 {
-            f64::NAN
-        } else {
-            c.hits as f64 / c.among as f64
-        }
-    };
+    let p = |t: &Tally, j: usize| search::target_interval(&goal.targets[j], &t.targets[j], Z).0;
     let margin = |t: &Tally| {
         goal.targets
             .iter()
@@ -253,16 +246,13 @@ pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, Vec<usize>) {
             .fold(f64::INFINITY, search::worst)
     };
     // (estimate, lo, hi) of what is maximised.
-    let prob = |c: &search::Count| {
-        let (lo, hi) = search::wilson(c.hits as f64, c.among as f64, Z);
-        (c.hits as f64 / c.among.max(1) as f64, lo, hi)
-    };
+    let prob = |g: &goal::Target, c: &search::Count| search::target_interval(g, c, Z);
     let bounds = |t: &Tally, by_margin: bool| -> (f64, f64, f64) {
         if by_margin {
             return bounds_margin(goal, t, &prob);
         }
         match &goal.objective {
-            goal::Objective::Probability(j) => prob(&t.targets[*j]),
+            goal::Objective::Probability(j) => prob(&goal.targets[*j], &t.targets[*j]),
             goal::Objective::Mean { .. } => {
                 let (m, se) = t.moments.mean_se();
                 (m, m - Z * se, m + Z * se)
@@ -307,12 +297,12 @@ pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, Vec<usize>) {
 fn bounds_margin(
     goal: &Goal,
     t: &Tally,
-    prob: &dyn Fn(&search::Count) -> (f64, f64, f64),
+    prob: &dyn Fn(&goal::Target, &search::Count) -> (f64, f64, f64),
 ) -> (f64, f64, f64) {
     goal.targets.iter().zip(&t.targets).fold(
         (f64::INFINITY, f64::INFINITY, f64::INFINITY),
         |acc, (x, c)| {
-            let (e, lo, hi) = prob(c);
+            let (e, lo, hi) = prob(x, c);
             let (a, b) = match x.side {
                 linkbots_claims::runs::Side::Above(_) => (x.side.margin(lo), x.side.margin(hi)),
                 linkbots_claims::runs::Side::Below(_) => (x.side.margin(hi), x.side.margin(lo)),

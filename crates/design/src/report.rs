@@ -18,6 +18,11 @@ fn write_file(path: &Path, text: &str) -> Result<(), Error> {
     std::fs::rename(&part, path).map_err(io(path, "renaming"))
 }
 
+/// A target's estimate: the share of hits, or the mean (NaN without runs).
+fn estimate(g: &crate::goal::Target, c: &crate::search::Count) -> f64 {
+    crate::search::target_interval(g, c, 0.0).0
+}
+
 fn num(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.4}")
@@ -71,13 +76,9 @@ pub fn designs_csv(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
         }
         let rounds: Vec<String> = r.rounds.iter().map(|x| x.to_string()).collect();
         let _ = write!(s, ",{},{},{}", r.status.word(), r.seeds, rounds.join(" "));
-        for (j, c) in r.tally.targets.iter().enumerate() {
+        for (j, (g, c)) in goal.targets.iter().zip(&r.tally.targets).enumerate() {
             let (lo, hi) = r.bounds.get(j).copied().unwrap_or((f64::NAN, f64::NAN));
-            let p = if c.among == 0 {
-                f64::NAN
-            } else {
-                c.hits as f64 / c.among as f64
-            };
+            let p = estimate(g, c);
             let _ = write!(
                 s,
                 ",{},{},{},{},{}",
@@ -92,25 +93,17 @@ pub fn designs_csv(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
         let _ = write!(s, ",{},{},{}", num(e), num(lo), num(hi));
         if let Some(g) = grid {
             let t = &g.tallies[d];
-            for c in &t.targets {
-                let p = if c.among == 0 {
-                    f64::NAN
-                } else {
-                    c.hits as f64 / c.among as f64
-                };
-                let _ = write!(s, ",{},{}", c.among, num(p));
+            for (g, c) in goal.targets.iter().zip(&t.targets) {
+                let _ = write!(s, ",{},{}", c.among, num(estimate(g, c)));
             }
             let obj = match &goal.objective {
                 Objective::Mean { .. } => t.moments.mean_se().0,
-                Objective::Probability(j) => {
-                    let c = &t.targets[*j];
-                    c.hits as f64 / c.among.max(1) as f64
-                }
+                Objective::Probability(j) => estimate(&goal.targets[*j], &t.targets[*j]),
                 Objective::Margin => goal
                     .targets
                     .iter()
                     .zip(&t.targets)
-                    .map(|(g, c)| g.side.margin(c.hits as f64 / c.among as f64))
+                    .map(|(g, c)| g.side.margin(estimate(g, c)))
                     .fold(f64::INFINITY, crate::search::worst),
             };
             let _ = write!(s, ",{}", num(obj));
@@ -240,8 +233,12 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
             goal.space.label(c.design),
             if c.paper { " (the paper's)" } else { "" }
         );
-        for b in &c.targets {
-            let _ = write!(m, "{} of {} = {:.3}, {:.3}", b.hits, b.among, b.p, b.bound);
+        for (g, b) in goal.targets.iter().zip(&c.targets) {
+            if g.mean.is_some() {
+                let _ = write!(m, "mean of {} = {:.3}, {:.3}", b.among, b.p, b.bound);
+            } else {
+                let _ = write!(m, "{} of {} = {:.3}, {:.3}", b.hits, b.among, b.p, b.bound);
+            }
             if let Some((p, bd)) = b.corrected {
                 let _ = write!(m, "; corrected {p:.3}, {bd:.3}");
             }
@@ -288,10 +285,13 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
             .collect();
         let _ = writeln!(
             m,
-            "- `{}` (scene `{}`): P({} among {}) {}. {}",
+            "- `{}` (scene `{}`): {} among {}) {}. {}",
             t.id,
             goal.scenes[t.scene].name,
-            ev.join(" and "),
+            match &t.mean {
+                Some(col) => format!("mean(`{col}`"),
+                None => format!("P({}", ev.join(" and ")),
+            },
             among.join(" and "),
             side_word(t.side),
             t.why

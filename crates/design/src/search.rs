@@ -23,7 +23,7 @@
 //! the same decisions, at any thread count.
 
 use crate::error::Error;
-use crate::goal::{Goal, Objective};
+use crate::goal::{Goal, Objective, Target};
 use crate::space::Space;
 use linkbots_claims::runs::Side;
 use std::collections::BTreeMap;
@@ -38,6 +38,8 @@ pub struct Count {
     /// Runs in the denominator by the cell of the event's column, when the event is one
     /// condition (what the classifier correction needs).
     pub cells: BTreeMap<String, u64>,
+    /// A mean target's values (its `among` counts the runs with a finite value).
+    pub moments: Moments,
 }
 
 /// Running moments of the objective's column.
@@ -97,6 +99,9 @@ impl Tally {
         for (a, b) in self.targets.iter_mut().zip(&o.targets) {
             a.among += b.among;
             a.hits += b.hits;
+            a.moments.n += b.moments.n;
+            a.moments.sum += b.moments.sum;
+            a.moments.sum2 += b.moments.sum2;
             for (k, v) in &b.cells {
                 *a.cells.entry(k.clone()).or_default() += v;
             }
@@ -280,23 +285,42 @@ pub fn alpha_race(goal: &Goal) -> f64 {
     (1.0 - goal.settings.confidence) / (goal.space.len() as f64 * m * looks(goal) as f64)
 }
 
+/// A target's (estimate, lo, hi) at quantile `z`: a probability with its Wilson interval, or
+/// a mean with mean +- z se (unbounded below two values). The estimate is NaN without runs.
+pub fn target_interval(g: &Target, c: &Count, z: f64) -> (f64, f64, f64) {
+    if g.mean.is_some() {
+        return mean_interval(&c.moments, z);
+    }
+    let (lo, hi) = wilson(c.hits as f64, c.among as f64, z);
+    let p = if c.among == 0 {
+        f64::NAN
+    } else {
+        c.hits as f64 / c.among as f64
+    };
+    (p, lo, hi)
+}
+
+/// Mean +- z se; (NaN, -inf, inf) without values, unbounded with one.
+fn mean_interval(m: &Moments, z: f64) -> (f64, f64, f64) {
+    let (mean, se) = m.mean_se();
+    if mean.is_nan() {
+        (f64::NAN, f64::NEG_INFINITY, f64::INFINITY)
+    } else if se.is_nan() {
+        (mean, f64::NEG_INFINITY, f64::INFINITY)
+    } else {
+        (mean, mean - z * se, mean + z * se)
+    }
+}
+
 /// Objective (estimate, lo, hi) of a design's tally, bounds at quantile `z`.
 fn objective(goal: &Goal, t: &Tally, z: f64) -> (f64, f64, f64) {
-    let prob = |c: &Count| {
-        let (lo, hi) = wilson(c.hits as f64, c.among as f64, z);
-        let p = if c.among == 0 {
-            f64::NAN
-        } else {
-            c.hits as f64 / c.among as f64
-        };
-        (p, lo, hi)
-    };
+    let prob = |(g, c): (&Target, &Count)| target_interval(g, c, z);
     match &goal.objective {
-        Objective::Probability(j) => prob(&t.targets[*j]),
+        Objective::Probability(j) => prob((&goal.targets[*j], &t.targets[*j])),
         Objective::Margin => goal.targets.iter().zip(&t.targets).fold(
             (f64::INFINITY, f64::INFINITY, f64::INFINITY),
             |acc, (g, c)| {
-                let (p, lo, hi) = prob(c);
+                let (p, lo, hi) = prob((g, c));
                 let (a, b) = match g.side {
                     Side::Above(_) => (g.side.margin(lo), g.side.margin(hi)),
                     Side::Below(_) => (g.side.margin(hi), g.side.margin(lo)),
@@ -305,27 +329,21 @@ fn objective(goal: &Goal, t: &Tally, z: f64) -> (f64, f64, f64) {
                 (worst(acc.0, e), worst(acc.1, a), worst(acc.2, b))
             },
         ),
-        Objective::Mean { .. } => {
-            let (m, se) = t.moments.mean_se();
-            if m.is_nan() {
-                (f64::NAN, f64::NEG_INFINITY, f64::INFINITY)
-            } else if se.is_nan() {
-                (m, f64::NEG_INFINITY, f64::INFINITY)
-            } else {
-                (m, m - z * se, m + z * se)
-            }
-        }
+        Objective::Mean { .. } => mean_interval(&t.moments, z),
     }
 }
 
 /// Recomputes every run design's bounds and status.
 fn judge(goal: &Goal, recs: &mut [Record], z: f64) {
     for r in recs.iter_mut().filter(|r| r.seeds > 0) {
-        r.bounds = r
-            .tally
+        r.bounds = goal
             .targets
             .iter()
-            .map(|c| wilson(c.hits as f64, c.among as f64, z))
+            .zip(&r.tally.targets)
+            .map(|(g, c)| {
+                let (_, lo, hi) = target_interval(g, c, z);
+                (lo, hi)
+            })
             .collect();
         r.objective = objective(goal, &r.tally, z);
         let mut excluded = false;
@@ -399,7 +417,34 @@ fn promising(goal: &Goal, space: &Space, recs: &[Record], u: usize, bar: f64) ->
         .collect();
     let cap = goal.settings.initial_seeds as f64;
     let mut bounds = Vec::new();
+    // Run neighbours within one grid step: a mean has no Beta model, so its optimistic bounds
+    // are the widest of theirs.
+    let step: Vec<usize> = near
+        .iter()
+        .map(|&(d, _)| d)
+        .filter(|&d| space.steps(u, d) <= 1)
+        .collect();
     for (j, g) in goal.targets.iter().enumerate() {
+        if g.mean.is_some() {
+            let (lo, hi) = if step.is_empty() {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            } else {
+                step.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &d| {
+                        let (a, b) = recs[d].bounds[j];
+                        (lo.min(a), hi.max(b))
+                    })
+            };
+            let out = match g.side {
+                Side::Above(t) => hi < t,
+                Side::Below(t) => lo > t,
+            };
+            if out {
+                return None;
+            }
+            bounds.push((lo, hi));
+            continue;
+        }
         let (mut k, mut n) = (0.0, 0.0);
         for &(d, w) in &near {
             let c = &recs[d].tally.targets[j];
@@ -614,13 +659,7 @@ fn candidates(goal: &Goal, recs: &[Record]) -> Vec<usize> {
             goal.targets
                 .iter()
                 .zip(&recs[d].tally.targets)
-                .map(|(g, c)| {
-                    if c.among == 0 {
-                        f64::NEG_INFINITY
-                    } else {
-                        g.side.margin(c.hits as f64 / c.among as f64)
-                    }
-                })
+                .map(|(g, c)| g.side.margin(target_interval(g, c, 0.0).0))
                 .fold(f64::INFINITY, worst)
         };
         alive = (0..recs.len()).filter(|&d| recs[d].seeds > 0).collect();

@@ -50,6 +50,7 @@ impl Evaluator for Synthetic {
                             among: batch.seeds,
                             hits,
                             cells: Default::default(),
+                            moments: Default::default(),
                         }
                     })
                     .collect(),
