@@ -237,27 +237,13 @@ pub fn grid(goal: &Goal, seeds: u64, ev: &mut dyn Evaluator) -> Result<Grid, Err
 /// pass in every run), best first. When none meets, the designs nearest to meeting instead.
 pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, Vec<usize>) {
     const Z: f64 = 1.96;
-    let p = |t: &Tally, j: usize| search::target_interval(&goal.targets[j], &t.targets[j], Z).0;
-    let margin = |t: &Tally| {
-        goal.targets
-            .iter()
-            .enumerate()
-            .map(|(j, x)| x.side.margin(p(t, j)))
-            .fold(f64::INFINITY, search::worst)
-    };
+    let margin = |t: &Tally| search::margin_interval(goal, t, Z).0;
     // (estimate, lo, hi) of what is maximised.
-    let prob = |g: &goal::Target, c: &search::Count| search::target_interval(g, c, Z);
-    let bounds = |t: &Tally, by_margin: bool| -> (f64, f64, f64) {
+    let bounds = |t: &Tally, by_margin: bool| {
         if by_margin {
-            return bounds_margin(goal, t, &prob);
-        }
-        match &goal.objective {
-            goal::Objective::Probability(j) => prob(&goal.targets[*j], &t.targets[*j]),
-            goal::Objective::Mean { .. } => {
-                let (m, se) = t.moments.mean_se();
-                (m, m - Z * se, m + Z * se)
-            }
-            goal::Objective::Margin => bounds_margin(goal, t, &prob),
+            search::margin_interval(goal, t, Z)
+        } else {
+            search::objective_interval(goal, t, Z)
         }
     };
     let run = |d: &usize| {
@@ -291,29 +277,6 @@ pub fn grid_answer(goal: &Goal, g: &Grid) -> (bool, Vec<usize>) {
         .collect();
     tied.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(&y.0)));
     (feasible, tied.into_iter().map(|x| x.0).collect())
-}
-
-/// (estimate, lo, hi) of the smallest margin over the targets.
-fn bounds_margin(
-    goal: &Goal,
-    t: &Tally,
-    prob: &dyn Fn(&goal::Target, &search::Count) -> (f64, f64, f64),
-) -> (f64, f64, f64) {
-    goal.targets.iter().zip(&t.targets).fold(
-        (f64::INFINITY, f64::INFINITY, f64::INFINITY),
-        |acc, (x, c)| {
-            let (e, lo, hi) = prob(x, c);
-            let (a, b) = match x.side {
-                linkbots_claims::runs::Side::Above(_) => (x.side.margin(lo), x.side.margin(hi)),
-                linkbots_claims::runs::Side::Below(_) => (x.side.margin(hi), x.side.margin(lo)),
-            };
-            (
-                search::worst(acc.0, x.side.margin(e)),
-                search::worst(acc.1, a),
-                search::worst(acc.2, b),
-            )
-        },
-    )
 }
 
 /// What decides a tally besides its goal text and batch: the code version and every scene

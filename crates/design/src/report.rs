@@ -96,16 +96,7 @@ pub fn designs_csv(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
             for (g, c) in goal.targets.iter().zip(&t.targets) {
                 let _ = write!(s, ",{},{}", c.among, num(estimate(g, c)));
             }
-            let obj = match &goal.objective {
-                Objective::Mean { .. } => t.moments.mean_se().0,
-                Objective::Probability(j) => estimate(&goal.targets[*j], &t.targets[*j]),
-                Objective::Margin => goal
-                    .targets
-                    .iter()
-                    .zip(&t.targets)
-                    .map(|(g, c)| g.side.margin(estimate(g, c)))
-                    .fold(f64::INFINITY, crate::search::worst),
-            };
+            let obj = crate::search::objective_interval(goal, t, 0.0).0;
             let _ = write!(s, ",{}", num(obj));
         }
         let cert = o.certified.iter().find(|c| c.design == d);
@@ -170,6 +161,8 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
     let mut m = format!("# Design: {}\n\n", goal.description);
     let _ = writeln!(m, "Goal file: `{}`.\n", goal.file.display());
     m.push_str("## Answer\n\n");
+    // Every bound the certification states at its level (targets, and a mean objective's).
+    let family = ((1.0 - s.confidence) / o.certify_level).round() as usize;
     match o.answer() {
         Some(a) if goal.targets.is_empty() => {
             let _ = writeln!(
@@ -184,11 +177,11 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
         Some(a) => {
             let _ = writeln!(
                 m,
-                "**{}** meets every target, certified on {} fresh seeds at {conf:.0} % confidence, family-wise over {} certified design(s) x {} target(s) (one-sided Clopper-Pearson at {:.2e} each).\n",
+                "**{}** meets every target, certified on {} fresh seeds at {conf:.0} % confidence, family-wise over the {} bound(s) of {} certified design(s) (one-sided Clopper-Pearson at {:.2e} each).\n",
                 goal.space.label(a.design),
                 s.certify_seeds,
+                family,
                 o.certified.len(),
-                goal.targets.len().max(1),
                 o.certify_level
             );
         }
@@ -204,7 +197,7 @@ pub fn markdown(goal: &Goal, o: &Outcome, grid: Option<&Grid>) -> String {
                 "**No design found meets every target.** None of the {} design(s) certified on {} fresh seeds has every bound on the required side at {conf:.0} % confidence (family-wise over {} bound(s)); the search excluded {} of the {} designs it ran, each at family-wise {conf:.0} % confidence, and did not run {} ({} ruled out by the surrogate, which is not a certificate; {} proposed but cut off by the budget).\n",
                 o.certified.len(),
                 s.certify_seeds,
-                o.certified.len() * goal.targets.len().max(1),
+                family,
                 o.search
                     .designs
                     .iter()

@@ -312,23 +312,30 @@ fn mean_interval(m: &Moments, z: f64) -> (f64, f64, f64) {
     }
 }
 
-/// Objective (estimate, lo, hi) of a design's tally, bounds at quantile `z`.
-fn objective(goal: &Goal, t: &Tally, z: f64) -> (f64, f64, f64) {
-    let prob = |(g, c): (&Target, &Count)| target_interval(g, c, z);
+/// The smallest margin over the targets of a tally, as (estimate, lo, hi) at quantile `z`.
+pub fn margin_interval(goal: &Goal, t: &Tally, z: f64) -> (f64, f64, f64) {
+    goal.targets.iter().zip(&t.targets).fold(
+        (f64::INFINITY, f64::INFINITY, f64::INFINITY),
+        |acc, (g, c)| {
+            let (p, lo, hi) = target_interval(g, c, z);
+            let (a, b) = match g.side {
+                Side::Above(_) => (g.side.margin(lo), g.side.margin(hi)),
+                Side::Below(_) => (g.side.margin(hi), g.side.margin(lo)),
+            };
+            (
+                worst(acc.0, g.side.margin(p)),
+                worst(acc.1, a),
+                worst(acc.2, b),
+            )
+        },
+    )
+}
+
+/// The objective of a tally, as (estimate, lo, hi) at quantile `z`.
+pub fn objective_interval(goal: &Goal, t: &Tally, z: f64) -> (f64, f64, f64) {
     match &goal.objective {
-        Objective::Probability(j) => prob((&goal.targets[*j], &t.targets[*j])),
-        Objective::Margin => goal.targets.iter().zip(&t.targets).fold(
-            (f64::INFINITY, f64::INFINITY, f64::INFINITY),
-            |acc, (g, c)| {
-                let (p, lo, hi) = prob((g, c));
-                let (a, b) = match g.side {
-                    Side::Above(_) => (g.side.margin(lo), g.side.margin(hi)),
-                    Side::Below(_) => (g.side.margin(hi), g.side.margin(lo)),
-                };
-                let e = g.side.margin(p);
-                (worst(acc.0, e), worst(acc.1, a), worst(acc.2, b))
-            },
-        ),
+        Objective::Probability(j) => target_interval(&goal.targets[*j], &t.targets[*j], z),
+        Objective::Margin => margin_interval(goal, t, z),
         Objective::Mean { .. } => mean_interval(&t.moments, z),
     }
 }
@@ -345,7 +352,7 @@ fn judge(goal: &Goal, recs: &mut [Record], z: f64) {
                 (lo, hi)
             })
             .collect();
-        r.objective = objective(goal, &r.tally, z);
+        r.objective = objective_interval(goal, &r.tally, z);
         let mut excluded = false;
         let mut met = true;
         for (g, &(lo, hi)) in goal.targets.iter().zip(&r.bounds) {
@@ -425,8 +432,8 @@ fn promising(goal: &Goal, space: &Space, recs: &[Record], u: usize, bar: f64) ->
         .filter(|&d| space.steps(u, d) <= 1)
         .collect();
     for (j, g) in goal.targets.iter().enumerate() {
-        if g.mean.is_some() {
-            let (lo, hi) = if step.is_empty() {
+        let (lo, hi) = if g.mean.is_some() {
+            if step.is_empty() {
                 (f64::NEG_INFINITY, f64::INFINITY)
             } else {
                 step.iter()
@@ -434,28 +441,20 @@ fn promising(goal: &Goal, space: &Space, recs: &[Record], u: usize, bar: f64) ->
                         let (a, b) = recs[d].bounds[j];
                         (lo.min(a), hi.max(b))
                     })
-            };
-            let out = match g.side {
-                Side::Above(t) => hi < t,
-                Side::Below(t) => lo > t,
-            };
-            if out {
-                return None;
             }
-            bounds.push((lo, hi));
-            continue;
-        }
-        let (mut k, mut n) = (0.0, 0.0);
-        for &(d, w) in &near {
-            let c = &recs[d].tally.targets[j];
-            k += w * c.hits as f64;
-            n += w * c.among as f64;
-        }
-        if n > cap {
-            k *= cap / n;
-            n = cap;
-        }
-        let (lo, hi) = wilson(k, n, Z_EXPLORE);
+        } else {
+            let (mut k, mut n) = (0.0, 0.0);
+            for &(d, w) in &near {
+                let c = &recs[d].tally.targets[j];
+                k += w * c.hits as f64;
+                n += w * c.among as f64;
+            }
+            if n > cap {
+                k *= cap / n;
+                n = cap;
+            }
+            wilson(k, n, Z_EXPLORE)
+        };
         let out = match g.side {
             Side::Above(t) => hi < t,
             Side::Below(t) => lo > t,
