@@ -59,17 +59,6 @@ enum BaselineCmd {
     },
 }
 
-/// The code that makes the numbers: the package version, the engine's behavioural version
-/// (`linkbots_ensemble::probe`) and the source hash of the analysis crate.
-fn code_version() -> String {
-    format!(
-        "linkbots {} ({}, analysis {})",
-        env!("CARGO_PKG_VERSION"),
-        linkbots_ensemble::probe::code_version().unwrap_or("engine probe failed"),
-        env!("LINKBOTS_CODE_ANALYSIS"),
-    )
-}
-
 fn note(line: &str) {
     eprintln!("check: {line}");
 }
@@ -89,7 +78,7 @@ pub fn check(a: CheckArgs) -> Result<(), String> {
         seeds: a.seeds,
         perturb,
         threads: a.threads,
-        code_version: code_version(),
+        code_version: linkbots_study::kinds::baseline_code_version(),
     };
     let r = run_check(&o, &note).map_err(|e| e.to_string())?;
     for n in &r.notes {
@@ -135,7 +124,7 @@ pub fn baseline(a: BaselineArgs) -> Result<(), String> {
                 baseline,
                 reason,
                 threads,
-                code_version: code_version(),
+                code_version: linkbots_study::kinds::baseline_code_version(),
             };
             let (path, b) = run_update(&o, &note).map_err(|e| e.to_string())?;
             println!(

@@ -1,13 +1,10 @@
-//! `linkbots ensemble`: run a sweep, merge shards; the Slurm subcommands (`slurm`, `status`) are
-//! in `ensemble_slurm`.
+//! `linkbots ensemble`: its subcommands and arguments; the work is `linkbots_study::ensemble`
+//! (run, merge) and `linkbots_study::slurm::ensemble` (slurm, status).
 
-use crate::ensemble_slurm::{SlurmArgs, slurm, status};
 use clap::{Args, Subcommand};
-use linkbots_ensemble::{Options, Progress, Sweep};
-use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use linkbots_study::ensemble;
+use linkbots_study::slurm::ensemble as slurm;
+use std::path::PathBuf;
 
 /// `linkbots ensemble [run] SWEEP --out DIR ...`, `slurm`, `merge`.
 #[derive(Args)]
@@ -89,7 +86,7 @@ struct RunOpts {
 /// Dispatches the ensemble subcommands.
 pub fn run(a: EnsembleArgs) -> Result<(), String> {
     match a.cmd {
-        Some(EnsembleCmd::Run { sweep, opts }) => run_sweep(&sweep, &opts),
+        Some(EnsembleCmd::Run { sweep, opts }) => ensemble::run_sweep(&sweep, &opts.into()),
         Some(EnsembleCmd::Slurm {
             sweep,
             shards,
@@ -98,7 +95,7 @@ pub fn run(a: EnsembleArgs) -> Result<(), String> {
             seeds,
             cluster,
             submit,
-        }) => slurm(&SlurmArgs {
+        }) => slurm::slurm(&slurm::SlurmArgs {
             sweep: &sweep,
             shards,
             out: &out,
@@ -107,18 +104,10 @@ pub fn run(a: EnsembleArgs) -> Result<(), String> {
             cluster: cluster.as_deref(),
             submit,
         }),
-        Some(EnsembleCmd::Status { dir }) => status(&dir),
-        Some(EnsembleCmd::Merge { dir }) => {
-            let written = linkbots_ensemble::merge(&dir).map_err(|e| e.to_string())?;
-            println!(
-                "merged {} point file(s) in {}",
-                written.len(),
-                dir.display()
-            );
-            Ok(())
-        }
+        Some(EnsembleCmd::Status { dir }) => slurm::status(&dir),
+        Some(EnsembleCmd::Merge { dir }) => ensemble::merge(&dir),
         None => match a.sweep {
-            Some(sweep) => run_sweep(&sweep, &a.opts),
+            Some(sweep) => ensemble::run_sweep(&sweep, &a.opts.into()),
             None => Err(
                 "ensemble: give a sweep file (linkbots ensemble [run] SWEEP.toml --out DIR), or one of: run, slurm, merge, status"
                     .into(),
@@ -127,197 +116,13 @@ pub fn run(a: EnsembleArgs) -> Result<(), String> {
     }
 }
 
-pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let bad = || format!("--shard {s}: expected I/N with N >= 1 and 0 <= I < N, e.g. 0/4");
-    let (i, n) = s.split_once('/').ok_or_else(bad)?;
-    let (i, n): (usize, usize) = (
-        i.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if n == 0 || i >= n {
-        return Err(bad());
-    }
-    Ok((i, n))
-}
-
-pub(crate) fn load(sweep: &Path, seeds: Option<u64>) -> Result<Sweep, String> {
-    linkbots_ensemble::load(sweep, seeds).map_err(|e| e.to_string())
-}
-
-fn fmt_eta(secs: f64) -> String {
-    if !secs.is_finite() {
-        return "?".into();
-    }
-    let s = secs.round() as u64;
-    if s >= 3600 {
-        format!("{}h{:02}m", s / 3600, s % 3600 / 60)
-    } else {
-        format!("{}m{:02}s", s / 60, s % 60)
-    }
-}
-
-/// Progress on stderr: one rewritten line on a terminal, a log line every 10 % otherwise.
-struct Reporter {
-    tty: bool,
-    state: Mutex<(Instant, u64)>,
-}
-
-impl Reporter {
-    fn line(p: &Progress) -> String {
-        let secs = p.elapsed.as_secs_f64().max(1e-9);
-        let rps = p.runs_done as f64 / secs;
-        let eta = (p.runs_total - p.runs_done) as f64 / rps.max(1e-12);
-        format!(
-            "{}/{} runs  {:.1} runs/s  {:.3e} bot-steps/s  ETA {}",
-            p.runs_done,
-            p.runs_total,
-            rps,
-            p.bot_steps as f64 / secs,
-            fmt_eta(eta)
-        )
-    }
-
-    fn report(&self, p: &Progress) {
-        let Ok(mut st) = self.state.lock() else {
-            return;
-        };
-        let mut err = std::io::stderr().lock();
-        if self.tty {
-            if st.0.elapsed() >= Duration::from_millis(200) || p.runs_done == p.runs_total {
-                st.0 = Instant::now();
-                let _ = write!(err, "\r\x1b[K{}", Self::line(p));
-                let _ = err.flush();
-            }
-        } else {
-            let decile = p.runs_done * 10 / p.runs_total.max(1);
-            if decile > st.1 {
-                st.1 = decile;
-                let _ = writeln!(err, "ensemble: {}", Self::line(p));
-            }
+impl From<RunOpts> for ensemble::RunOptions {
+    fn from(o: RunOpts) -> Self {
+        ensemble::RunOptions {
+            out: o.out,
+            threads: o.threads,
+            seeds: o.seeds,
+            shard: o.shard,
         }
     }
-}
-
-fn run_sweep(sweep_path: &Path, o: &RunOpts) -> Result<(), String> {
-    let out = o
-        .out
-        .as_ref()
-        .ok_or("ensemble: --out DIR is required (the directory for the point files)")?;
-    let shard = o.shard.as_deref().map(parse_shard).transpose()?;
-    if o.threads == Some(0) {
-        return Err("--threads 0: allowed: 1 or more (leave it out for all cores)".into());
-    }
-    let sweep = load(sweep_path, o.seeds)?;
-    run_loaded(&sweep, out, o.threads, shard)
-}
-
-/// Runs a loaded sweep into `out` (also used by `linkbots reproduce`), with progress and a
-/// summary on stderr.
-pub fn run_loaded(
-    sweep: &linkbots_ensemble::Sweep,
-    out: &Path,
-    threads_opt: Option<usize>,
-    shard: Option<(usize, usize)>,
-) -> Result<(), String> {
-    let threads = threads_opt.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    let rep = Reporter {
-        tty: std::io::stderr().is_terminal(),
-        state: Mutex::new((Instant::now(), 0)),
-    };
-    eprintln!(
-        "ensemble: {} point(s) x {} seed(s) of {} into {}{}, {threads} thread(s)",
-        sweep.points.len(),
-        sweep.seeds,
-        sweep.scene_file.display(),
-        out.display(),
-        shard
-            .map(|(i, n)| format!(" (shard {i}/{n})"))
-            .unwrap_or_default()
-    );
-    let opts = Options {
-        threads: threads_opt,
-        shard,
-        created: None,
-    };
-    let sum = linkbots_ensemble::run(sweep, out, &opts, &|p| rep.report(p));
-    if rep.tty {
-        eprintln!();
-    }
-    let sum = sum.map_err(|e| e.to_string())?;
-    if sum.partials_removed > 0 {
-        eprintln!(
-            "ensemble: removed {} half-written .partial file(s) left by an interrupted run",
-            sum.partials_removed
-        );
-    }
-    for f in sum.failed.iter().take(20) {
-        let point = &sweep.points[f.point];
-        let vals: Vec<String> = point
-            .values
-            .iter()
-            .map(|(k, v)| format!("{k} = {v}"))
-            .collect();
-        let what = if f.status == linkbots_ensemble::pointfile::STATUS_INIT_FAILED {
-            "no non-overlapping initial condition".to_string()
-        } else {
-            format!("non-finite at step {}, first bot {}", f.step, f.bot)
-        };
-        eprintln!(
-            "ensemble: warning: run failed (recorded as failed, the ensemble went on): scene {}, point {} ({}), seed index {} (engine seed {}, replica {}): {what}",
-            sweep.scene_file.display(),
-            f.point,
-            vals.join(", "),
-            f.seed_index,
-            sweep.base_seed,
-            f.seed_index
-        );
-    }
-    if sum.failed.len() > 20 {
-        eprintln!(
-            "ensemble: warning: {} more failed runs (see runs/status in the point files)",
-            sum.failed.len() - 20
-        );
-    }
-    let secs = sum.elapsed.as_secs_f64().max(1e-9);
-    // Counted, so a resubmitted shard's log shows that no finished block was recomputed.
-    eprintln!(
-        "ensemble: {} block(s) computed, {} block(s) already on disk",
-        sum.blocks_run, sum.blocks_skipped
-    );
-    eprintln!(
-        "ensemble: {} runs done, {} already on disk; {:.4e} bot-steps in {:.2} s = {:.4e} bot-steps/s on {threads} thread(s); {} failed",
-        sum.runs_done,
-        sum.runs_skipped,
-        sum.bot_steps as f64,
-        secs,
-        sum.bot_steps as f64 / secs,
-        sum.failed.len()
-    );
-    match shard {
-        Some((i, n)) => println!(
-            "shard {i}/{n} done in {}; when every shard is done: linkbots ensemble merge {}",
-            out.display(),
-            out.display()
-        ),
-        None => println!(
-            "wrote {} point file(s) to {} ({} points in all)",
-            sum.points_written.len(),
-            out.display(),
-            sweep.points.len()
-        ),
-    }
-    Ok(())
-}
-
-pub(crate) fn absolute(p: &Path) -> Result<PathBuf, String> {
-    if p.is_absolute() {
-        return Ok(p.to_path_buf());
-    }
-    std::env::current_dir()
-        .map(|d| d.join(p))
-        .map_err(|e| format!("cannot resolve {}: {e}", p.display()))
 }

@@ -1,5 +1,7 @@
-//! `linkbots`: the command line. Wires scene files, the engine and HDF5 output together; every
-//! user-facing error is printed as one line naming the file and field, with a non-zero exit.
+//! `linkbots`: the command line. It parses arguments, calls the library crates
+//! (`linkbots_study` for the study's commands, `linkbots_formats`, `linkbots_figures`, ...) and
+//! prints; every user-facing error is printed as one line naming the file and field, with a
+//! non-zero exit.
 
 mod analyze_cmd;
 mod audit_cmd;
@@ -8,21 +10,15 @@ mod check_cmd;
 mod claims_cmd;
 mod design_cmd;
 mod ensemble_cmd;
-mod ensemble_slurm;
 mod export_cmd;
-mod figures;
-mod gsd;
 mod inspect_cmd;
 mod labels_cmd;
 mod movie_cmd;
-mod output;
 mod reproduce_cmd;
-mod reproduce_slurm;
-mod slurm_jobs;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use linkbots_scene::{Overrides, load, with_overrides};
-use linkbots_sim::{Plan, Scheme, run_one};
+use linkbots_scene::{Overrides, load};
+use linkbots_sim::{Plan, Scheme};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -113,7 +109,7 @@ enum Command {
         #[arg(long = "only", value_name = "STAGE")]
         only: Vec<String>,
         #[command(flatten)]
-        cluster: reproduce_slurm::ClusterArgs,
+        cluster: reproduce_cmd::ClusterArgs,
     },
     /// Build one figure of the registry from input paths: write its PNG, SVG and caption, or
     /// print its value as text (`--digest`, what the figure snapshot tests compare).
@@ -228,7 +224,6 @@ fn run(cli: Cli) -> Result<(), String> {
             scheme,
             out,
         } => {
-            let loaded = load(&scene).map_err(|e| e.to_string())?;
             let overrides = Overrides {
                 dt,
                 duration,
@@ -239,39 +234,13 @@ fn run(cli: Cli) -> Result<(), String> {
                     SchemeArg::Substep => Scheme::Substep,
                 }),
             };
-            let sc = with_overrides(loaded.scene, &overrides).map_err(|e| e.to_string())?;
-            let plan = Plan::compile(&sc);
-            let every = sc.integrator.record_every;
-            let track = run_one(&plan, seed, replica, every)
-                .map_err(|e| format!("{}: {e}", scene.display()))?;
-            let file = output::run_file(
-                &plan,
-                &track,
-                &output::RunInfo {
-                    scene_file: &scene.display().to_string(),
-                    scene_text: &loaded.text,
-                    seed,
-                    replica,
-                },
-            );
-            linkbots_h5::write_atomic(&out, &file).map_err(|e| e.to_string())?;
-            if let Some(f) = track.failure {
-                return Err(format!(
-                    "run went unstable ({}): scene {}, seed {seed}, replica {replica}, step {}, first offending bot {} (the {} frames before it were written to {} with status = \"failed\")",
-                    f.kind.name(),
-                    scene.display(),
-                    f.step,
-                    f.bot,
-                    track.frames(),
-                    out.display()
-                ));
-            }
+            let w = linkbots_formats::run_file::simulate(&scene, &overrides, seed, replica, &out)?;
             println!(
                 "wrote {} ({} frames, {} bots, {} steps)",
                 out.display(),
-                track.frames(),
-                plan.topo.bots,
-                plan.steps
+                w.frames,
+                w.bots,
+                w.steps
             );
             Ok(())
         }
@@ -286,10 +255,13 @@ fn run(cli: Cli) -> Result<(), String> {
                     .iter()
                     .map(|e| dir.join(format!("{name}.{e}")))
                     .collect();
-                figures::make(&name, &inputs, &outs, "none")
+                linkbots_figures::registry::make(&name, &inputs, &outs, "none")
             }
             _ => {
-                print!("{}", figures::build(&name, &inputs)?.digest());
+                print!(
+                    "{}",
+                    linkbots_figures::registry::build(&name, &inputs)?.digest()
+                );
                 Ok(())
             }
         },
@@ -339,23 +311,23 @@ fn run(cli: Cli) -> Result<(), String> {
             workdir,
             only,
             cluster,
-        } => reproduce_slurm::run(
+        } => linkbots_study::slurm::reproduce::run(
             &manifest,
-            &reproduce_cmd::Run {
+            &linkbots_study::kinds::Run {
                 profile: &profile,
                 jobs,
                 dry_run,
                 workdir: workdir.as_deref(),
                 only: &only,
             },
-            &cluster,
+            &cluster.into(),
         ),
         Command::Accuracy {
             scene,
             replicas,
             duration,
             out,
-        } => accuracy(&scene, replicas, duration, &out),
+        } => linkbots_study::accuracy::run(&scene, replicas, duration, &out),
         Command::Bench {
             scene,
             threads,
@@ -385,52 +357,4 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Claims(a) => claims_cmd::run(a),
         Command::Design(a) => design_cmd::run(a),
     }
-}
-
-/// `linkbots accuracy`: runs the standard study and writes its tables.
-fn accuracy(
-    scene: &std::path::Path,
-    replicas: u64,
-    duration: f64,
-    out: &std::path::Path,
-) -> Result<(), String> {
-    let loaded = load(scene).map_err(|e| e.to_string())?;
-    if replicas < 2 {
-        return Err(format!(
-            "--replicas {replicas}: need at least 2 for error bars"
-        ));
-    }
-    if !(duration > 3.0 && duration <= 1e4) {
-        return Err(format!(
-            "--duration {duration}: allowed (3, 1e4] s (2 s are discarded as transient)"
-        ));
-    }
-    let mut study = linkbots_accuracy::Study::standard(loaded.scene);
-    study.replicas = replicas;
-    study.duration = duration;
-    let outcome =
-        linkbots_accuracy::run(&study).map_err(|e| format!("{}: {e}", scene.display()))?;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let md = format!(
-        "Scene {}, {} replicas x {} s (first {} s discarded), seed {}; errors relative to Euler-Maruyama at dt = {} s, +- 1 SE.\n\n{}\n{}\n",
-        scene.display(),
-        replicas,
-        duration,
-        study.transient,
-        study.seed,
-        study.reference_dt,
-        outcome.markdown(),
-        outcome
-            .cheapest(0.01)
-            .iter()
-            .map(|l| format!("- {l}"))
-            .collect::<Vec<_>>()
-            .join("\n")
-    );
-    for (name, text) in [("accuracy.csv", outcome.csv()), ("accuracy.md", md.clone())] {
-        let p = out.join(name);
-        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-    }
-    print!("{md}");
-    Ok(())
 }

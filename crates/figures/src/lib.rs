@@ -10,7 +10,8 @@
 //! Modules follow the paper: [`single_bot`] (Fig 2A), [`relaxation`] (2B), [`gaits`] (2C),
 //! [`gap`], [`channel`], [`broken_walls`], [`curved`] (Fig 3), [`transport`] and
 //! [`two_linkbots`] (Fig 4), then [`accuracy`] and [`performance`] for the method figures.
-//! Shared reading lives in `inputs`, caption wording in `caption`, plot pieces in `parts`.
+//! Shared reading lives in `inputs`, caption wording in `caption`, plot pieces in `parts`;
+//! [`registry`] names every figure a pipeline stage may ask for.
 //!
 //! Tables are read from the CSV files `linkbots analyze` writes rather than through polars: the
 //! figures need a handful of columns, and the CSV is the documented, human-readable form of every
@@ -21,6 +22,7 @@ mod digest;
 mod error;
 mod inputs;
 mod parts;
+pub mod registry;
 pub mod scene_draw;
 
 pub mod accuracy;

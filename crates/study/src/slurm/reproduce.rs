@@ -15,57 +15,52 @@
 //! limit, node failure): they and the unfinished stages after them are resubmitted; an
 //! ensemble's resubmission queues only the shards with unfinished blocks.
 
-use crate::ensemble_slurm::{ArraySubmit, job_name, submit_array};
-use crate::reproduce_cmd::{self, prepare_ensemble_dir, run_stage, stage_sweep};
-use crate::slurm_jobs;
-use clap::{Args, ValueEnum};
+use crate::kinds::{self, prepare_ensemble_dir, run_stage, stage_sweep};
+use crate::slurm::ensemble::{ArraySubmit, job_name, submit_array};
+use crate::slurm::jobs as slurm_jobs;
 use linkbots_ensemble::slurm::{ArrayScript, Cluster, array_script, sh_quote};
 use linkbots_pipeline::{Manifest, Options};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// Where `reproduce` runs stages.
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
 pub enum Executor {
     /// Here, in this process.
+    #[default]
     Local,
     /// Queued on a Slurm cluster; call again to reconcile.
     Slurm,
 }
 
 /// The executor options of `linkbots reproduce`.
-#[derive(Args)]
+#[derive(Clone, Debug, Default)]
 pub struct ClusterArgs {
-    /// Where stages run: here (default), or queued on a Slurm cluster; a later call with
-    /// --executor slurm reports progress, records finished stages and resubmits failed ones
+    /// Where stages run: here, or queued on a Slurm cluster; a later call with the Slurm
+    /// executor reports progress, records finished stages and resubmits failed ones
     /// (docs/slurm.md).
-    #[arg(long, value_enum, default_value = "local")]
-    executor: Executor,
-    /// Cluster settings for --executor slurm (default: slurm.toml beside the manifest when it
+    pub executor: Executor,
+    /// Cluster settings for the Slurm executor (default: slurm.toml beside the manifest when it
     /// exists, else the cluster's defaults).
-    #[arg(long, value_name = "FILE")]
-    cluster: Option<PathBuf>,
+    pub cluster: Option<PathBuf>,
     /// Run one stage as a cluster job and write its completion record (used by the jobs that
-    /// --executor slurm queues).
-    #[arg(long, hide = true, value_name = "STAGE")]
-    stage_job: Option<String>,
-    /// With --stage-job: run shard I/N of the ensemble stage only.
-    #[arg(long, hide = true, requires = "stage_job")]
-    shard: Option<String>,
-    /// With --stage-job: threads of the shard.
-    #[arg(long, hide = true, requires = "stage_job")]
-    threads: Option<usize>,
+    /// the Slurm executor queues).
+    pub stage_job: Option<String>,
+    /// With `stage_job`: run shard I/N of the ensemble stage only.
+    pub shard: Option<String>,
+    /// With `stage_job`: threads of the shard.
+    pub threads: Option<usize>,
 }
 
 /// `linkbots reproduce`: the local executor, a cluster submission or reconciliation, or one
 /// stage job.
-pub fn run(manifest: &Path, args: &reproduce_cmd::Run, c: &ClusterArgs) -> Result<(), String> {
-    reproduce_cmd::check_engine_version()?;
+pub fn run(manifest: &Path, args: &kinds::Run, c: &ClusterArgs) -> Result<(), String> {
+    kinds::check_engine_version()?;
     if let Some(stage) = &c.stage_job {
         return stage_job(manifest, args, stage, c.shard.as_deref(), c.threads);
     }
     if c.executor == Executor::Local || args.dry_run {
-        return reproduce_cmd::run(manifest, args);
+        return kinds::run(manifest, args);
     }
     let cluster_file = c.cluster.clone().or_else(|| {
         let f = manifest
@@ -81,20 +76,20 @@ pub fn run(manifest: &Path, args: &reproduce_cmd::Run, c: &ClusterArgs) -> Resul
     Graph::new(manifest, args, cluster, cluster_file)?.submit_or_reconcile()
 }
 
-fn options<'a>(args: &'a reproduce_cmd::Run<'a>) -> Options<'a> {
+fn options<'a>(args: &'a kinds::Run<'a>) -> Options<'a> {
     Options {
         profile: args.profile,
         jobs: 1,
         dry_run: false,
         workdir: args.workdir,
         only: args.only,
-        code_version: &reproduce_cmd::code_version,
+        code_version: &kinds::code_version,
     }
 }
 
 /// The state directory beside the profile's lock: completion records, submission record,
 /// scripts and job logs (never inside a stage's outputs, whose hashes they would change).
-fn state_dir(m: &Manifest, args: &reproduce_cmd::Run) -> PathBuf {
+fn state_dir(m: &Manifest, args: &kinds::Run) -> PathBuf {
     let workdir = m.workdir(args.profile, args.workdir);
     m.lock_path(args.profile, workdir.as_deref())
         .with_extension("slurm")
@@ -123,7 +118,7 @@ fn profile_table<'m>(m: &'m Manifest, profile: &str) -> Result<&'m toml::Table, 
 /// One stage as a cluster job: an ensemble shard, or the whole stage and its completion record.
 fn stage_job(
     manifest: &Path,
-    args: &reproduce_cmd::Run,
+    args: &kinds::Run,
     name: &str,
     shard: Option<&str>,
     threads: Option<usize>,
@@ -135,12 +130,12 @@ fn stage_job(
     let workdir = m.workdir(args.profile, args.workdir);
     let (ins, outs) = m.paths(st, workdir.as_deref());
     if let Some(shard) = shard {
-        let (si, n) = crate::ensemble_cmd::parse_shard(shard)?;
+        let (si, n) = crate::ensemble::parse_shard(shard)?;
         let sweep_file = ins
             .first()
             .ok_or_else(|| format!("stage \"{name}\": --shard is for ensemble stages"))?;
         let sweep = stage_sweep(args.profile, st, profile, sweep_file)?;
-        return crate::ensemble_cmd::run_loaded(&sweep, &outs[0], threads, Some((si, n)));
+        return crate::ensemble::run_loaded(&sweep, &outs[0], threads, Some((si, n)));
     }
     for o in &outs {
         if let Some(p) = o.parent() {
@@ -181,7 +176,7 @@ fn read_done(path: &Path) -> Option<(String, String)> {
 struct Graph<'a> {
     m: Manifest,
     manifest: PathBuf,
-    args: &'a reproduce_cmd::Run<'a>,
+    args: &'a kinds::Run<'a>,
     cluster: Cluster,
     cluster_file: Option<PathBuf>,
     state: PathBuf,
@@ -194,7 +189,7 @@ const SUBMISSION: &str = "submission.toml";
 impl<'a> Graph<'a> {
     fn new(
         manifest: &Path,
-        args: &'a reproduce_cmd::Run<'a>,
+        args: &'a kinds::Run<'a>,
         cluster: Cluster,
         cluster_file: Option<PathBuf>,
     ) -> Result<Self, String> {

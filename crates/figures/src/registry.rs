@@ -1,15 +1,15 @@
 //! The registry of the paper's figures: the names a `figure` stage accepts, each with the paper
-//! figure it corresponds to and its function in `linkbots_figures`, and the two things a stage
+//! figure it corresponds to and its function in this crate, and the two things a stage
 //! does with a figure: render it next to its caption, and gather captions into the index page.
 
-use linkbots_figures::{
+use crate::{
     Figure, Inputs, Make, accuracy, broken_walls, channel, curved, gaits, gap, performance,
     relaxation, single_bot, transport, two_linkbots,
 };
 use std::path::{Path, PathBuf};
 
 /// Every figure by name, in the order of the index page. The second column is the paper figure.
-pub(crate) const FIGURES: &[(&str, &str, Make)] = &[
+pub const FIGURES: &[(&str, &str, Make)] = &[
     (
         "free-bot-trajectory",
         "Fig 2A",
@@ -263,7 +263,7 @@ pub fn index(captions: &[PathBuf], out: &Path, profile: &str) -> Result<(), Stri
 }
 
 /// Writes `text` under `NAME.partial`, then renames it, so a file under its final name is whole.
-pub(crate) fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
     let tmp = path.with_extension("partial");
     std::fs::write(&tmp, text)
         .and_then(|()| std::fs::rename(&tmp, path))

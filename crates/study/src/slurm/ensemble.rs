@@ -3,21 +3,28 @@
 //! where a directory stands. `reproduce --executor slurm` submits its ensembles through
 //! [`submit_array`] too.
 
-use crate::ensemble_cmd::{absolute, load};
-use crate::slurm_jobs;
+use crate::ensemble::{absolute, load};
+use crate::slurm::jobs as slurm_jobs;
 use linkbots_ensemble::slurm::{ArrayScript, Cluster, array_script, ensemble_command};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// `linkbots ensemble slurm`'s arguments.
-pub(crate) struct SlurmArgs<'a> {
-    pub(crate) sweep: &'a Path,
-    pub(crate) shards: usize,
-    pub(crate) out: &'a Path,
-    pub(crate) threads: Option<usize>,
-    pub(crate) seeds: Option<u64>,
-    pub(crate) cluster: Option<&'a Path>,
-    pub(crate) submit: bool,
+pub struct SlurmArgs<'a> {
+    /// Sweep file (TOML).
+    pub sweep: &'a Path,
+    /// Number of shards (array tasks).
+    pub shards: usize,
+    /// Output directory of the ensemble.
+    pub out: &'a Path,
+    /// Threads (CPUs) per array task (default: `threads` of the cluster file, else 1).
+    pub threads: Option<usize>,
+    /// Seeds per point (overrides the sweep file).
+    pub seeds: Option<u64>,
+    /// Cluster settings (partition, account, time, threads; docs/slurm.md).
+    pub cluster: Option<&'a Path>,
+    /// Submit with sbatch: the unfinished shards as arrays, then a merge job.
+    pub submit: bool,
 }
 
 /// The record of what `--submit` queued for a directory: `DIR/slurm-jobs.toml`.
@@ -129,7 +136,9 @@ impl Jobs {
     }
 }
 
-pub(crate) fn slurm(a: &SlurmArgs) -> Result<(), String> {
+/// `linkbots ensemble slurm`: writes DIR/ensemble.sbatch and, with `submit`, queues the
+/// unfinished shards and a merge job that waits for them.
+pub fn slurm(a: &SlurmArgs) -> Result<(), String> {
     if a.shards == 0 {
         return Err("--shards 0: allowed: 1 or more".into());
     }
@@ -373,7 +382,7 @@ fn shard_list(tasks: &[usize], offset: usize) -> String {
 }
 
 /// `linkbots ensemble status DIR`.
-pub(crate) fn status(dir: &Path) -> Result<(), String> {
+pub fn status(dir: &Path) -> Result<(), String> {
     let st = linkbots_ensemble::status::status(dir).map_err(|e| e.to_string())?;
     println!(
         "{}: {} of {} point(s) done; blocks: {} of {} done, {} being written, {} missing",

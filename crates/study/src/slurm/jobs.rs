@@ -1,6 +1,6 @@
 //! Talking to Slurm: `sbatch`, `squeue`, `scancel`, `scontrol`, and the small record of what was
 //! submitted. The only module that runs Slurm's commands; it decides nothing about ensembles or
-//! stages (`ensemble_cmd`, `reproduce_slurm` do).
+//! stages (`super::ensemble`, `super::reproduce` do).
 //!
 //! What is known about a job comes from the scheduler (is it queued or running?) and from files
 //! (did it write its results?); a job the scheduler no longer lists and whose results are not

@@ -8,9 +8,11 @@
 //! length units (not cm). The cm groups are kept unchanged for everyone else.
 
 use linkbots_h5::{Attr, Data, Dataset, FileSpec};
+use linkbots_scene::{Overrides, load, with_overrides};
 use linkbots_sim::scene::Resolved;
 use linkbots_sim::scene::Scene;
-use linkbots_sim::{Plan, Track};
+use linkbots_sim::{Plan, Track, run_one};
+use std::path::Path;
 
 /// The layout version written to every file (bump on any change of `docs/data-format.md`).
 /// 2: H5MD 1.1 boxes, `/particles/all` (nm, 3-D), the `units` module.
@@ -285,4 +287,60 @@ pub fn species(scene: &Scene) -> (Vec<String>, Vec<i64>) {
         of.push(id as i64);
     }
     (names, of)
+}
+
+/// What [`simulate`] wrote.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Simulated {
+    /// Frames in the file.
+    pub frames: usize,
+    /// Bots of the scene.
+    pub bots: usize,
+    /// Steps of the run.
+    pub steps: u64,
+}
+
+/// `linkbots simulate`: runs scene file `scene` with `seed` and `replica` (after `overrides`)
+/// and writes its run file to `out`, atomically. A run that goes unstable still writes the
+/// frames before its failure (status "failed") and then returns the error that says where.
+pub fn simulate(
+    scene: &Path,
+    overrides: &Overrides,
+    seed: u64,
+    replica: u64,
+    out: &Path,
+) -> Result<Simulated, String> {
+    let loaded = load(scene).map_err(|e| e.to_string())?;
+    let sc = with_overrides(loaded.scene, overrides).map_err(|e| e.to_string())?;
+    let plan = Plan::compile(&sc);
+    let every = sc.integrator.record_every;
+    let track =
+        run_one(&plan, seed, replica, every).map_err(|e| format!("{}: {e}", scene.display()))?;
+    let file = run_file(
+        &plan,
+        &track,
+        &RunInfo {
+            scene_file: &scene.display().to_string(),
+            scene_text: &loaded.text,
+            seed,
+            replica,
+        },
+    );
+    linkbots_h5::write_atomic(out, &file).map_err(|e| e.to_string())?;
+    if let Some(f) = track.failure {
+        return Err(format!(
+            "run went unstable ({}): scene {}, seed {seed}, replica {replica}, step {}, first offending bot {} (the {} frames before it were written to {} with status = \"failed\")",
+            f.kind.name(),
+            scene.display(),
+            f.step,
+            f.bot,
+            track.frames(),
+            out.display()
+        ));
+    }
+    Ok(Simulated {
+        frames: track.frames(),
+        bots: plan.topo.bots,
+        steps: plan.steps,
+    })
 }
