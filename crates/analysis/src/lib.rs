@@ -17,6 +17,7 @@ pub mod labels;
 pub mod msd;
 pub mod point;
 pub mod replay;
+pub mod schema;
 pub mod series;
 pub mod shape;
 pub mod solid;

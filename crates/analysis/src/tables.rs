@@ -1,4 +1,4 @@
-//! Tidy tables with polars: building them from rows, the phase diagram (a lazy group-by over
+//! Tidy tables with polars: building them from rows, the phase diagram (a group-by over
 //! points), and writing each as Parquet and CSV.
 
 use crate::analyze::{Options, PointOut, Row, V, analyze_point};
@@ -78,7 +78,7 @@ pub fn frame(rows: &[Row]) -> PolarsResult<DataFrame> {
 }
 
 /// The gait phase diagram over (theta_c, alpha_s): gait counts of every point with those two
-/// values summed (lazy group-by), then probabilities with Wilson intervals and the most likely
+/// values summed ([`group_cells`]), then probabilities with Wilson intervals and the most likely
 /// gait. `None` when the points table has no gait columns.
 pub fn phase_diagram(points: &DataFrame) -> PolarsResult<Option<DataFrame>> {
     let need = [
@@ -91,23 +91,7 @@ pub fn phase_diagram(points: &DataFrame) -> PolarsResult<Option<DataFrame>> {
     if need.iter().any(|c| points.column(c).is_err()) {
         return Ok(None);
     }
-    let g = points
-        .clone()
-        .lazy()
-        .filter(col("gait_classified").is_not_null())
-        .group_by([col("linkbot0.theta_c"), col("linkbot0.alpha_s")])
-        .agg([
-            col("point").count().alias("points"),
-            col("gait_classified").sum().alias("runs"),
-            col("n_translation").sum(),
-            col("n_oscillation").sum(),
-            col("n_stationary").sum(),
-        ])
-        .sort(
-            ["linkbot0.theta_c", "linkbot0.alpha_s"],
-            SortMultipleOptions::default(),
-        )
-        .collect()?;
+    let g = group_cells(points)?;
     let ints = |name: &str| -> PolarsResult<Vec<i64>> {
         let c = g.column(name)?.cast(&DataType::Int64)?;
         let ca = c.i64()?;
@@ -144,6 +128,107 @@ pub fn phase_diagram(points: &DataFrame) -> PolarsResult<Option<DataFrame>> {
         .collect();
     cols.push(Column::new("dominant_gait".into(), dominant));
     Ok(Some(DataFrame::new(g.height(), cols)?))
+}
+
+/// The points with a gait count (`gait_classified` not null) grouped by (theta_c, alpha_s) in
+/// ascending order (a missing value first): per cell the number of points (`points`, u32 like
+/// a polars count) and the sums of `gait_classified` (as `runs`) and of the three gait counts
+/// (i64). A plain group-by, so the crate needs only eager polars (no `lazy` feature: about 4
+/// minutes less of every clean build, `docs/dependencies.md`).
+fn group_cells(points: &DataFrame) -> PolarsResult<DataFrame> {
+    let floats = |name: &str| -> PolarsResult<Vec<Option<f64>>> {
+        let c = points.column(name)?.cast(&DataType::Float64)?;
+        let ca = c.f64()?;
+        Ok((0..ca.len()).map(|i| ca.get(i)).collect())
+    };
+    let ints = |name: &str| -> PolarsResult<Vec<Option<i64>>> {
+        let c = points.column(name)?.cast(&DataType::Int64)?;
+        let ca = c.i64()?;
+        Ok((0..ca.len()).map(|i| ca.get(i)).collect())
+    };
+    let (tc, al) = (floats("linkbot0.theta_c")?, floats("linkbot0.alpha_s")?);
+    let classified = ints("gait_classified")?;
+    let point = ints("point")?;
+    let counts = [
+        ints("n_translation")?,
+        ints("n_oscillation")?,
+        ints("n_stationary")?,
+    ];
+    // Key order: None before every number, numbers by total order (the sort polars applies).
+    let key = |v: Option<f64>| {
+        v.map(|x| (1u8, OrderedF64(x)))
+            .unwrap_or((0, OrderedF64(0.0)))
+    };
+    let mut cells: std::collections::BTreeMap<_, Cell> = std::collections::BTreeMap::new();
+    for r in 0..points.height() {
+        let Some(n) = classified[r] else { continue };
+        let cell = cells.entry((key(tc[r]), key(al[r]))).or_insert(Cell {
+            theta_c: tc[r],
+            alpha_s: al[r],
+            points: 0,
+            sums: [0; 4],
+        });
+        cell.points += u32::from(point[r].is_some());
+        cell.sums[0] += n;
+        for (k, c) in counts.iter().enumerate() {
+            cell.sums[k + 1] += c[r].unwrap_or(0);
+        }
+    }
+    let col_f = |name: &str, pick: fn(&Cell) -> Option<f64>| {
+        Column::new(name.into(), cells.values().map(pick).collect::<Vec<_>>())
+    };
+    let col_i = |name: &str, k: usize| {
+        Column::new(
+            name.into(),
+            cells.values().map(|c| c.sums[k]).collect::<Vec<i64>>(),
+        )
+    };
+    let cols = vec![
+        col_f("linkbot0.theta_c", |c| c.theta_c),
+        col_f("linkbot0.alpha_s", |c| c.alpha_s),
+        Column::new(
+            "points".into(),
+            cells.values().map(|c| c.points).collect::<Vec<u32>>(),
+        ),
+        col_i("runs", 0),
+        col_i("n_translation", 1),
+        col_i("n_oscillation", 2),
+        col_i("n_stationary", 3),
+    ];
+    DataFrame::new(cells.len(), cols)
+}
+
+/// One (theta_c, alpha_s) cell while grouping: its keys, its point count and the sums of
+/// `gait_classified` and the three gait counts.
+struct Cell {
+    theta_c: Option<f64>,
+    alpha_s: Option<f64>,
+    points: u32,
+    sums: [i64; 4],
+}
+
+/// An f64 ordered by `total_cmp`, for grouping keys.
+#[derive(Clone, Copy, Debug)]
+struct OrderedF64(f64);
+
+impl PartialEq for OrderedF64 {
+    fn eq(&self, o: &Self) -> bool {
+        self.0.total_cmp(&o.0).is_eq()
+    }
+}
+
+impl Eq for OrderedF64 {}
+
+impl PartialOrd for OrderedF64 {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for OrderedF64 {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0)
+    }
 }
 
 fn write(

@@ -31,6 +31,19 @@ pub enum Error {
         /// What is wrong and what is allowed.
         problem: String,
     },
+    /// A claim names a column its table does not have (`linkbots_analysis::schema`).
+    Column {
+        /// The claims file.
+        path: PathBuf,
+        /// The line of the claim's `id`.
+        line: usize,
+        /// The claim's id.
+        id: String,
+        /// The field naming the column.
+        field: String,
+        /// The column, its table and the known columns.
+        problem: String,
+    },
     /// A table the claim reads could not be read.
     Table {
         /// The claim's id.
@@ -83,6 +96,17 @@ impl fmt::Display for Error {
                 field,
                 problem,
             } => write!(f, "{}: claim \"{id}\": {field}: {problem}", path.display()),
+            Error::Column {
+                path,
+                line,
+                id,
+                field,
+                problem,
+            } => write!(
+                f,
+                "{}:{line}: claim \"{id}\": {field}: {problem}",
+                path.display()
+            ),
             Error::Table { id, source } => write!(f, "claim \"{id}\": {source}"),
             Error::Data { id, path, problem } => {
                 write!(f, "claim \"{id}\": {}: {problem}", path.display())

@@ -340,11 +340,115 @@ pub fn parse(text: &str, path: &Path) -> Result<Spec, Error> {
             statement,
         });
     }
+    for c in &claims {
+        check_columns(c, text, path)?;
+    }
     Ok(Spec {
         path: path.to_path_buf(),
         alpha: file.alpha,
         claims,
     })
+}
+
+/// Every column a claim names, against the analysis tables' schema: `select`, `along`,
+/// `across` and `by` name points.csv columns, conditions and `value` runs.csv columns. A
+/// renamed or mistyped column fails here, when the file is loaded, not when a table is read.
+fn check_columns(c: &Claim, text: &str, path: &Path) -> Result<(), Error> {
+    use linkbots_analysis::schema::{POINTS, RUNS, Table};
+    type Uses = Vec<(&'static str, &'static Table, String)>;
+    let sel = |s: &Selection, uses: &mut Uses| {
+        for (k, _) in &s.select {
+            uses.push(("select", &POINTS, k.clone()));
+        }
+        for k in &s.among {
+            uses.push(("among", &RUNS, k.column.clone()));
+        }
+    };
+    let measure = |m: &Measure, uses: &mut Uses| match m {
+        Measure::Event(e) => {
+            for k in e {
+                uses.push(("event", &RUNS, k.column.clone()));
+            }
+        }
+        Measure::Value { column, .. } => uses.push(("value", &RUNS, column.clone())),
+    };
+    let mut owned: Uses = Vec::new();
+    match &c.statement {
+        Statement::Probability { sel: s, event, .. } => {
+            sel(s, &mut owned);
+            measure(&Measure::Event(event.clone()), &mut owned);
+        }
+        Statement::Ordering {
+            a, b, measure: m, ..
+        } => {
+            sel(a, &mut owned);
+            sel(b, &mut owned);
+            measure(m, &mut owned);
+        }
+        Statement::Trend {
+            sel: s,
+            along,
+            measure: m,
+            ..
+        } => {
+            sel(s, &mut owned);
+            owned.push(("along", &POINTS, along.clone()));
+            if let TrendMeasure::Runs(m) = m {
+                measure(m, &mut owned);
+            }
+        }
+        Statement::Monotone {
+            sel: s,
+            along,
+            measure: m,
+            ..
+        } => {
+            sel(s, &mut owned);
+            owned.push(("along", &POINTS, along.clone()));
+            measure(m, &mut owned);
+        }
+        Statement::Equivalence {
+            sel: s,
+            across,
+            by,
+            measures,
+            ..
+        } => {
+            sel(s, &mut owned);
+            owned.push(("across", &POINTS, across.clone()));
+            if let Some(b) = by {
+                owned.push(("by", &POINTS, b.clone()));
+            }
+            for m in measures {
+                measure(m, &mut owned);
+            }
+        }
+        Statement::Range { sel: s, .. } => sel(s, &mut owned),
+    }
+    for (field, table, column) in owned {
+        table.check(&column).map_err(|problem| Error::Column {
+            path: path.to_path_buf(),
+            line: id_line(text, &c.id),
+            id: c.id.clone(),
+            field: field.to_string(),
+            problem,
+        })?;
+    }
+    Ok(())
+}
+
+/// The 1-based line of `id = "ID"` in a claims or goal file (0 when it cannot be found).
+pub fn id_line(text: &str, id: &str) -> usize {
+    text.lines()
+        .position(|l| {
+            let l = l.trim_start();
+            l.strip_prefix("id")
+                .map(str::trim_start)
+                .and_then(|r| r.strip_prefix('='))
+                .map(str::trim)
+                .is_some_and(|v| v.trim_matches('"') == id)
+        })
+        .map_or(0, |i| i + 1)
 }
 
 fn bad(path: &Path, id: &str, field: &str, problem: &str) -> Error {

@@ -20,13 +20,15 @@ impl Root {
         &self.0
     }
 
-    /// A table whose points have one parameter `x` and whose runs have an `outcome` (yes/no
-    /// from counts) and a `speed` (given values): `points` = (x, yes, no, speeds).
+    /// A table whose points have one swept column (`duration_s`, standing for any parameter)
+    /// and whose runs have a `gap_outcome` (yes/no from counts) and a `mean_speed` (given
+    /// values): `points` = (value, yes, no, speeds). Real column names: claims are checked
+    /// against the tables' schema when parsed.
     fn table(&self, name: &str, points: &[(f64, usize, usize, Vec<f64>)]) {
         let dir = self.0.join(name);
         std::fs::create_dir_all(&dir).expect("table dir");
-        let mut p = String::from("point,point_name,x,runs\n");
-        let mut r = String::from("point,seed_index,status,outcome,speed,gait\n");
+        let mut p = String::from("point,point_name,duration_s,runs\n");
+        let mut r = String::from("point,seed_index,status,gap_outcome,mean_speed,gait\n");
         for (i, (x, yes, no, speeds)) in points.iter().enumerate() {
             let n = (yes + no).max(speeds.len());
             let _ = writeln!(p, "{i},p{i},{x},{n}");
@@ -104,7 +106,7 @@ fn probability_gives_each_verdict() {
     root.table("near", &[(1.0, 27, 23, vec![])]);
     let c = |id: &str, t: &str| {
         format!(
-            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"probability\"\ntable = \"{t}\"\nselect = {{}}\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"probability\"\ntable = \"{t}\"\nselect = {{}}\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\n"
         )
     };
     let got = verdicts(&root, &(c("r", "high") + &c("x", "low") + &c("u", "near")));
@@ -125,7 +127,7 @@ fn probability_combines_points_each_and_any() {
     root.table("mixed", &[(1.0, 950, 50, vec![]), (2.0, 50, 950, vec![])]);
     let c = |id: &str, combine: &str| {
         format!(
-            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"probability\"\ntable = \"mixed\"\nselect = {{ x = [1, 2] }}\nevent = [\"outcome == yes\"]\nabove = 0.5\ncombine = \"{combine}\"\n"
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"probability\"\ntable = \"mixed\"\nselect = {{ duration_s = [1, 2] }}\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\ncombine = \"{combine}\"\n"
         )
     };
     let got = verdicts(
@@ -155,11 +157,11 @@ fn ordering_gives_each_verdict() {
     );
     let c = |id: &str, a: f64, b: f64, what: &str| {
         format!(
-            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"ordering\"\na = {{ table = \"t\", select = {{ x = {a} }} }}\nb = {{ table = \"t\", select = {{ x = {b} }} }}\n{what}\n"
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"ordering\"\na = {{ table = \"t\", select = {{ duration_s = {a} }} }}\nb = {{ table = \"t\", select = {{ duration_s = {b} }} }}\n{what}\n"
         )
     };
-    let ev = "event = [\"outcome == yes\"]";
-    let val = "value = \"speed\"";
+    let ev = "event = [\"gap_outcome == yes\"]";
+    let val = "value = \"mean_speed\"";
     let claims = c("r", 1.0, 2.0, ev)
         + &c("x", 2.0, 1.0, ev)
         + &c("u", 1.0, 3.0, ev)
@@ -209,14 +211,14 @@ fn trend_gives_each_verdict() {
     );
     let c = |id: &str, t: &str, dir: &str, what: &str| {
         format!(
-            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"trend\"\ntable = \"{t}\"\nselect = {{}}\nalong = \"x\"\n{what}\ndirection = \"{dir}\"\n"
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"trend\"\ntable = \"{t}\"\nselect = {{}}\nalong = \"duration_s\"\n{what}\ndirection = \"{dir}\"\n"
         )
     };
-    let ev = "event = [\"outcome == yes\"]";
+    let ev = "event = [\"gap_outcome == yes\"]";
     let claims = c("r", "rising", "increasing", ev)
         + &c("x", "rising", "decreasing", ev)
         + &c("u", "flat", "increasing", ev)
-        + &c("rv", "speeds", "decreasing", "value = \"speed\"");
+        + &c("rv", "speeds", "decreasing", "value = \"mean_speed\"");
     let got = verdicts(&root, &claims);
     want(
         &got,
@@ -248,7 +250,7 @@ fn trend_of_a_shape_mode_uses_the_weighted_slope() {
     );
     let c = |id: &str, kind: &str| {
         format!(
-            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"trend\"\ntable = \"m\"\nselect = {{}}\nalong = \"x\"\nmode = \"{kind}\"\ndirection = \"increasing\"\n"
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"trend\"\ntable = \"m\"\nselect = {{}}\nalong = \"duration_s\"\nmode = \"{kind}\"\ndirection = \"increasing\"\n"
         )
     };
     let got = verdicts(&root, &(c("flap", "flapping") + &c("breath", "breathing")));
@@ -275,7 +277,7 @@ fn equivalence_gives_each_verdict() {
     );
     let c = |id: &str, levels: &str| {
         format!(
-            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"equivalence\"\ntables = [\"e\"]\nselect = {{ x = {levels} }}\nacross = \"x\"\nreference = 7\nevent = [\"outcome == yes\"]\nmargin = 0.1\n"
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"equivalence\"\ntables = [\"e\"]\nselect = {{ duration_s = {levels} }}\nacross = \"duration_s\"\nreference = 7\nevent = [\"gap_outcome == yes\"]\nmargin = 0.1\n"
         )
     };
     let got = verdicts(
@@ -378,12 +380,14 @@ fn bad_claims_get_errors_that_name_the_claim_and_field() {
         }
     };
     let e = run("kind = \"probability\"\ntable = \"t\"\nevent = [\"nope == 1\"]\nabove = 0.5\n");
+    // A column no table has fails when the file is loaded, with the line of the claim and the
+    // known columns.
     assert!(
-        e.contains("c1") && e.contains("nope") && e.contains("runs.csv"),
+        e.starts_with("claims.toml:3: claim \"c1\": event: no column \"nope\" in runs.csv (known: point, seed_index,"),
         "{e}"
     );
     let e = run(
-        "kind = \"probability\"\ntable = \"t\"\nselect = { x = 5 }\nevent = [\"outcome == yes\"]\nabove = 0.5\n",
+        "kind = \"probability\"\ntable = \"t\"\nselect = { duration_s = 5 }\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\n",
     );
     assert!(e.contains("no point matches"), "{e}");
     let e = run("kind = \"guess\"\ntable = \"t\"\n");
@@ -391,21 +395,23 @@ fn bad_claims_get_errors_that_name_the_claim_and_field() {
         e.contains("kind") && e.contains("probability, ordering"),
         "{e}"
     );
-    let e =
-        run("kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 1.5\n");
+    let e = run(
+        "kind = \"probability\"\ntable = \"t\"\nevent = [\"gap_outcome == yes\"]\nabove = 1.5\n",
+    );
     assert!(e.contains("(0, 1)"), "{e}");
-    let e = run("kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome yes\"]\nabove = 0.5\n");
+    let e =
+        run("kind = \"probability\"\ntable = \"t\"\nevent = [\"gap_outcome yes\"]\nabove = 0.5\n");
     assert!(e.contains("event") && e.contains("not a condition"), "{e}");
     let e = run(
-        "kind = \"probability\"\ntable = \"missing\"\nevent = [\"outcome == yes\"]\nabove = 0.5\n",
+        "kind = \"probability\"\ntable = \"missing\"\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\n",
     );
     assert!(e.contains("missing") && e.contains("points.csv"), "{e}");
     let e = run(
-        "kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 0.5\ntypo = 1\n",
+        "kind = \"probability\"\ntable = \"t\"\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\ntypo = 1\n",
     );
     assert!(e.contains("typo"), "{e}");
     let spec = parse(
-        &format!("alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 0.5\n"),
+        &format!("alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}kind = \"probability\"\ntable = \"t\"\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\n"),
         Path::new("claims.toml"),
     )
     .expect("parses");
@@ -418,7 +424,7 @@ fn the_report_has_a_row_per_claim_and_the_counts() {
     let root = Root::new("report");
     root.table("t", &[(1.0, 900, 100, vec![])]);
     let text = format!(
-        "alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}kind = \"probability\"\ntable = \"t\"\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
+        "alpha = 0.05\n[[claim]]\nid = \"c1\"\n{HEAD}kind = \"probability\"\ntable = \"t\"\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\n"
     );
     let spec = parse(&text, Path::new("claims.toml")).expect("parses");
     let e = evaluate(&spec, root.path(), &[], None).expect("evaluates");
@@ -458,7 +464,7 @@ fn corrected_probabilities_decide_and_the_raw_verdict_is_kept() {
     let m =
         crate::correction::ErrorModel::read(&root.path().join("model/model.csv")).expect("model");
     let text = format!(
-        "alpha = 0.05\n[[claim]]\nid = \"t\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gait == translation\"]\nabove = 0.3\n[[claim]]\nid = \"o\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
+        "alpha = 0.05\n[[claim]]\nid = \"t\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gait == translation\"]\nabove = 0.3\n[[claim]]\nid = \"o\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\n"
     );
     let spec = parse(&text, Path::new("claims.toml")).expect("spec");
     let e = evaluate(&spec, root.path(), &[], Some(&m)).expect("evaluates");
@@ -492,7 +498,7 @@ fn a_relative_margin_reads_the_reference_level() {
     root.table("s", &[(7.0, 100, 900, vec![]), (9.0, 200, 800, vec![])]);
     let c = |id: &str, margin: &str| {
         format!(
-            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"equivalence\"\ntables = [\"s\"]\nselect = {{ x = [7, 9] }}\nacross = \"x\"\nreference = 7\nevent = [\"outcome == yes\"]\n{margin}\n"
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"equivalence\"\ntables = [\"s\"]\nselect = {{ duration_s = [7, 9] }}\nacross = \"duration_s\"\nreference = 7\nevent = [\"gap_outcome == yes\"]\n{margin}\n"
         )
     };
     let got = verdicts(
@@ -530,7 +536,7 @@ fn monotone_needs_every_step_and_the_effect() {
             ""
         };
         format!(
-            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"{kind}\"\ntable = \"{t}\"\nselect = {{}}\nalong = \"x\"\nevent = [\"outcome == yes\"]\ndirection = \"increasing\"\n{extra}"
+            "[[claim]]\nid = \"{id}\"\n{HEAD}kind = \"{kind}\"\ntable = \"{t}\"\nselect = {{}}\nalong = \"duration_s\"\nevent = [\"gap_outcome == yes\"]\ndirection = \"increasing\"\n{extra}"
         )
     };
     let got = verdicts(
@@ -571,8 +577,8 @@ fn claims_reading_a_weak_class_are_marked() {
         "alpha = 0.05\n\
          [[claim]]\nid = \"t\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gait == translation\"]\nabove = 0.3\n\
          [[claim]]\nid = \"s\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gait == stationary\"]\nabove = 0.3\n\
-         [[claim]]\nid = \"f\"\n{HEAD}kind = \"ordering\"\na = {{ table = \"walls\", select = {{}}, among = [\"status == 0\", \"gait == stationary\"] }}\nb = {{ table = \"walls\", select = {{}}, among = [\"status == 0\", \"gait == oscillation\"] }}\nevent = [\"outcome == yes\"]\nmargin = 0.0\n\
-         [[claim]]\nid = \"n\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"outcome == yes\"]\nabove = 0.5\n"
+         [[claim]]\nid = \"f\"\n{HEAD}kind = \"ordering\"\na = {{ table = \"walls\", select = {{}}, among = [\"status == 0\", \"gait == stationary\"] }}\nb = {{ table = \"walls\", select = {{}}, among = [\"status == 0\", \"gait == oscillation\"] }}\nevent = [\"gap_outcome == yes\"]\nmargin = 0.0\n\
+         [[claim]]\nid = \"n\"\n{HEAD}kind = \"probability\"\ntable = \"walls\"\nselect = {{}}\nevent = [\"gap_outcome == yes\"]\nabove = 0.5\n"
     );
     let spec = parse(&text, Path::new("claims.toml")).expect("spec");
     let mut e = evaluate(&spec, root.path(), &[], None).expect("evaluates");
@@ -633,7 +639,7 @@ fn the_shipped_claims_file_parses() {
 #[test]
 fn monotone_claims_are_corrected_too() {
     let root = Root::new("monotone-corrected");
-    let mut p = String::from("point,point_name,x,runs\n");
+    let mut p = String::from("point,point_name,duration_s,runs\n");
     let mut r = String::from("point,seed_index,status,gait\n");
     for (i, q) in [0.3, 0.5, 0.7].iter().enumerate() {
         let _ = writeln!(p, "{i},p{i},{},1000", i + 1);
@@ -655,7 +661,7 @@ fn monotone_claims_are_corrected_too() {
     let m =
         crate::correction::ErrorModel::read(&root.path().join("model/model.csv")).expect("model");
     let text = format!(
-        "alpha = 0.05\n[[claim]]\nid = \"m\"\n{HEAD}kind = \"monotone\"\ntable = \"walls\"\nselect = {{}}\nalong = \"x\"\nevent = [\"gait == translation\"]\ndirection = \"increasing\"\nstep_margin = 0.05\neffect = 0.1\n"
+        "alpha = 0.05\n[[claim]]\nid = \"m\"\n{HEAD}kind = \"monotone\"\ntable = \"walls\"\nselect = {{}}\nalong = \"duration_s\"\nevent = [\"gait == translation\"]\ndirection = \"increasing\"\nstep_margin = 0.05\neffect = 0.1\n"
     );
     let spec = parse(&text, Path::new("claims.toml")).expect("spec");
     let e = evaluate(&spec, root.path(), &[], Some(&m)).expect("evaluates");
@@ -668,7 +674,10 @@ fn monotone_claims_are_corrected_too() {
             .starts_with("corrected P(gait == translation) rises"),
         "{k:?}"
     );
-    assert!(k.detail.contains("x 1 -> 2: 0.1250 -> 0.3750"), "{k:?}");
+    assert!(
+        k.detail.contains("duration_s 1 -> 2: 0.1250 -> 0.3750"),
+        "{k:?}"
+    );
     assert_eq!(c.verdict, Verdict::Reproduced);
 }
 

@@ -1,9 +1,6 @@
-//! `linkbots labels`: the labelled set (`data/labels/labels.csv`) against the classifiers'
-//! tables: one confusion matrix per classifier with recall per class of the eye, precision per
-//! class of the classifier and Wilson 95 % intervals, as Markdown (`docs/analysis.md`,
-//! "Labelled runs").
+//! `linkbots labels`: its arguments; the comparison is `linkbots_study::labels`.
 
-use linkbots_analysis::labels::{agreement, read_labels};
+use linkbots_study::labels as lib;
 use std::path::PathBuf;
 
 /// Arguments of `linkbots labels`.
@@ -34,67 +31,21 @@ pub struct LabelsArgs {
     pub reliability: Option<PathBuf>,
 }
 
-/// Runs the command.
-pub fn run(a: LabelsArgs) -> Result<(), String> {
-    let mut labels = read_labels(&a.labels).map_err(|e| e.to_string())?;
-    if let Some(path) = &a.error_model {
-        use linkbots_claims::correction::{ErrorModel, RANDOM_DRAWS};
-        let random: Vec<_> = labels
-            .iter()
-            .filter(|l| RANDOM_DRAWS.contains(&l.drawn.as_str()))
-            .cloned()
-            .collect();
-        let by = agreement(&random, &a.tables).map_err(|e| e.to_string())?;
-        let m = ErrorModel::from_confusions(&by, &path.display().to_string());
-        std::fs::write(path, m.csv())
-            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
-        eprintln!(
-            "wrote the error model of {} randomly drawn labels to {}",
-            random.len(),
-            path.display()
-        );
-    }
-    if !a.drawn.is_empty() {
-        labels.retain(|l| a.drawn.contains(&l.drawn));
-        if labels.is_empty() {
-            return Err(format!(
-                "{}: no label has drawn = {} (column `drawn`)",
-                a.labels.display(),
-                a.drawn.join(", ")
-            ));
+impl From<LabelsArgs> for lib::LabelsArgs {
+    fn from(a: LabelsArgs) -> Self {
+        lib::LabelsArgs {
+            labels: a.labels,
+            tables: a.tables,
+            out: a.out,
+            error_model: a.error_model,
+            drawn: a.drawn,
+            reliability: a.reliability,
         }
     }
-    let by = agreement(&labels, &a.tables).map_err(|e| e.to_string())?;
-    if let Some(path) = &a.reliability {
-        let r = linkbots_claims::reliability::Reliability::from_confusions(
-            &by,
-            &path.display().to_string(),
-        );
-        std::fs::write(path, r.csv())
-            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
-        eprintln!(
-            "wrote recall and precision per class of {} labels to {}",
-            labels.len(),
-            path.display()
-        );
-    }
-    let mut md = format!(
-        "Labelled runs: {} (`{}`{}), classifier tables from `{}`.\n",
-        labels.len(),
-        a.labels.display(),
-        if a.drawn.is_empty() {
-            String::new()
-        } else {
-            format!(", drawn {}", a.drawn.join(", "))
-        },
-        a.tables.display()
-    );
-    for (k, c) in &by {
-        md.push_str(&format!("\n### {}\n\n{}", k.name(), c.markdown()));
-    }
-    print!("{md}");
-    if let Some(out) = a.out {
-        std::fs::write(&out, &md).map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
-    }
+}
+
+/// Runs the command and prints the Markdown.
+pub fn run(a: LabelsArgs) -> Result<(), String> {
+    print!("{}", lib::run(&a.into())?);
     Ok(())
 }

@@ -5,7 +5,6 @@
 
 mod analyze_cmd;
 mod audit_cmd;
-mod bench;
 mod check_cmd;
 mod claims_cmd;
 mod design_cmd;
@@ -83,6 +82,12 @@ enum Command {
     /// Print every model parameter with unit, default and allowed range.
     Params {
         /// Print the Markdown table embedded in docs/model.md.
+        #[arg(long)]
+        markdown: bool,
+    },
+    /// Print every column of every analysis table with type, unit and meaning.
+    Columns {
+        /// Print the Markdown tables embedded in docs/analysis.md.
         #[arg(long)]
         markdown: bool,
     },
@@ -285,6 +290,29 @@ fn run(cli: Cli) -> Result<(), String> {
             );
             Ok(())
         }
+        Command::Columns { markdown } => {
+            use linkbots_analysis::schema::TABLES;
+            if markdown {
+                print!("{}", linkbots_analysis::schema::markdown());
+            } else {
+                for t in TABLES {
+                    for c in t.columns {
+                        println!(
+                            "{}.{} {} [{}]  {}",
+                            t.name,
+                            c.name,
+                            c.kind.word(),
+                            c.unit,
+                            c.meaning
+                        );
+                    }
+                    for f in t.families {
+                        println!("{}.(family) {}", t.name, f.describe());
+                    }
+                }
+            }
+            Ok(())
+        }
         Command::Params { markdown } => {
             if markdown {
                 print!("{}", linkbots_sim::params::markdown_table());
@@ -333,7 +361,7 @@ fn run(cli: Cli) -> Result<(), String> {
             threads,
             work,
             isa,
-        } => bench::run(
+        } => linkbots_study::bench::run(
             scene.as_deref(),
             threads,
             work,
@@ -342,6 +370,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 IsaArg::Avx2 => linkbots_sim::dispatch::Isa::Avx2,
                 IsaArg::Avx512 => linkbots_sim::dispatch::Isa::Avx512,
             }),
+            &mut |r| {
+                println!(
+                    "{} {:.4e} bot-steps/s  ({} threads, {:.2} s, {} failed)",
+                    r.scene, r.rate, r.threads, r.seconds, r.failed
+                )
+            },
         ),
         Command::Ensemble(a) => ensemble_cmd::run(a),
         Command::Analyze(a) => analyze_cmd::run(a),

@@ -199,6 +199,21 @@ pub fn parse(text: &str, path: &Path) -> Result<Goal, Error> {
     let scenes = parse_scenes(root.get("scene"), path, &err)?;
     let targets = parse_targets(root.get("target"), &scenes, &err)?;
     let objective = parse_objective(root.get("objective"), &scenes, &targets, &err)?;
+    // Every runs column a target or the objective names, against the tables' schema: a
+    // mistyped column fails here, with the line of the target, not after a search has run.
+    let runs = &linkbots_analysis::schema::RUNS;
+    for t in &targets {
+        let line = linkbots_claims::spec::id_line(text, &t.id);
+        for c in t.statement.columns().into_iter().chain(t.mean.as_deref()) {
+            runs.check(c)
+                .map_err(|p| err(&format!("target \"{}\" (line {line})", t.id), p))?;
+        }
+    }
+    if let Objective::Mean { column, among, .. } = &objective {
+        for c in std::iter::once(column.as_str()).chain(among.iter().map(|c| c.column.as_str())) {
+            runs.check(c).map_err(|p| err("objective", p))?;
+        }
+    }
     if targets.is_empty() && objective == Objective::Margin {
         return Err(err(
             "target",
@@ -674,6 +689,20 @@ why = "the paper's blocker"
 "#;
 
     #[test]
+    fn every_shipped_goal_loads() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../pipelines/designs");
+        let mut n = 0;
+        for e in std::fs::read_dir(&dir).expect("pipelines/designs") {
+            let p = e.expect("entry").path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                load(&p).unwrap_or_else(|e| panic!("{e}"));
+                n += 1;
+            }
+        }
+        assert!(n >= 7, "{n} goals");
+    }
+
+    #[test]
     fn parses_a_goal_and_names_fields_in_errors() {
         let g = parse(GOAL, Path::new("pipelines/designs/g.toml")).expect("valid");
         assert_eq!(g.space.len(), 18 * 3);
@@ -705,6 +734,15 @@ why = "the paper's blocker"
         );
         assert!(bad("[7, 11, 15]", "[15, 7]").contains("strictly ascending"));
         assert!(bad("gap_outcome == blocked", "gap_outcome blocked").contains("target[0].event"));
+        // A column no runs table has fails at load, naming the target, its line and the known
+        // columns.
+        let e = bad("gap_outcome == blocked", "gap_outcom == blocked");
+        assert!(
+            e.contains("target \"")
+                && e.contains("(line ")
+                && e.contains("no column \"gap_outcom\" in runs.csv (known: point, seed_index"),
+            "{e}"
+        );
         assert!(bad("linkbot.0.n = 15", "linkbot.0.n = 9").contains("paper"));
         assert!(bad("description", "descr").starts_with("g.toml: descr: unknown key"));
         // A mean target: any finite threshold, no event.

@@ -23,7 +23,7 @@ scene = "none.toml"
 duration = 1
 [[target]]
 id = "hit"
-event = ["hit == 1"]
+event = ["ended_through == 1"]
 above = {threshold}
 why = "synthetic"
 [objective]

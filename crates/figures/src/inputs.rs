@@ -55,7 +55,25 @@ impl Csv {
     }
 
     /// Index of column `name`, if the table has it.
+    ///
+    /// A name that no analysis table can have (`linkbots_analysis::schema`) is a bug in the
+    /// figure, not a property of the data (every name comes from figure code, none from a
+    /// user): it panics, so the figure tests fail on a renamed or mistyped column instead of
+    /// drawing NaN.
     pub fn col(&self, name: &str) -> Option<usize> {
+        let table = self
+            .path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .and_then(linkbots_analysis::schema::table);
+        if let Some(t) = table {
+            assert!(
+                t.knows(name),
+                "a figure reads {}: {}",
+                self.path.display(),
+                t.check(name).err().unwrap_or_default()
+            );
+        }
         self.header.iter().position(|h| h == name)
     }
 

@@ -1,14 +1,14 @@
 //! What can go wrong in a manifest, a lock file or a run, with the fields each message names,
 //! so callers can react to a kind of problem without parsing text.
 
-use std::fmt;
 use std::path::PathBuf;
 
 /// An error of this crate. Display gives the message a user sees (`file: problem` or
-/// `stage "NAME": problem`).
-#[derive(Debug)]
+/// `stage "NAME": problem`), the cause's text included; `source()` is the cause too.
+#[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The manifest file could not be read.
+    #[error("{}: cannot read manifest: {source}", .path.display())]
     ReadManifest {
         /// The manifest file.
         path: PathBuf,
@@ -16,6 +16,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The manifest is not valid TOML.
+    #[error("{}: not valid TOML: {source}", .path.display())]
     Syntax {
         /// The manifest file.
         path: PathBuf,
@@ -23,6 +24,7 @@ pub enum Error {
         source: toml::de::Error,
     },
     /// A top-level key the manifest does not define.
+    #[error("{}: unknown top-level key `{key}`; allowed: root, lock, description, [profile.NAME], [[stage]]", .path.display())]
     UnknownKey {
         /// The manifest file.
         path: PathBuf,
@@ -30,11 +32,13 @@ pub enum Error {
         key: String,
     },
     /// `profile` is not a table of tables.
+    #[error("{}: [profile.NAME] must be tables", .path.display())]
     ProfilesNotTables {
         /// The manifest file.
         path: PathBuf,
     },
     /// `[profile.NAME]` is not a table.
+    #[error("{}: profile \"{profile}\" must be a table", .path.display())]
     ProfileNotTable {
         /// The manifest file.
         path: PathBuf,
@@ -42,6 +46,7 @@ pub enum Error {
         profile: String,
     },
     /// A profile's `workdir` is not a string (a path).
+    #[error("{}: profile \"{profile}\": workdir must be a path (a string)", .path.display())]
     WorkdirNotString {
         /// The manifest file.
         path: PathBuf,
@@ -49,16 +54,19 @@ pub enum Error {
         profile: String,
     },
     /// No `[profile.NAME]` table at all.
+    #[error("{}: no [profile.NAME] table: define at least one profile", .path.display())]
     NoProfile {
         /// The manifest file.
         path: PathBuf,
     },
     /// No `[[stage]]` tables at all.
+    #[error("{}: no [[stage]] tables", .path.display())]
     NoStages {
         /// The manifest file.
         path: PathBuf,
     },
     /// A `[[stage]]` entry is not a table.
+    #[error("{}: stage {index} is not a table", .path.display())]
     StageNotTable {
         /// The manifest file.
         path: PathBuf,
@@ -66,6 +74,7 @@ pub enum Error {
         index: usize,
     },
     /// A stage has no `name`.
+    #[error("{}: stage {index} has no name", .path.display())]
     StageWithoutName {
         /// The manifest file.
         path: PathBuf,
@@ -73,6 +82,7 @@ pub enum Error {
         index: usize,
     },
     /// A stage has no `kind`.
+    #[error("{}: stage \"{stage}\" has no kind", .path.display())]
     StageWithoutKind {
         /// The manifest file.
         path: PathBuf,
@@ -80,6 +90,7 @@ pub enum Error {
         stage: String,
     },
     /// A stage's `inputs` or `outputs` is not a list of strings.
+    #[error("{}: stage \"{stage}\": {key} must be a list of paths{}", .path.display(), strings_note(*.item_not_string))]
     NotPathList {
         /// The manifest file.
         path: PathBuf,
@@ -91,6 +102,7 @@ pub enum Error {
         item_not_string: bool,
     },
     /// A stage declares no outputs (so it could never be fresh).
+    #[error("{}: stage \"{stage}\" declares no outputs", .path.display())]
     NoOutputs {
         /// The manifest file.
         path: PathBuf,
@@ -98,6 +110,7 @@ pub enum Error {
         stage: String,
     },
     /// Two stages share a name.
+    #[error("{}: two stages are named \"{stage}\"", .path.display())]
     DuplicateStage {
         /// The manifest file.
         path: PathBuf,
@@ -105,6 +118,7 @@ pub enum Error {
         stage: String,
     },
     /// Two stages write the same output.
+    #[error("{}: stages \"{first}\" and \"{second}\" both write {output}", .path.display())]
     DuplicateOutput {
         /// The manifest file.
         path: PathBuf,
@@ -116,6 +130,7 @@ pub enum Error {
         output: String,
     },
     /// An input no stage makes and that does not exist.
+    #[error("{}: stage \"{stage}\": input {input} is produced by no stage and does not exist ({})", .path.display(), .resolved.display())]
     UnmadeInput {
         /// The manifest file.
         path: PathBuf,
@@ -127,6 +142,7 @@ pub enum Error {
         resolved: PathBuf,
     },
     /// A stage depends on its own outputs.
+    #[error("{}: stage \"{stage}\" is on a cycle (it depends on its own outputs)", .path.display())]
     Cycle {
         /// The manifest file.
         path: PathBuf,
@@ -134,6 +150,7 @@ pub enum Error {
         stage: String,
     },
     /// The profile asked for is not in the manifest.
+    #[error("{}: unknown profile \"{profile}\"; the manifest defines: {defined:?}", .path.display())]
     UnknownProfile {
         /// The manifest file.
         path: PathBuf,
@@ -143,6 +160,7 @@ pub enum Error {
         defined: Vec<String>,
     },
     /// A stage asked for (`--only`) is not in the manifest.
+    #[error("{}: no stage \"{stage}\"; {}", .path.display(), stage_hint(.close, .defined))]
     UnknownStage {
         /// The manifest file.
         path: PathBuf,
@@ -154,6 +172,7 @@ pub enum Error {
         defined: Vec<String>,
     },
     /// The shared lock of before per-profile locks could not be renamed to the profile's lock.
+    #[error("cannot rename the shared lock {} to {}: {source}", .from.display(), .to.display())]
     AdoptLock {
         /// The old shared lock.
         from: PathBuf,
@@ -163,6 +182,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The lock file exists but could not be read.
+    #[error("{}: cannot read lock file: {source}", .path.display())]
     ReadLock {
         /// The lock file.
         path: PathBuf,
@@ -170,6 +190,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The lock file is not valid TOML.
+    #[error("{}: corrupt lock file ({source}); delete it to rerun everything", .path.display())]
     CorruptLock {
         /// The lock file.
         path: PathBuf,
@@ -177,6 +198,7 @@ pub enum Error {
         source: toml::de::Error,
     },
     /// The lock file could not be written.
+    #[error("{}: cannot write lock file: {source}", .path.display())]
     WriteLock {
         /// The lock file.
         path: PathBuf,
@@ -184,6 +206,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A file could not be read while hashing.
+    #[error("cannot read {}: {source}", .path.display())]
     ReadFile {
         /// The file.
         path: PathBuf,
@@ -191,6 +214,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A directory could not be listed while hashing.
+    #[error("cannot list {}: {source}", .path.display())]
     ListDir {
         /// The directory.
         path: PathBuf,
@@ -198,6 +222,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// An input of a stage about to run does not exist.
+    #[error("stage \"{stage}\": input {} does not exist", .input.display())]
     MissingInput {
         /// The stage.
         stage: String,
@@ -205,6 +230,7 @@ pub enum Error {
         input: PathBuf,
     },
     /// Hashing an input of a stage failed.
+    #[error("stage \"{stage}\": {source}")]
     HashInput {
         /// The stage.
         stage: String,
@@ -212,6 +238,7 @@ pub enum Error {
         source: Box<Error>,
     },
     /// An output's directory could not be created.
+    #[error("stage \"{stage}\": cannot create {}: {source}", .dir.display())]
     CreateDir {
         /// The stage.
         stage: String,
@@ -221,6 +248,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The executor failed a stage.
+    #[error("stage \"{stage}\" failed: {message}")]
     StageFailed {
         /// The stage.
         stage: String,
@@ -228,6 +256,7 @@ pub enum Error {
         message: String,
     },
     /// A stage finished without writing every declared output.
+    #[error("stage \"{stage}\" finished but did not write all of its outputs {outputs:?}")]
     OutputsNotWritten {
         /// The stage.
         stage: String,
@@ -235,168 +264,20 @@ pub enum Error {
         outputs: Vec<String>,
     },
     /// A worker thread panicked while holding shared state; the text says which.
+    #[error("{0}")]
     Poisoned(&'static str),
 }
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        use Error::*;
-        match self {
-            ReadManifest { path, source } => {
-                write!(f, "{}: cannot read manifest: {source}", path.display())
-            }
-            Syntax { path, source } => write!(f, "{}: not valid TOML: {source}", path.display()),
-            UnknownKey { path, key } => write!(
-                f,
-                "{}: unknown top-level key `{key}`; allowed: root, lock, description, [profile.NAME], [[stage]]",
-                path.display()
-            ),
-            ProfilesNotTables { path } => {
-                write!(f, "{}: [profile.NAME] must be tables", path.display())
-            }
-            ProfileNotTable { path, profile } => {
-                write!(
-                    f,
-                    "{}: profile \"{profile}\" must be a table",
-                    path.display()
-                )
-            }
-            WorkdirNotString { path, profile } => write!(
-                f,
-                "{}: profile \"{profile}\": workdir must be a path (a string)",
-                path.display()
-            ),
-            NoProfile { path } => write!(
-                f,
-                "{}: no [profile.NAME] table: define at least one profile",
-                path.display()
-            ),
-            NoStages { path } => write!(f, "{}: no [[stage]] tables", path.display()),
-            StageNotTable { path, index } => {
-                write!(f, "{}: stage {index} is not a table", path.display())
-            }
-            StageWithoutName { path, index } => {
-                write!(f, "{}: stage {index} has no name", path.display())
-            }
-            StageWithoutKind { path, stage } => {
-                write!(f, "{}: stage \"{stage}\" has no kind", path.display())
-            }
-            NotPathList {
-                path,
-                stage,
-                key,
-                item_not_string,
-            } => {
-                let strings = if *item_not_string { " (strings)" } else { "" };
-                write!(
-                    f,
-                    "{}: stage \"{stage}\": {key} must be a list of paths{strings}",
-                    path.display()
-                )
-            }
-            NoOutputs { path, stage } => {
-                write!(
-                    f,
-                    "{}: stage \"{stage}\" declares no outputs",
-                    path.display()
-                )
-            }
-            DuplicateStage { path, stage } => {
-                write!(f, "{}: two stages are named \"{stage}\"", path.display())
-            }
-            DuplicateOutput {
-                path,
-                first,
-                second,
-                output,
-            } => write!(
-                f,
-                "{}: stages \"{first}\" and \"{second}\" both write {output}",
-                path.display()
-            ),
-            UnmadeInput {
-                path,
-                stage,
-                input,
-                resolved,
-            } => write!(
-                f,
-                "{}: stage \"{stage}\": input {input} is produced by no stage and does not exist ({})",
-                path.display(),
-                resolved.display()
-            ),
-            Cycle { path, stage } => write!(
-                f,
-                "{}: stage \"{stage}\" is on a cycle (it depends on its own outputs)",
-                path.display()
-            ),
-            UnknownProfile {
-                path,
-                profile,
-                defined,
-            } => write!(
-                f,
-                "{}: unknown profile \"{profile}\"; the manifest defines: {defined:?}",
-                path.display()
-            ),
-            UnknownStage {
-                path,
-                stage,
-                close,
-                defined,
-            } => {
-                let (what, names) = if close.is_empty() {
-                    ("the manifest defines", defined)
-                } else {
-                    ("did you mean", close)
-                };
-                write!(
-                    f,
-                    "{}: no stage \"{stage}\"; {what}: {}",
-                    path.display(),
-                    names.join(", ")
-                )
-            }
-            AdoptLock { from, to, source } => write!(
-                f,
-                "cannot rename the shared lock {} to {}: {source}",
-                from.display(),
-                to.display()
-            ),
-            ReadLock { path, source } => {
-                write!(f, "{}: cannot read lock file: {source}", path.display())
-            }
-            CorruptLock { path, source } => write!(
-                f,
-                "{}: corrupt lock file ({source}); delete it to rerun everything",
-                path.display()
-            ),
-            WriteLock { path, source } => {
-                write!(f, "{}: cannot write lock file: {source}", path.display())
-            }
-            ReadFile { path, source } => write!(f, "cannot read {}: {source}", path.display()),
-            ListDir { path, source } => write!(f, "cannot list {}: {source}", path.display()),
-            MissingInput { stage, input } => write!(
-                f,
-                "stage \"{stage}\": input {} does not exist",
-                input.display()
-            ),
-            HashInput { stage, source } => write!(f, "stage \"{stage}\": {source}"),
-            CreateDir { stage, dir, source } => write!(
-                f,
-                "stage \"{stage}\": cannot create {}: {source}",
-                dir.display()
-            ),
-            StageFailed { stage, message } => write!(f, "stage \"{stage}\" failed: {message}"),
-            OutputsNotWritten { stage, outputs } => write!(
-                f,
-                "stage \"{stage}\" finished but did not write all of its outputs {outputs:?}"
-            ),
-            Poisoned(what) => f.write_str(what),
-        }
-    }
+/// The `(strings)` of a path list whose items are not strings.
+fn strings_note(item_not_string: bool) -> &'static str {
+    if item_not_string { " (strings)" } else { "" }
 }
 
-// The cause's text is part of Display (the messages users see), so `source` stays empty rather
-// than making error reporters print it twice; the cause is still a public field.
-impl std::error::Error for Error {}
+/// What to say after an unknown stage name: the close names, or every name.
+fn stage_hint(close: &[String], defined: &[String]) -> String {
+    if close.is_empty() {
+        format!("the manifest defines: {}", defined.join(", "))
+    } else {
+        format!("did you mean: {}", close.join(", "))
+    }
+}

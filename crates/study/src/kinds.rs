@@ -1,7 +1,7 @@
 //! The study's stage kinds: what each kind of stage of a pipeline manifest runs, the code
 //! version each records in the lock, and `linkbots reproduce` with the local executor.
 
-use linkbots_pipeline::{Action, Options, Stage};
+use linkbots_pipeline::{Action, Options, Report, Stage};
 use std::path::{Path, PathBuf};
 use toml::Value;
 
@@ -302,6 +302,11 @@ fn set_scheme(doc: &mut toml::Table, scheme: Value) {
 /// reads sources, writes outputs and keeps its lock, so a log shows which copy of the study a run
 /// touched.
 pub fn run(manifest: &Path, args: &Run) -> Result<(), String> {
+    reproduce(manifest, args).map(|_| ())
+}
+
+/// [`run`], returning what happened to each stage.
+pub fn reproduce(manifest: &Path, args: &Run) -> Result<Vec<Report>, String> {
     let m = linkbots_pipeline::load(manifest).map_err(|e| e.to_string())?;
     let &Run {
         profile,
@@ -381,5 +386,5 @@ pub fn run(manifest: &Path, args: &Run) -> Result<(), String> {
         reports.len(),
         if dry_run { "would run" } else { "ran" }
     );
-    Ok(())
+    Ok(reports)
 }

@@ -1,4 +1,5 @@
 //! `linkbots bench`: bot-steps per second on the standard scenes, for a fixed amount of work.
+//! The figure of merit of every speed claim (`docs/performance.md`).
 
 use linkbots_sim::dispatch::Isa;
 use linkbots_sim::standard::standard_scenes;
@@ -9,12 +10,30 @@ use std::time::Instant;
 /// Replicas per batch (SIMD lanes).
 pub const LANES: usize = 8;
 
-/// Runs every (or one) standard scene and prints `<name> <number> bot-steps/s`.
+/// One scene's measurement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rate {
+    /// Standard scene name.
+    pub scene: &'static str,
+    /// Bot-steps per second.
+    pub rate: f64,
+    /// Threads of the pool.
+    pub threads: usize,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Replicas that failed (non-finite).
+    pub failed: usize,
+}
+
+/// Runs every (or one) standard scene with about `work` bot-steps each, on `threads` threads
+/// (default: all cores) and instruction set `isa` (default: the best this CPU runs), calling
+/// `on_rate` as each scene finishes.
 pub fn run(
     only: Option<&str>,
     threads: Option<usize>,
     work: u64,
     isa: Option<Isa>,
+    on_rate: &mut dyn FnMut(&Rate),
 ) -> Result<(), String> {
     let isa = isa.unwrap_or_else(Isa::best);
     if !isa.available() {
@@ -62,10 +81,13 @@ pub fn run(
         });
         let secs = t0.elapsed().as_secs_f64();
         let rate = (batches * per_batch) as f64 / secs;
-        println!(
-            "{name} {rate:.4e} bot-steps/s  ({nthreads} threads, {:.2} s, {failures} failed)",
-            secs
-        );
+        on_rate(&Rate {
+            scene: name,
+            rate,
+            threads: nthreads,
+            seconds: secs,
+            failed: failures,
+        });
     }
     Ok(())
 }

@@ -1,0 +1,128 @@
+//! The layout of `docs/architecture.md`, enforced: every workspace crate imports only the
+//! workspace crates its row allows, no library crate depends on clap (the binary alone parses
+//! arguments), and `crates/cli` stays within its line budget.
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+use common::repo;
+use std::collections::BTreeSet;
+
+/// (crate directory, the workspace crates it may import), as in `docs/architecture.md`.
+const ALLOWED: &[(&str, &[&str])] = &[
+    ("fingerprint", &[]),
+    ("stats", &[]),
+    ("sim", &[]),
+    ("scene", &["sim"]),
+    ("h5", &[]),
+    ("ensemble", &["fingerprint", "sim", "scene", "h5"]),
+    ("accuracy", &["sim"]),
+    ("analysis", &["h5", "stats", "ensemble", "sim", "scene"]),
+    ("formats", &["h5", "sim", "scene", "analysis"]),
+    ("claims", &["stats", "analysis"]),
+    (
+        "baseline",
+        &[
+            "fingerprint",
+            "stats",
+            "sim",
+            "scene",
+            "h5",
+            "ensemble",
+            "analysis",
+        ],
+    ),
+    (
+        "design",
+        &[
+            "fingerprint",
+            "stats",
+            "claims",
+            "ensemble",
+            "analysis",
+            "report",
+        ],
+    ),
+    ("report", &[]),
+    ("figures", &["sim", "scene", "analysis", "report"]),
+    ("movie", &["report"]),
+    ("pipeline", &["fingerprint"]),
+];
+
+/// Lines of Rust `crates/cli/src` may hold: argument parsing and printing.
+const CLI_LINES: usize = 1500;
+
+/// The `linkbots-*` dependencies (not dev-dependencies) of a crate, without the prefix, and
+/// whether it depends on clap.
+fn deps(dir: &str) -> (BTreeSet<String>, bool) {
+    let path = repo(&format!("crates/{dir}/Cargo.toml"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let doc: toml::Table = text.parse().unwrap();
+    let table = doc
+        .get("dependencies")
+        .and_then(|d| d.as_table())
+        .cloned()
+        .unwrap_or_default();
+    let ours = table
+        .keys()
+        .filter_map(|k| k.strip_prefix("linkbots-").map(str::to_string))
+        .collect();
+    (ours, table.contains_key("clap"))
+}
+
+#[test]
+fn every_crate_imports_only_what_its_layer_allows() {
+    let mut dirs: Vec<String> = std::fs::read_dir(repo("crates"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    dirs.sort();
+    for dir in &dirs {
+        let (ours, clap) = deps(dir);
+        if dir == "cli" {
+            continue;
+        }
+        assert!(
+            !clap,
+            "crates/{dir} depends on clap: only crates/cli parses arguments"
+        );
+        if dir == "study" {
+            // The orchestration layer may import every crate below it, never the binary.
+            assert!(!ours.contains("study") && !ours.contains("cli"), "{ours:?}");
+            continue;
+        }
+        let allowed = ALLOWED
+            .iter()
+            .find(|(d, _)| d == dir)
+            .unwrap_or_else(|| panic!("crates/{dir} has no row in docs/architecture.md's table (add it here and there)"))
+            .1;
+        let extra: Vec<&String> = ours
+            .iter()
+            .filter(|d| !allowed.contains(&d.as_str()))
+            .collect();
+        assert!(
+            extra.is_empty(),
+            "crates/{dir} imports {extra:?}, which docs/architecture.md does not allow (allowed: {allowed:?})"
+        );
+    }
+    // Every row names a crate that exists.
+    for (d, _) in ALLOWED {
+        assert!(dirs.iter().any(|x| x == d), "no crates/{d}");
+    }
+}
+
+#[test]
+fn the_binary_is_argument_parsing_and_printing() {
+    let mut lines = 0;
+    for e in std::fs::read_dir(repo("crates/cli/src")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "rs") {
+            lines += std::fs::read_to_string(&p).unwrap().lines().count();
+        }
+    }
+    assert!(
+        lines <= CLI_LINES,
+        "crates/cli/src has {lines} lines (budget {CLI_LINES}): move the logic into a library crate (docs/architecture.md)"
+    );
+    assert!(!repo("crates/cli/build.rs").exists());
+}
