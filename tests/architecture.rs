@@ -8,46 +8,35 @@ mod common;
 use common::repo;
 use std::collections::BTreeSet;
 
-/// (crate directory, the workspace crates it may import), as in `docs/architecture.md`.
-const ALLOWED: &[(&str, &[&str])] = &[
-    ("fingerprint", &[]),
-    ("stats", &[]),
-    ("sim", &[]),
-    ("scene", &["sim"]),
-    ("h5", &[]),
-    ("ensemble", &["fingerprint", "sim", "scene", "h5"]),
-    ("accuracy", &["sim"]),
-    ("analysis", &["h5", "stats", "ensemble", "sim", "scene"]),
-    ("formats", &["h5", "sim", "scene", "analysis"]),
-    ("claims", &["stats", "analysis"]),
-    (
-        "baseline",
-        &[
-            "fingerprint",
-            "stats",
-            "sim",
-            "scene",
-            "h5",
-            "ensemble",
-            "analysis",
-        ],
-    ),
-    (
-        "design",
-        &[
-            "fingerprint",
-            "stats",
-            "claims",
-            "ensemble",
-            "analysis",
-            "report",
-        ],
-    ),
-    ("report", &[]),
-    ("figures", &["sim", "scene", "analysis", "report"]),
-    ("movie", &["report"]),
-    ("pipeline", &["fingerprint"]),
-];
+/// The crates `docs/architecture.md`'s "Layers" table allows each crate to import: (crate,
+/// `Some(list)`, or `None` for "every crate above"). The docs are the one statement of the
+/// layering; this test holds the code to it.
+fn allowed() -> Vec<(String, Option<Vec<String>>)> {
+    let doc = std::fs::read_to_string(repo("docs/architecture.md")).unwrap();
+    let ticked = |cell: &str| -> Vec<String> {
+        cell.split('`')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_string)
+            .collect()
+    };
+    doc.lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| layer"))
+        .filter_map(|l| {
+            let cells: Vec<&str> = l.trim_matches('|').split(" | ").map(str::trim).collect();
+            let [_, krate, _, imports] = cells[..] else {
+                return None;
+            };
+            let name = ticked(krate).into_iter().next()?;
+            let imports = match imports {
+                "every crate above" => None,
+                "none" => Some(Vec::new()),
+                list => Some(ticked(list)),
+            };
+            Some((name, imports))
+        })
+        .collect()
+}
 
 /// Lines of Rust `crates/cli/src` may hold: argument parsing and printing.
 const CLI_LINES: usize = 1500;
@@ -72,6 +61,7 @@ fn deps(dir: &str) -> (BTreeSet<String>, bool) {
 
 #[test]
 fn every_crate_imports_only_what_its_layer_allows() {
+    let allowed = allowed();
     let mut dirs: Vec<String> = std::fs::read_dir(repo("crates"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -86,28 +76,31 @@ fn every_crate_imports_only_what_its_layer_allows() {
             !clap,
             "crates/{dir} depends on clap: only crates/cli parses arguments"
         );
-        if dir == "study" {
+        let row = allowed.iter().find(|(d, _)| d == dir).unwrap_or_else(|| {
+            panic!("crates/{dir} has no row in docs/architecture.md's Layers table")
+        });
+        let Some(list) = &row.1 else {
             // The orchestration layer may import every crate below it, never the binary.
             assert!(!ours.contains("study") && !ours.contains("cli"), "{ours:?}");
             continue;
-        }
-        let allowed = ALLOWED
-            .iter()
-            .find(|(d, _)| d == dir)
-            .unwrap_or_else(|| panic!("crates/{dir} has no row in docs/architecture.md's table (add it here and there)"))
-            .1;
-        let extra: Vec<&String> = ours
-            .iter()
-            .filter(|d| !allowed.contains(&d.as_str()))
-            .collect();
+        };
+        let extra: Vec<&String> = ours.iter().filter(|d| !list.contains(d)).collect();
         assert!(
             extra.is_empty(),
-            "crates/{dir} imports {extra:?}, which docs/architecture.md does not allow (allowed: {allowed:?})"
+            "crates/{dir} imports {extra:?}, which docs/architecture.md does not allow (allowed: {list:?})"
         );
     }
     // Every row names a crate that exists.
-    for (d, _) in ALLOWED {
-        assert!(dirs.iter().any(|x| x == d), "no crates/{d}");
+    assert!(
+        allowed.len() >= 18,
+        "the Layers table has {} rows",
+        allowed.len()
+    );
+    for (d, _) in &allowed {
+        assert!(
+            dirs.iter().any(|x| x == d),
+            "docs/architecture.md names crates/{d}, which does not exist"
+        );
     }
 }
 

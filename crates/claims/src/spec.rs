@@ -354,79 +354,73 @@ pub fn parse(text: &str, path: &Path) -> Result<Spec, Error> {
 /// `across` and `by` name points.csv columns, conditions and `value` runs.csv columns. A
 /// renamed or mistyped column fails here, when the file is loaded, not when a table is read.
 fn check_columns(c: &Claim, text: &str, path: &Path) -> Result<(), Error> {
-    use linkbots_analysis::schema::{POINTS, RUNS, Table};
-    type Uses = Vec<(&'static str, &'static Table, String)>;
-    let sel = |s: &Selection, uses: &mut Uses| {
-        for (k, _) in &s.select {
-            uses.push(("select", &POINTS, k.clone()));
-        }
-        for k in &s.among {
-            uses.push(("among", &RUNS, k.column.clone()));
-        }
-    };
-    let measure = |m: &Measure, uses: &mut Uses| match m {
-        Measure::Event(e) => {
-            for k in e {
-                uses.push(("event", &RUNS, k.column.clone()));
-            }
-        }
-        Measure::Value { column, .. } => uses.push(("value", &RUNS, column.clone())),
-    };
-    let mut owned: Uses = Vec::new();
+    use linkbots_analysis::schema::{POINTS, RUNS};
+    let mut sels: Vec<&Selection> = Vec::new();
+    let mut measures: Vec<&Measure> = Vec::new();
+    // (field, column) of points.csv and of runs.csv.
+    let mut points: Vec<(&str, &str)> = Vec::new();
+    let mut runs: Vec<(&str, &str)> = Vec::new();
     match &c.statement {
-        Statement::Probability { sel: s, event, .. } => {
-            sel(s, &mut owned);
-            measure(&Measure::Event(event.clone()), &mut owned);
+        Statement::Probability { sel, event, .. } => {
+            sels.push(sel);
+            runs.extend(event.iter().map(|k| ("event", k.column.as_str())));
         }
-        Statement::Ordering {
-            a, b, measure: m, ..
-        } => {
-            sel(a, &mut owned);
-            sel(b, &mut owned);
-            measure(m, &mut owned);
+        Statement::Ordering { a, b, measure, .. } => {
+            sels.extend([a, b]);
+            measures.push(measure);
         }
         Statement::Trend {
-            sel: s,
+            sel,
             along,
-            measure: m,
+            measure,
             ..
         } => {
-            sel(s, &mut owned);
-            owned.push(("along", &POINTS, along.clone()));
-            if let TrendMeasure::Runs(m) = m {
-                measure(m, &mut owned);
+            sels.push(sel);
+            points.push(("along", along));
+            if let TrendMeasure::Runs(m) = measure {
+                measures.push(m);
             }
         }
         Statement::Monotone {
-            sel: s,
+            sel,
             along,
-            measure: m,
+            measure,
             ..
         } => {
-            sel(s, &mut owned);
-            owned.push(("along", &POINTS, along.clone()));
-            measure(m, &mut owned);
+            sels.push(sel);
+            points.push(("along", along));
+            measures.push(measure);
         }
         Statement::Equivalence {
-            sel: s,
+            sel,
             across,
             by,
-            measures,
+            measures: ms,
             ..
         } => {
-            sel(s, &mut owned);
-            owned.push(("across", &POINTS, across.clone()));
-            if let Some(b) = by {
-                owned.push(("by", &POINTS, b.clone()));
-            }
-            for m in measures {
-                measure(m, &mut owned);
-            }
+            sels.push(sel);
+            points.push(("across", across));
+            points.extend(by.as_deref().map(|b| ("by", b)));
+            measures.extend(ms);
         }
-        Statement::Range { sel: s, .. } => sel(s, &mut owned),
+        Statement::Range { sel, .. } => sels.push(sel),
     }
-    for (field, table, column) in owned {
-        table.check(&column).map_err(|problem| Error::Column {
+    for s in sels {
+        points.extend(s.select.iter().map(|(k, _)| ("select", k.as_str())));
+        runs.extend(s.among.iter().map(|k| ("among", k.column.as_str())));
+    }
+    for m in measures {
+        match m {
+            Measure::Event(e) => runs.extend(e.iter().map(|k| ("event", k.column.as_str()))),
+            Measure::Value { column, .. } => runs.push(("value", column)),
+        }
+    }
+    let uses = points
+        .into_iter()
+        .map(|u| (&POINTS, u))
+        .chain(runs.into_iter().map(|u| (&RUNS, u)));
+    for (table, (field, column)) in uses {
+        table.check(column).map_err(|problem| Error::Column {
             path: path.to_path_buf(),
             line: id_line(text, &c.id),
             id: c.id.clone(),

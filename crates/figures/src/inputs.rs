@@ -37,6 +37,8 @@ impl Inputs<'_> {
 /// that contain commas or quotes. An empty cell is null (read as NaN by [`Csv::num`]).
 pub struct Csv {
     path: PathBuf,
+    /// The analysis table this file is (by its stem), whose schema names are checked.
+    table: Option<&'static linkbots_analysis::schema::Table>,
     header: Vec<String>,
     /// The cells, one vector per row, as text.
     pub rows: Vec<Vec<String>>,
@@ -47,8 +49,13 @@ impl Csv {
     /// error names the file.
     pub fn read(path: &Path) -> Result<Csv, Error> {
         let (header, rows) = linkbots_analysis::csv::read(path).map_err(Error::Analysis)?;
+        let table = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .and_then(linkbots_analysis::schema::table);
         Ok(Csv {
             path: path.to_path_buf(),
+            table,
             header,
             rows,
         })
@@ -61,12 +68,7 @@ impl Csv {
     /// user): it panics, so the figure tests fail on a renamed or mistyped column instead of
     /// drawing NaN.
     pub fn col(&self, name: &str) -> Option<usize> {
-        let table = self
-            .path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .and_then(linkbots_analysis::schema::table);
-        if let Some(t) = table {
+        if let Some(t) = self.table {
             assert!(
                 t.knows(name),
                 "a figure reads {}: {}",

@@ -275,13 +275,13 @@ pub fn view(a: &ViewArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// Writes a text output atomically (`linkbots_figures::registry::write_atomic`), creating its directory.
+/// Writes a text output atomically (`linkbots_formats::write_atomic`), creating its directory.
 fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
     if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
     }
-    linkbots_figures::registry::write_atomic(path, text)
+    linkbots_formats::write_atomic(path, text.as_bytes())
 }
 
 fn num(st: &Stage, key: &str, default: f64) -> Result<f64, String> {
