@@ -471,13 +471,13 @@ print("h5py ok")
         .arg(out.join("point-0001.h5")));
 }
 
-/// A run re-simulated from a point file's own scene and seed (`linkbots_analysis::replay`, what
+/// A run re-simulated from a point file's own scene and seed (`linkbots_formats::replay`, what
 /// `linkbots inspect` draws for seeds beyond `full_tracks`) is bit-identical to the full tracks
 /// the ensemble recorded, for every recorded seed of a walled and an object scene; and `inspect`
 /// writes a sheet for a seed with centre tracks only, and refuses seeds out of range.
 #[test]
 fn resimulated_runs_equal_the_recorded_full_tracks() {
-    use linkbots_analysis::replay::{Source, load_run};
+    use linkbots_formats::replay::{Source, load_run};
     let dir = tmp("replay");
     for (name, scene) in [
         ("wall", "pipelines/scenes/broken-walls.toml"),

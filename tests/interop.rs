@@ -1,12 +1,12 @@
 //! Run files and exports read by the field's own tools, and by ours: a `linkbots simulate` run
 //! file reads back into the same `FullRun` as the ensemble run it repeats
-//! (`linkbots_analysis::replay`).
+//! (`linkbots_formats::replay`).
 #![allow(clippy::unwrap_used)]
 
 mod common;
 
 use common::{bin, fails_with, ok, repo};
-use linkbots_analysis::replay::{Source, load_run, load_run_file};
+use linkbots_formats::replay::{Source, load_run, load_run_file};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

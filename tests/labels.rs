@@ -61,15 +61,14 @@ const EXCEPTIONS: &[(Classifier, &str, Side, f64)] = &[
 ];
 
 /// What a classifier says of one runs-table row, keyed by (point, seed).
-fn machine_labels(k: Classifier, table: &std::path::Path) -> BTreeMap<(String, String), String> {
-    let (header, rows) = linkbots_analysis::csv::read(table).unwrap();
-    let at = |n: &str| header.iter().position(|h| h == n).unwrap();
-    let (p, s) = (at("point"), at("seed_index"));
-    rows.iter()
+fn machine_labels(k: Classifier, table: &std::path::Path) -> BTreeMap<(i64, i64), String> {
+    let t = linkbots_tables::Table::read(table).unwrap();
+    let (p, s) = (t.need("point").unwrap(), t.need("seed_index").unwrap());
+    (0..t.height())
         .map(|r| {
-            let cell = |n: &str| header.iter().position(|h| h == n).map(|i| r[i].clone());
+            let cell = |n: &str| t.index(n).map(|i| t.cell(r, i).to_string());
             (
-                (r[p].clone(), r[s].clone()),
+                (t.cell(r, p).int().unwrap(), t.cell(r, s).int().unwrap()),
                 k.machine(&cell)
                     .unwrap_or_else(|e| panic!("{}: {e}", table.display())),
             )
@@ -115,6 +114,9 @@ fn every_classifier_agrees_with_the_labelled_runs() {
         "the committed study is not what this code gives (regenerate it):\n{}",
         differ.join("\n")
     );
+    // The fresh runs (about 350 MB) are only needed for the comparison above; a failure keeps
+    // them for a look.
+    let _ = std::fs::remove_dir_all(&dir);
     let by = agreement(&labels, &committed).unwrap();
     // The claims' error model (`linkbots labels --error-model`) is the one these labels and
     // tables give.

@@ -25,7 +25,7 @@ fn walk(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
 fn main() {
     for krate in [
         "h5", "ensemble", "accuracy", "analysis", "report", "figures", "pipeline", "stats",
-        "claims", "movie", "design", "formats",
+        "claims", "movie", "design", "formats", "tables",
     ] {
         let dir = Path::new("..").join(krate);
         println!("cargo::rerun-if-changed={}", dir.join("src").display());

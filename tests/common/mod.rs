@@ -65,7 +65,7 @@ pub fn fails_with(o: &Output, needles: &[&str]) {
 
 /// Every number of a run (positions, headings, object poses, times) as bits, so NaN tails and
 /// signed zeros compare exactly.
-pub fn run_bits(r: &linkbots_analysis::replay::FullRun) -> Vec<u64> {
+pub fn run_bits(r: &linkbots_formats::replay::FullRun) -> Vec<u64> {
     r.bots
         .iter()
         .flatten()

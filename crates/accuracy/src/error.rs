@@ -4,12 +4,12 @@
 //! beyond the stability limit from a dt that does not fit the frame grid without parsing text.
 
 use linkbots_sim::scene::Scheme;
-use std::fmt;
 
 /// A study error: a setting the study cannot run as asked.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A setting's dt is at or above its scheme's stability limit.
+    #[error("dt = {dt} s is above the stability limit {dt_max:.4e} s ({effect}) of {}", scheme.name())]
     Unstable {
         /// The setting's dt (s).
         dt: f64,
@@ -21,6 +21,7 @@ pub enum Error {
         scheme: Scheme,
     },
     /// A setting's dt does not divide the frame interval.
+    #[error("dt = {dt} s does not divide the frame interval {frame} s")]
     Frame {
         /// The setting's dt (s).
         dt: f64,
@@ -28,6 +29,7 @@ pub enum Error {
         frame: f64,
     },
     /// A coupled setting's dt is not a whole multiple of the reference dt.
+    #[error("dt = {dt} s is not a multiple of the reference dt {reference_dt} s")]
     NotMultiple {
         /// The setting's dt (s).
         dt: f64,
@@ -35,46 +37,6 @@ pub enum Error {
         reference_dt: f64,
     },
     /// The engine could not draw a replica's initial conditions.
-    Init(linkbots_sim::InitError),
-}
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Unstable {
-                dt,
-                dt_max,
-                effect,
-                scheme,
-            } => write!(
-                f,
-                "dt = {dt} s is above the stability limit {dt_max:.4e} s ({effect}) of {}",
-                scheme.name()
-            ),
-            Error::Frame { dt, frame } => write!(
-                f,
-                "dt = {dt} s does not divide the frame interval {frame} s"
-            ),
-            Error::NotMultiple { dt, reference_dt } => write!(
-                f,
-                "dt = {dt} s is not a multiple of the reference dt {reference_dt} s"
-            ),
-            Error::Init(e) => write!(f, "{e}"),
-        }
-    }
-}
-
-impl std::error::Error for Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            Error::Init(e) => Some(e),
-            _ => None,
-        }
-    }
-}
-
-impl From<linkbots_sim::InitError> for Error {
-    fn from(e: linkbots_sim::InitError) -> Error {
-        Error::Init(e)
-    }
+    #[error("{0}")]
+    Init(#[from] linkbots_sim::InitError),
 }

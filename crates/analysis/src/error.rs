@@ -53,90 +53,18 @@ pub enum Error {
         /// polars' reason.
         source: polars::prelude::PolarsError,
     },
-    /// A Parquet table could not be read (read in place of a missing CSV).
-    ReadParquet {
-        /// The table file.
-        path: PathBuf,
-        /// polars' reason.
-        source: polars::prelude::PolarsError,
-    },
     /// polars could not build a table from the per-point rows.
     Tables(polars::prelude::PolarsError),
+    /// A table file (the labelled set, a runs table) could not be read.
+    Table(linkbots_tables::Error),
     /// The ensemble's point-file reader rejected a point file.
     Point(linkbots_ensemble::Error),
-    /// A file could not be opened as HDF5.
-    Hdf5 {
-        /// The file.
-        path: PathBuf,
-        /// The HDF5 layer's reason (boxed: it is large, and every `Result` of the crate carries
-        /// this enum).
-        source: Box<linkbots_h5::H5Error>,
-    },
-    /// An HDF5 file lacks an attribute every point file has: it is not a point file.
-    NotAPointFile {
-        /// The file.
-        path: PathBuf,
-        /// The missing attribute.
-        attribute: String,
-        /// Whether the attribute is one that must be an integer.
-        integer: bool,
-    },
-    /// An HDF5 file lacks, or has a wrong, attribute every `linkbots simulate` run file has.
-    RunFile {
-        /// The file.
-        path: PathBuf,
-        /// The attribute, as `name` (root) or `/group@name`.
-        field: String,
-        /// What is wrong with it.
-        problem: RunFileProblem,
-    },
-    /// A point file's scene did not parse (replay).
-    Scene {
-        /// The point file.
-        path: PathBuf,
-        /// The scene reader's reason.
-        source: linkbots_scene::SceneError,
-    },
-    /// A point file's `scene_text` attribute is not TOML.
-    SceneToml {
-        /// The point file.
-        path: PathBuf,
-        /// The TOML parser's reason.
-        source: toml::de::Error,
-    },
-    /// A point file's `scene_text` attribute is TOML but not a valid scene.
+    /// A point file's `scene_text` attribute is not a valid scene (or not TOML).
     SceneAttribute {
         /// The point file.
         path: PathBuf,
         /// The scene reader's reason.
         source: linkbots_scene::SceneError,
-    },
-    /// A seed index beyond the point's seeds was asked for.
-    SeedRange {
-        /// The point file.
-        path: PathBuf,
-        /// The seed index asked for.
-        seed: u64,
-        /// How many seeds the point has.
-        seeds: i64,
-    },
-    /// Re-simulating a run failed to draw its initial conditions.
-    Resimulate {
-        /// The point file.
-        path: PathBuf,
-        /// The seed index.
-        seed: u64,
-        /// The engine's reason.
-        source: linkbots_sim::InitError,
-    },
-    /// A dataset of a point file could not be read or has the wrong shape.
-    Dataset {
-        /// The point file.
-        path: PathBuf,
-        /// The dataset path inside the file (without the leading `/`).
-        dataset: String,
-        /// What is wrong with it.
-        problem: DatasetProblem,
     },
     /// A directory is not (yet) an ensemble with point files.
     NotAnEnsemble {
@@ -144,22 +72,6 @@ pub enum Error {
         dir: PathBuf,
         /// What the directory has instead.
         why: NotEnsemble,
-    },
-    /// A CSV file has no header line.
-    EmptyCsv {
-        /// The file.
-        path: PathBuf,
-    },
-    /// A CSV line has another number of cells than the header.
-    Cells {
-        /// The file.
-        path: PathBuf,
-        /// The line number (1-based, counting non-blank lines).
-        line: usize,
-        /// Cells on the line.
-        cells: usize,
-        /// Cells in the header.
-        header: usize,
     },
     /// A table lacks a column.
     Column {
@@ -269,29 +181,6 @@ pub enum Error {
     },
 }
 
-/// What is wrong with a dataset of a point file.
-#[derive(Debug)]
-pub enum DatasetProblem {
-    /// The HDF5 layer could not read it (boxed: the error is large).
-    Read(Box<linkbots_h5::H5Error>),
-    /// It has another shape than the scene implies.
-    Shape {
-        /// Its shape.
-        shape: Vec<usize>,
-        /// The expected `[> seed, frames, bots]` leading sizes, where the message states them.
-        expected: Option<[usize; 3]>,
-    },
-}
-
-/// What is wrong with an attribute of a run file.
-#[derive(Debug, Clone, PartialEq)]
-pub enum RunFileProblem {
-    /// The attribute is absent: the file is not a run file.
-    Missing,
-    /// The attribute has a value a run file cannot have (the text says which and what is allowed).
-    Value(String),
-}
-
 /// What a directory that is not an ensemble has instead of point files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NotEnsemble {
@@ -376,85 +265,14 @@ impl fmt::Display for Error {
             Error::Rename { path, source } => {
                 write!(f, "{}: cannot rename into place ({source})", path.display())
             }
-            Error::ReadParquet { path, source } => {
-                write!(f, "{}: cannot read Parquet ({source})", path.display())
-            }
             Error::Write { path, source } => {
                 write!(f, "{}: cannot write ({source})", path.display())
             }
             Error::Tables(e) => write!(f, "building tables: {e}"),
+            Error::Table(e) => write!(f, "{e}"),
             Error::Point(e) => write!(f, "{e}"),
-            Error::Hdf5 { path, source } => {
-                write!(f, "{}: cannot read as HDF5 ({source})", path.display())
-            }
-            Error::NotAPointFile {
-                path,
-                attribute,
-                integer,
-            } => {
-                if *integer {
-                    write!(
-                        f,
-                        "{}: no integer attribute {attribute:?}: not an ensemble point file",
-                        path.display()
-                    )
-                } else {
-                    write!(
-                        f,
-                        "{}: no {attribute} attribute: not an ensemble point file",
-                        path.display()
-                    )
-                }
-            }
-            Error::RunFile {
-                path,
-                field,
-                problem,
-            } => match problem {
-                RunFileProblem::Missing => write!(
-                    f,
-                    "{}: no attribute {field}: not a `linkbots simulate` run file",
-                    path.display()
-                ),
-                RunFileProblem::Value(v) => {
-                    write!(f, "{}: attribute {field} = {v}", path.display())
-                }
-            },
-            Error::Scene { path, source } => write!(f, "{}: {source}", path.display()),
-            Error::SceneToml { path, source } => write!(
-                f,
-                "{}: attribute scene_text is not a TOML scene ({source})",
-                path.display()
-            ),
             Error::SceneAttribute { path, source } => {
                 write!(f, "{}: attribute scene_text: {source}", path.display())
-            }
-            Error::SeedRange { path, seed, seeds } => write!(
-                f,
-                "{}: seed index {seed} out of range: the point has seeds 0..{}",
-                path.display(),
-                seeds - 1
-            ),
-            Error::Resimulate { path, seed, source } => {
-                write!(f, "{}: seed {seed}: {}", path.display(), source.message)
-            }
-            Error::Dataset {
-                path,
-                dataset,
-                problem,
-            } => {
-                write!(f, "{}: dataset /{dataset}: ", path.display())?;
-                match problem {
-                    DatasetProblem::Read(e) => write!(f, "{e}"),
-                    DatasetProblem::Shape {
-                        shape,
-                        expected: None,
-                    } => write!(f, "shape {shape:?}"),
-                    DatasetProblem::Shape {
-                        shape,
-                        expected: Some([s, frames, n]),
-                    } => write!(f, "shape {shape:?}, expected [>{s}, {frames}, {n}, 2]"),
-                }
             }
             Error::NotAnEnsemble { dir, why } => {
                 let d = dir.display();
@@ -473,19 +291,6 @@ impl fmt::Display for Error {
                     ),
                 }
             }
-            Error::EmptyCsv { path } => {
-                write!(f, "{}: empty file, expected a header line", path.display())
-            }
-            Error::Cells {
-                path,
-                line,
-                cells,
-                header,
-            } => write!(
-                f,
-                "{}: line {line}: {cells} cells, the header has {header}",
-                path.display()
-            ),
             Error::Column { table, column } => {
                 write!(f, "{}: no column {column:?}", table.display())
             }
@@ -613,15 +418,9 @@ impl std::error::Error for Error {
             | Error::CreateDir { source, .. }
             | Error::Rename { source, .. } => Some(source),
             Error::Write { source, .. } | Error::Tables(source) => Some(source),
+            Error::Table(e) => Some(e),
             Error::Point(e) => Some(e),
-            Error::Hdf5 { source, .. } => Some(source.as_ref()),
-            Error::Scene { source, .. } | Error::SceneAttribute { source, .. } => Some(source),
-            Error::SceneToml { source, .. } => Some(source),
-            Error::Resimulate { source, .. } => Some(source),
-            Error::Dataset {
-                problem: DatasetProblem::Read(e),
-                ..
-            } => Some(e.as_ref()),
+            Error::SceneAttribute { source, .. } => Some(source),
             _ => None,
         }
     }
@@ -630,5 +429,11 @@ impl std::error::Error for Error {
 impl From<linkbots_ensemble::Error> for Error {
     fn from(e: linkbots_ensemble::Error) -> Error {
         Error::Point(e)
+    }
+}
+
+impl From<linkbots_tables::Error> for Error {
+    fn from(e: linkbots_tables::Error) -> Error {
+        Error::Table(e)
     }
 }

@@ -11,9 +11,9 @@
 //! Runs labelled `other` (fits no class of its scene) are counted but left out of the
 //! agreement.
 
-use crate::csv;
 use crate::error::Error;
 use crate::stats::wilson;
+use linkbots_tables::{Table, schema};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -131,48 +131,42 @@ impl Classifier {
     }
 }
 
-/// Reads `labels.csv` (columns id, sweep, point, seed_index, drawn, label, confidence, reason).
+/// Reads `labels.csv` (its columns: [`schema::LABELS`]), typed by that schema: a point or
+/// seed that is not an integer is an error naming the file and the column.
 pub fn read_labels(path: &Path) -> Result<Vec<Label>, Error> {
-    let (header, rows) = csv::read(path)?;
-    let at = |name: &str| {
-        header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| Error::Column {
-                table: path.to_path_buf(),
-                column: name.to_string(),
-            })
-    };
-    let (id, sw, pt, sd, dr, lb, cf, rs) = (
-        at("id")?,
-        at("sweep")?,
-        at("point")?,
-        at("seed_index")?,
-        at("drawn")?,
-        at("label")?,
-        at("confidence")?,
-        at("reason")?,
-    );
-    rows.iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let int = |k: usize, field: &'static str| {
-                r[k].parse::<i64>().map_err(|_| Error::Label {
+    let t = Table::read_as(path, Some(&schema::LABELS))?;
+    let [id, sw, pt, sd, dr, lb, cf, rs] = [
+        "id",
+        "sweep",
+        "point",
+        "seed_index",
+        "drawn",
+        "label",
+        "confidence",
+        "reason",
+    ]
+    .map(|name| t.need(name));
+    let (id, sw, pt, sd, dr, lb, cf, rs) = (id?, sw?, pt?, sd?, dr?, lb?, cf?, rs?);
+    (0..t.height())
+        .map(|r| {
+            let text = |c: usize| t.cell(r, c).to_string();
+            let int = |c: usize, field: &'static str| {
+                t.cell(r, c).int().ok_or_else(|| Error::Label {
                     file: path.to_path_buf(),
-                    line: i + 2,
+                    line: r + 2,
                     field,
-                    value: r[k].clone(),
+                    value: text(c),
                 })
             };
             Ok(Label {
-                id: r[id].clone(),
-                sweep: r[sw].clone(),
+                id: text(id),
+                sweep: text(sw),
                 point: int(pt, "point")?,
                 seed: int(sd, "seed_index")?,
-                drawn: r[dr].clone(),
-                label: r[lb].clone(),
-                confidence: r[cf].clone(),
-                reason: r[rs].clone(),
+                drawn: text(dr),
+                label: text(lb),
+                confidence: text(cf),
+                reason: text(rs),
             })
         })
         .collect()
@@ -318,7 +312,7 @@ pub fn agreement(
     tables: &Path,
 ) -> Result<BTreeMap<Classifier, Confusion>, Error> {
     let mut out: BTreeMap<Classifier, Confusion> = BTreeMap::new();
-    let mut cache: BTreeMap<String, (Vec<String>, Vec<Vec<String>>)> = BTreeMap::new();
+    let mut cache: BTreeMap<String, Table> = BTreeMap::new();
     for l in labels {
         let k = Classifier::of_sweep(&l.sweep).ok_or_else(|| Error::NoClassifier {
             label: l.id.clone(),
@@ -328,26 +322,29 @@ pub fn agreement(
         let table = PathBuf::from(format!("{}/{}/runs.csv", tables.display(), l.sweep));
         if !cache.contains_key(&l.sweep) {
             let path = tables.join(&l.sweep).join("runs.csv");
-            cache.insert(l.sweep.clone(), csv::read(&path)?);
+            cache.insert(l.sweep.clone(), Table::read(&path)?);
         }
-        let (header, rows) = &cache[&l.sweep];
-        let col = |name: &str| header.iter().position(|h| h == name);
+        let runs = &cache[&l.sweep];
         let (pc, sc) = (
-            col("point").ok_or(Error::RunsKey { column: "point" })?,
-            col("seed_index").ok_or(Error::RunsKey {
+            runs.index("point")
+                .ok_or(Error::RunsKey { column: "point" })?,
+            runs.index("seed_index").ok_or(Error::RunsKey {
                 column: "seed_index",
             })?,
         );
-        let row = rows
-            .iter()
-            .find(|r| r[pc] == l.point.to_string() && r[sc] == l.seed.to_string())
+        let row = (0..runs.height())
+            .find(|&r| {
+                runs.cell(r, pc).int() == Some(l.point) && runs.cell(r, sc).int() == Some(l.seed)
+            })
             .ok_or_else(|| Error::NoRun {
                 label: l.id.clone(),
                 point: l.point,
                 seed: l.seed,
                 table: table.clone(),
             })?;
-        let cell = |name: &str| col(name).map(|i| row[i].clone());
+        // The classifier reads class names and whether a time is null: each cell as the CSV
+        // has it (null as "").
+        let cell = |name: &str| runs.index(name).map(|c| runs.cell(row, c).to_string());
         let machine = k.machine(&cell).map_err(|e| match e {
             Error::Cell { column } => Error::Column { table, column },
             other => other,

@@ -8,7 +8,6 @@
 //! fields name the file and the problem and whose `Display` is one line.
 
 pub mod analyze;
-pub mod csv;
 pub mod error;
 pub mod fft;
 pub mod fit;
@@ -16,8 +15,6 @@ pub mod gait;
 pub mod labels;
 pub mod msd;
 pub mod point;
-pub mod replay;
-pub mod schema;
 pub mod series;
 pub mod shape;
 pub mod solid;

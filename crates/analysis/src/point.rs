@@ -121,57 +121,15 @@ impl PointData {
     }
 }
 
-/// Parameters read from `/parameters` (those the analysis uses or reports).
-pub const PARAM_KEYS: &[&str] = &[
-    "linkbot0.n",
-    "linkbot0.theta_c",
-    "linkbot0.theta_s",
-    "linkbot0.alpha_s",
-    "physics.v0",
-    "physics.d",
-    "physics.d_t",
-    "physics.d_r",
-    "integrator.dt",
-];
-
-fn flatten(prefix: &str, v: &Value, out: &mut Vec<String>) {
-    match v {
-        Value::Table(t) => {
-            for (k, v) in t {
-                let p = if prefix.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{prefix}.{k}")
-                };
-                flatten(&p, v, out);
-            }
-        }
-        _ => out.push(prefix.to_string()),
-    }
-}
-
-/// The dotted paths a sweep varies: the keys of `[grid]` or of the `[[point]]` entries.
-fn swept_keys(sweep_text: &str) -> Vec<String> {
-    let Ok(doc) = sweep_text.parse::<Table>() else {
-        return Vec::new();
-    };
-    let mut keys = Vec::new();
-    if let Some(g) = doc.get("grid") {
-        flatten("", g, &mut keys);
-    }
-    if let Some(Value::Array(points)) = doc.get("point") {
-        for p in points {
-            let mut k = Vec::new();
-            flatten("", p, &mut k);
-            for key in k {
-                if !keys.contains(&key) {
-                    keys.push(key);
-                }
-            }
-        }
-    }
-    keys.retain(|k| !k.is_empty());
-    keys
+/// The `/parameters` keys the analysis reads and the `points` table reports (`physics.v0`,
+/// `linkbot0.theta_c`, ...): the specs marked `in_tables` in the one parameter table
+/// ([`linkbots_sim::params::PARAMS`]), chain 0's for per-chain ones, in that table's order.
+pub fn param_keys() -> Vec<String> {
+    linkbots_sim::params::PARAMS
+        .iter()
+        .filter(|p| p.in_tables)
+        .map(|p| p.resolved_key(0))
+        .collect()
 }
 
 fn num(v: Option<&Value>) -> Option<f64> {
@@ -212,34 +170,35 @@ pub fn load(path: &Path) -> Result<PointData, Error> {
     };
     // Numbers as numbers; strings and lists (an object's shape, an inverted link, a position)
     // as their text; a key this point does not set is left out (a null cell).
-    let swept = swept_keys(&pf.sweep_text)
-        .into_iter()
-        .filter_map(|k| {
-            let v = match pf.attr("point", &k)? {
-                Attr::F64(v) => Swept::Num(v),
-                Attr::I64(v) => Swept::Num(v as f64),
-                Attr::Str(t) => Swept::Text(t),
+    let swept = pf
+        .swept
+        .iter()
+        .filter_map(|(k, v)| {
+            let v = match v {
+                Attr::F64(v) => Swept::Num(*v),
+                Attr::I64(v) => Swept::Num(*v as f64),
+                Attr::Str(t) => Swept::Text(t.clone()),
                 _ => return None,
             };
-            Some((k, v))
+            Some((k.clone(), v))
         })
         .collect();
-    let params = PARAM_KEYS
-        .iter()
-        .map(|k| (k.to_string(), attr_f64("parameters", k)))
+    let params = param_keys()
+        .into_iter()
+        .map(|k| {
+            let v = attr_f64("parameters", &k);
+            (k, v)
+        })
         .collect();
     let alpha_c = attr_f64("parameters", "linkbot0.alpha_c");
-    let doc: Table = pf.scene_text.parse().map_err(|source| Error::SceneToml {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let (scene, doc) =
+        linkbots_scene::parse_document(&pf.scene_text, &shown, "point").map_err(|source| {
+            Error::SceneAttribute {
+                path: path.to_path_buf(),
+                source,
+            }
+        })?;
     let (walls, object_shapes) = scene_geometry(&doc);
-    let scene = linkbots_scene::parse(&pf.scene_text, &shown, "point").map_err(|source| {
-        Error::SceneAttribute {
-            path: path.to_path_buf(),
-            source,
-        }
-    })?;
     let PointFile {
         index,
         name,

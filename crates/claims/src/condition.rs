@@ -2,6 +2,8 @@
 //! pull]`) on the cells of runs.csv. A missing cell (a null) fails every condition: a run that
 //! never left the surface has no leave time, and is not "left at time >= 0".
 
+use linkbots_tables::Cell;
+
 /// One condition on a column.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Condition {
@@ -86,21 +88,27 @@ impl Condition {
         }
     }
 
-    /// Whether a cell meets the condition (an empty cell never does).
-    pub fn holds(&self, cell: &str) -> bool {
-        if cell.is_empty() {
-            return false;
-        }
-        let same = |v: &str| match (cell.parse::<f64>(), v.parse::<f64>()) {
-            (Ok(a), Ok(b)) => a == b,
-            _ => cell == v,
+    /// Whether a cell meets the condition (a null never does). A number is compared as a
+    /// number with a value that is one, and by its CSV text with one that is not; a text cell
+    /// that is a number (a scene parameter column can hold both) as a number too.
+    pub fn holds(&self, cell: Cell) -> bool {
+        let x = match cell {
+            Cell::Null => return false,
+            Cell::Int(_) | Cell::Float(_) => Some(cell.num()),
+            Cell::Text(t) => t.parse::<f64>().ok(),
         };
-        let num = || (cell.parse::<f64>().ok(), self.values[0].parse::<f64>().ok());
+        let same = |v: &str| match (x, v.parse::<f64>()) {
+            (Some(a), Ok(b)) => a == b,
+            _ => match cell {
+                Cell::Text(t) => t == v,
+                _ => cell.to_string() == v,
+            },
+        };
         match self.op {
             Op::Eq => same(&self.values[0]),
             Op::Ne => !same(&self.values[0]),
             Op::In => self.values.iter().any(|v| same(v)),
-            Op::Lt | Op::Le | Op::Gt | Op::Ge => match num() {
+            Op::Lt | Op::Le | Op::Gt | Op::Ge => match (x, self.values[0].parse::<f64>().ok()) {
                 (Some(a), Some(b)) => match self.op {
                     Op::Lt => a < b,
                     Op::Le => a <= b,
@@ -119,16 +127,26 @@ mod tests {
 
     #[test]
     fn parses_and_evaluates() {
+        use Cell::{Float, Int, Null, Text};
         let c = Condition::parse("gait == translation").expect("valid");
-        assert!(c.holds("translation") && !c.holds("oscillation") && !c.holds(""));
+        assert!(c.holds(Text("translation")) && !c.holds(Text("oscillation")) && !c.holds(Null));
         let c = Condition::parse("status == 0").expect("valid");
-        assert!(c.holds("0") && c.holds("0.0") && !c.holds("1"));
+        assert!(c.holds(Int(0)) && c.holds(Float(0.0)) && c.holds(Text("0.0")) && !c.holds(Int(1)));
         let c = Condition::parse("leave_time_s >= 0").expect("valid");
-        assert!(c.holds("3.2") && c.holds("0") && !c.holds("") && !c.holds("-1"));
+        assert!(c.holds(Float(3.2)) && c.holds(Int(0)) && !c.holds(Null) && !c.holds(Float(-1.0)));
+        assert!(!c.holds(Text("never")));
         let c = Condition::parse("transport in [push, pull]").expect("valid");
-        assert!(c.holds("pull") && !c.holds("pass"));
+        assert!(c.holds(Text("pull")) && !c.holds(Text("pass")));
         let c = Condition::parse("gait != unclassified").expect("valid");
-        assert!(c.holds("stationary") && !c.holds(""));
+        assert!(c.holds(Text("stationary")) && !c.holds(Null));
+        // A number against a word compares the number's CSV text: never equal.
+        let c = Condition::parse("n == seven").expect("valid");
+        assert!(
+            !c.holds(Float(7.0))
+                && Condition::parse("n != seven")
+                    .expect("valid")
+                    .holds(Float(7.0))
+        );
         assert!(Condition::parse("gait translation").is_err());
         assert!(Condition::parse("speed < fast").is_err());
         assert!(Condition::parse("x in push").is_err());

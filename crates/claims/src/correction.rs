@@ -20,6 +20,7 @@
 use crate::condition::Condition;
 use crate::error::Error;
 use linkbots_analysis::labels::{Classifier, Confusion};
+use linkbots_tables::Cell;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::{Rng, SeedableRng};
 use std::collections::BTreeMap;
@@ -111,7 +112,7 @@ pub fn classes_of(column: &str, cond: Option<&Condition>) -> Option<(&'static st
     let kind = KINDS.iter().find(|k| k.column == column)?;
     let mut out: Vec<String> = Vec::new();
     for (cell, eye) in kind.cells {
-        if cond.is_none_or(|c| c.holds(cell)) && !out.iter().any(|x| x == eye) {
+        if cond.is_none_or(|c| c.holds(Cell::Text(cell))) && !out.iter().any(|x| x == eye) {
             out.push(eye.to_string());
         }
     }
@@ -205,7 +206,7 @@ impl ErrorModel {
                 .filter(|(_, e)| e == class)
                 .map(|(v, _)| *v)
                 .collect();
-            let yes = cells.iter().filter(|v| c.holds(v)).count();
+            let yes = cells.iter().filter(|v| c.holds(Cell::Text(v))).count();
             if yes != 0 && yes != cells.len() {
                 return None;
             }

@@ -1,12 +1,12 @@
 //! Why claims could not be evaluated: each message names the file, the claim and the field.
 
-use std::fmt;
 use std::path::PathBuf;
 
 /// A claims error.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The claims file could not be read.
+    #[error("{}: cannot read: {source}", path.display())]
     Read {
         /// The file.
         path: PathBuf,
@@ -14,6 +14,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The claims file is not valid TOML or does not have the claims' fields.
+    #[error("{}: {message}", path.display())]
     Syntax {
         /// The file.
         path: PathBuf,
@@ -21,6 +22,7 @@ pub enum Error {
         message: String,
     },
     /// A claim's fields do not make a statement of its kind.
+    #[error("{}: claim \"{id}\": {field}: {problem}", path.display())]
     Claim {
         /// The claims file.
         path: PathBuf,
@@ -31,7 +33,8 @@ pub enum Error {
         /// What is wrong and what is allowed.
         problem: String,
     },
-    /// A claim names a column its table does not have (`linkbots_analysis::schema`).
+    /// A claim names a column its table does not have (`linkbots_tables::schema`).
+    #[error("{}:{line}: claim \"{id}\": {field}: {problem}", path.display())]
     Column {
         /// The claims file.
         path: PathBuf,
@@ -45,13 +48,15 @@ pub enum Error {
         problem: String,
     },
     /// A table the claim reads could not be read.
+    #[error("claim \"{id}\": {source}")]
     Table {
         /// The claim's id.
         id: String,
-        /// The analysis crate's message (it names the file); boxed, it is large.
-        source: Box<linkbots_analysis::Error>,
+        /// The table reader's message (it names the file); boxed, it is large.
+        source: Box<linkbots_tables::Error>,
     },
     /// A table lacks a column the claim names, or holds none of the points it selects.
+    #[error("claim \"{id}\": {}: {problem}", path.display())]
     Data {
         /// The claim's id.
         id: String,
@@ -61,6 +66,7 @@ pub enum Error {
         problem: String,
     },
     /// `--only` named a claim the file does not have.
+    #[error("no claim \"{id}\" in the claims file; it has: {}", known.join(", "))]
     UnknownClaim {
         /// The id asked for.
         id: String,
@@ -68,6 +74,7 @@ pub enum Error {
         known: Vec<String>,
     },
     /// The error-model file (`linkbots labels --error-model`) is unreadable or malformed.
+    #[error("{}{}: {problem}", path.display(), at_line(*line))]
     Model {
         /// The file.
         path: PathBuf,
@@ -77,6 +84,7 @@ pub enum Error {
         problem: String,
     },
     /// A report file could not be written.
+    #[error("{}: cannot write: {source}", path.display())]
     Write {
         /// The file.
         path: PathBuf,
@@ -85,52 +93,11 @@ pub enum Error {
     },
 }
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Read { path, source } => write!(f, "{}: cannot read: {source}", path.display()),
-            Error::Syntax { path, message } => write!(f, "{}: {message}", path.display()),
-            Error::Claim {
-                path,
-                id,
-                field,
-                problem,
-            } => write!(f, "{}: claim \"{id}\": {field}: {problem}", path.display()),
-            Error::Column {
-                path,
-                line,
-                id,
-                field,
-                problem,
-            } => write!(
-                f,
-                "{}:{line}: claim \"{id}\": {field}: {problem}",
-                path.display()
-            ),
-            Error::Table { id, source } => write!(f, "claim \"{id}\": {source}"),
-            Error::Data { id, path, problem } => {
-                write!(f, "claim \"{id}\": {}: {problem}", path.display())
-            }
-            Error::UnknownClaim { id, known } => write!(
-                f,
-                "no claim \"{id}\" in the claims file; it has: {}",
-                known.join(", ")
-            ),
-            Error::Model {
-                path,
-                line: 0,
-                problem,
-            } => write!(f, "{}: {problem}", path.display()),
-            Error::Model {
-                path,
-                line,
-                problem,
-            } => write!(f, "{}:{line}: {problem}", path.display()),
-            Error::Write { path, source } => {
-                write!(f, "{}: cannot write: {source}", path.display())
-            }
-        }
+/// `:LINE` after a file name, or nothing for line 0 (the whole file).
+fn at_line(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!(":{line}")
     }
 }
-
-impl std::error::Error for Error {}

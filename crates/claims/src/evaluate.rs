@@ -8,11 +8,12 @@
 use crate::correction::{self, Counts, ErrorModel, Target};
 use crate::error::Error;
 use crate::spec::{Combine, Measure, RangeStatistic, Selection, Statement, TrendMeasure};
-use crate::tables::{Point, Store, matches};
+use crate::tables::{Level, Point, Store, need};
 use linkbots_stats::{
     binomial_at_least, binomial_at_most, clopper_pearson, jonckheere, normal_quantile, upper_tail,
     weighted_slope, z_proportions,
 };
+use linkbots_tables::Cell;
 
 /// The result of one claim's test.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,24 +73,28 @@ fn runs_values(
 ) -> Result<Vec<f64>, Error> {
     let mut out = Vec::new();
     for p in points {
-        let rows = store.runs(p, among, id)?;
+        let (runs, rows) = store.runs(p, among, id)?;
         match measure {
             Measure::Event(conds) => {
                 let cols: Vec<usize> = conds
                     .iter()
-                    .map(|c| store.runs_column(p, &c.column, id))
+                    .map(|c| need(runs, &c.column, id))
                     .collect::<Result<_, _>>()?;
-                for r in &rows {
-                    let hit = conds.iter().zip(&cols).all(|(c, &i)| c.holds(&r[i]));
+                for &r in &rows {
+                    let hit = conds
+                        .iter()
+                        .zip(&cols)
+                        .all(|(c, &i)| c.holds(runs.cell(r, i)));
                     out.push(if hit { 1.0 } else { 0.0 });
                 }
             }
             Measure::Value { column, scores } => {
-                let c = store.runs_column(p, column, id)?;
-                for r in &rows {
+                let c = need(runs, column, id)?;
+                for &r in &rows {
+                    let cell = runs.cell(r, c);
                     let v = match scores {
-                        Some(s) => s.get(&r[c]).copied().unwrap_or(f64::NAN),
-                        None => r[c].parse::<f64>().unwrap_or(f64::NAN),
+                        Some(s) => s.get(&cell.to_string()).copied().unwrap_or(f64::NAN),
+                        None => cell.num(),
                     };
                     if v.is_finite() {
                         out.push(v);
@@ -160,10 +165,7 @@ fn levels(
 ) -> Result<Vec<(f64, Vec<Point>)>, Error> {
     let mut levels: Vec<(f64, Vec<Point>)> = Vec::new();
     for p in points {
-        let x = store
-            .point_cell(p, along, id)?
-            .parse::<f64>()
-            .unwrap_or(f64::NAN);
+        let x = store.point_cell(p, along, id)?.num;
         match levels
             .iter_mut()
             .find(|(l, _)| (*l - x).abs() <= 1e-9 * x.abs().max(1.0))
@@ -335,22 +337,18 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
                         for p in pts {
                             let modes = store.file(&p.table, "shape_modes", id)?;
                             let (pc, kc, yc, sc) = (
-                                modes.need("point", id)?,
-                                modes.need("kind", id)?,
-                                modes.need("per_run_amplitude_cm", id)?,
-                                modes.need("per_run_amplitude_se", id)?,
+                                need(modes, "point", id)?,
+                                need(modes, "kind", id)?,
+                                need(modes, "per_run_amplitude_cm", id)?,
+                                need(modes, "per_run_amplitude_se", id)?,
                             );
                             // The point's first (largest) mode of that kind: shape_modes.csv lists modes
                             // by falling variance, several of each kind.
-                            if let Some(r) = modes
-                                .rows()
-                                .iter()
-                                .find(|r| r[pc] == p.id && r[kc] == *kind)
-                            {
-                                let (y, s) = (
-                                    r[yc].parse().unwrap_or(f64::NAN),
-                                    r[sc].parse().unwrap_or(f64::NAN),
-                                );
+                            if let Some(r) = (0..modes.height()).find(|&r| {
+                                modes.cell(r, pc).int() == Some(p.id)
+                                    && modes.cell(r, kc) == Cell::Text(kind)
+                            }) {
+                                let (y, s) = (modes.cell(r, yc).num(), modes.cell(r, sc).num());
                                 detail.push(format!("{along} = {x}: {y:.4} +- {s:.4} cm"));
                                 xs.push(*x);
                                 ys.push(y);
@@ -459,16 +457,20 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
         } => {
             let points = store.points(sel, id)?;
             // Group points by (by level, across level).
-            let mut cells: Vec<(String, String, Vec<Point>)> = Vec::new();
+            let mut cells: Vec<(Level, Level, Vec<Point>)> = Vec::new();
+            let none = Level {
+                num: f64::NAN,
+                text: String::new(),
+            };
             for p in &points {
                 let b = match by {
                     Some(b) => store.point_cell(p, b, id)?,
-                    None => String::new(),
+                    None => none.clone(),
                 };
                 let a = store.point_cell(p, across, id)?;
                 match cells
                     .iter_mut()
-                    .find(|(cb, ca, _)| same_level(cb, &b) && same_level(ca, &a))
+                    .find(|(cb, ca, _)| cb.same(&b) && ca.same(&a))
                 {
                     Some((_, _, v)) => v.push(p.clone()),
                     None => cells.push((b, a, vec![p.clone()])),
@@ -478,19 +480,19 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
             let mut comparisons = Vec::new();
             for m in measures {
                 for (b, a, pts) in &cells {
-                    if matches(a, reference) {
+                    if a.matches(reference) {
                         continue;
                     }
                     let Some((_, _, refs)) = cells
                         .iter()
-                        .find(|(cb, ca, _)| same_level(cb, b) && matches(ca, reference))
+                        .find(|(cb, ca, _)| cb.same(b) && ca.matches(reference))
                     else {
                         return Err(Error::Data {
                             id: id.to_string(),
                             path: std::path::PathBuf::from(&sel.tables[0]),
                             problem: format!(
                                 "no point with {across} = {reference} to compare {across} = {a} with{}",
-                                if b.is_empty() {
+                                if b.text.is_empty() {
                                     String::new()
                                 } else {
                                     format!(" at {} = {b}", by.as_deref().unwrap_or(""))
@@ -520,7 +522,7 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
                     } else {
                         1.0
                     };
-                    let at = if b.is_empty() {
+                    let at = if b.text.is_empty() {
                         String::new()
                     } else {
                         format!(" at {} = {b}", by.as_deref().unwrap_or(""))
@@ -593,38 +595,33 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
             let p = &points[0];
             let msd = store.file(&p.table, "msd", id)?;
             let (pc, lc, mc, sc, rc) = (
-                msd.need("point", id)?,
-                msd.need("lag_s", id)?,
-                msd.need("msd", id)?,
-                msd.need("msd_se", id)?,
-                msd.need("runs", id)?,
+                need(msd, "point", id)?,
+                need(msd, "lag_s", id)?,
+                need(msd, "msd", id)?,
+                need(msd, "msd_se", id)?,
+                need(msd, "runs", id)?,
             );
+            let rows: Vec<usize> = (0..msd.height())
+                .filter(|&r| msd.cell(r, pc).int() == Some(p.id))
+                .collect();
             let at = |t: f64| -> Result<(f64, f64, usize), Error> {
-                msd.rows()
-                    .iter()
-                    .filter(|r| r[pc] == p.id)
-                    .find(|r| {
-                        r[lc]
-                            .parse::<f64>()
-                            .is_ok_and(|l| (l - t).abs() <= 1e-6 * t)
-                    })
-                    .map(|r| {
+                rows.iter()
+                    .find(|&&r| (msd.cell(r, lc).num() - t).abs() <= 1e-6 * t)
+                    .map(|&r| {
                         (
-                            r[mc].parse().unwrap_or(f64::NAN),
-                            r[sc].parse().unwrap_or(f64::NAN),
-                            r[rc].parse().unwrap_or(0),
+                            msd.cell(r, mc).num(),
+                            msd.cell(r, sc).num(),
+                            msd.cell(r, rc).int().map_or(0, |v| v.max(0) as usize),
                         )
                     })
                     .ok_or_else(|| Error::Data {
                         id: id.to_string(),
-                        path: msd.path.clone(),
+                        path: msd.path().to_path_buf(),
                         problem: format!(
                             "no lag {t} s for point {} (lags are {})",
                             p.id,
-                            msd.rows()
-                                .iter()
-                                .filter(|r| r[pc] == p.id)
-                                .map(|r| r[lc].clone())
+                            rows.iter()
+                                .map(|&r| msd.cell(r, lc).to_string())
                                 .collect::<Vec<_>>()
                                 .join(", ")
                         ),
@@ -676,13 +673,6 @@ pub fn evaluate(st: &Statement, store: &mut Store, alpha: f64, id: &str) -> Resu
     }
 }
 
-fn same_level(a: &str, b: &str) -> bool {
-    match (a.parse::<f64>(), b.parse::<f64>()) {
-        (Ok(x), Ok(y)) => (x - y).abs() <= 1e-9 * x.abs().max(1.0),
-        _ => a == b,
-    }
-}
-
 /// Classifier counts of the runs of `points` that meet `among`, by the target's classes.
 fn class_counts(
     store: &mut Store,
@@ -693,8 +683,9 @@ fn class_counts(
 ) -> Result<Counts, Error> {
     let mut cells = Vec::new();
     for p in points {
-        let c = store.runs_column(p, t.column(), id)?;
-        cells.extend(store.runs(p, among, id)?.into_iter().map(|r| r[c].clone()));
+        let (runs, rows) = store.runs(p, among, id)?;
+        let c = need(runs, t.column(), id)?;
+        cells.extend(rows.into_iter().map(|r| runs.cell(r, c).to_string()));
     }
     Ok(t.counts(cells.iter().map(String::as_str)))
 }

@@ -5,6 +5,7 @@
 //! targets with it, so a design goal and a claim read the same words the same way.
 
 use crate::condition::Condition;
+use linkbots_tables::Cell;
 
 /// Which side of the threshold the probability must be on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,8 +75,8 @@ impl RunStatement {
         c
     }
 
-    /// `(in the denominator, a hit)` for one run, `cell(column)` giving its cell ("" for null).
-    pub fn classify<'a>(&self, cell: impl Fn(&str) -> &'a str) -> (bool, bool) {
+    /// `(in the denominator, a hit)` for one run, `cell(column)` giving its cell.
+    pub fn classify<'a>(&self, cell: impl Fn(&str) -> Cell<'a>) -> (bool, bool) {
         let among = self.among.iter().all(|c| c.holds(cell(&c.column)));
         (
             among,
@@ -91,15 +92,16 @@ mod tests {
     #[test]
     fn counts_like_a_probability_claim() {
         let s = RunStatement::parse(&["gap_outcome == blocked".into()], None).expect("valid");
+        use Cell::{Int, Null, Text};
         let runs = [
-            [("status", "0"), ("gap_outcome", "blocked")],
-            [("status", "0"), ("gap_outcome", "passed")],
-            [("status", "2"), ("gap_outcome", "blocked")],
-            [("status", "0"), ("gap_outcome", "")],
+            [("status", Int(0)), ("gap_outcome", Text("blocked"))],
+            [("status", Int(0)), ("gap_outcome", Text("passed"))],
+            [("status", Int(2)), ("gap_outcome", Text("blocked"))],
+            [("status", Int(0)), ("gap_outcome", Null)],
         ];
         let got: Vec<(bool, bool)> = runs
             .iter()
-            .map(|r| s.classify(|c| r.iter().find(|(k, _)| *k == c).map_or("", |x| x.1)))
+            .map(|r| s.classify(|c| r.iter().find(|(k, _)| *k == c).map_or(Null, |x| x.1)))
             .collect();
         assert_eq!(
             got,

@@ -354,7 +354,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Spec, Error> {
 /// `across` and `by` name points.csv columns, conditions and `value` runs.csv columns. A
 /// renamed or mistyped column fails here, when the file is loaded, not when a table is read.
 fn check_columns(c: &Claim, text: &str, path: &Path) -> Result<(), Error> {
-    use linkbots_analysis::schema::{POINTS, RUNS};
+    use linkbots_tables::schema::{POINTS, RUNS};
     let mut sels: Vec<&Selection> = Vec::new();
     let mut measures: Vec<&Measure> = Vec::new();
     // (field, column) of points.csv and of runs.csv.

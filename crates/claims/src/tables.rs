@@ -1,57 +1,28 @@
-//! The analysis tables a claim reads (`<root>/<table>/{points,runs,msd,shape_modes}.csv`), and
-//! the runs, points and MSD rows its selection picks.
+//! The analysis tables a claim reads (`<root>/<table>/{points,runs,msd,shape_modes}.csv`), typed
+//! by their schema ([`linkbots_tables::Table`]), and the runs, points and MSD rows its selection
+//! picks.
 
 use crate::condition::Condition;
 use crate::error::Error;
 use crate::spec::Selection;
+use linkbots_tables::{Cell, Table};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// One CSV file: header and cells as text.
-#[derive(Debug)]
-pub struct Csv {
-    /// The file.
-    pub path: PathBuf,
-    header: Vec<String>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Csv {
-    fn read(path: &Path, id: &str) -> Result<Csv, Error> {
-        let (header, rows) = linkbots_analysis::csv::read(path).map_err(|source| Error::Table {
-            id: id.to_string(),
-            source: Box::new(source),
-        })?;
-        Ok(Csv {
-            path: path.to_path_buf(),
-            header,
-            rows,
-        })
-    }
-
-    /// The column's index, or an error naming the file and the columns it has.
-    pub fn need(&self, column: &str, id: &str) -> Result<usize, Error> {
-        self.header
-            .iter()
-            .position(|h| h == column)
-            .ok_or_else(|| Error::Data {
-                id: id.to_string(),
-                path: self.path.clone(),
-                problem: format!("no column \"{column}\" (it has {})", self.header.join(", ")),
-            })
-    }
-
-    /// The rows.
-    pub fn rows(&self) -> &[Vec<String>] {
-        &self.rows
-    }
+/// The index of `column` in `t`, or an error naming the claim, the file and the columns it has.
+pub fn need(t: &Table, column: &str, id: &str) -> Result<usize, Error> {
+    t.index(column).ok_or_else(|| Error::Data {
+        id: id.to_string(),
+        path: t.path().to_path_buf(),
+        problem: format!("no column \"{column}\" (it has {})", t.names().join(", ")),
+    })
 }
 
 /// Every table file of one table directory that claims have asked for, read once.
 #[derive(Debug, Default)]
 pub struct Store {
     root: PathBuf,
-    files: BTreeMap<(String, &'static str), Csv>,
+    files: BTreeMap<(String, &'static str), Table>,
 }
 
 /// One selected point: its table, its id, and its points.csv row.
@@ -60,8 +31,36 @@ pub struct Point {
     /// The table.
     pub table: String,
     /// `point` column value.
-    pub id: String,
+    pub id: i64,
     row: usize,
+}
+
+/// A points.csv cell kept past the table's borrow: its number (NaN for text or null) and its
+/// text as the CSV has it (for grouping text levels and for the report).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Level {
+    /// The number.
+    pub num: f64,
+    /// The text.
+    pub text: String,
+}
+
+impl Level {
+    fn of(c: Cell) -> Level {
+        Level {
+            num: c.num(),
+            text: c.to_string(),
+        }
+    }
+
+    /// The same level: numbers to 1e-9 relative, text exactly.
+    pub fn same(&self, o: &Level) -> bool {
+        if self.num.is_nan() || o.num.is_nan() {
+            self.text == o.text
+        } else {
+            (self.num - o.num).abs() <= 1e-9 * self.num.abs().max(1.0)
+        }
+    }
 }
 
 impl Store {
@@ -74,12 +73,15 @@ impl Store {
     }
 
     /// The file `<table>/<name>.csv`, read on first use.
-    pub fn file(&mut self, table: &str, name: &'static str, id: &str) -> Result<&Csv, Error> {
+    pub fn file(&mut self, table: &str, name: &'static str, id: &str) -> Result<&Table, Error> {
         let key = (table.to_string(), name);
         if !self.files.contains_key(&key) {
             let path = self.root.join(table).join(format!("{name}.csv"));
-            let csv = Csv::read(&path, id)?;
-            self.files.insert(key.clone(), csv);
+            let t = Table::read(&path).map_err(|source| Error::Table {
+                id: id.to_string(),
+                source: Box::new(source),
+            })?;
+            self.files.insert(key.clone(), t);
         }
         Ok(&self.files[&key])
     }
@@ -90,20 +92,23 @@ impl Store {
         let mut out = Vec::new();
         for t in &sel.tables {
             let pts = self.file(t, "points", id)?;
-            let pc = pts.need("point", id)?;
+            let pc = need(pts, "point", id)?;
             let cols: Vec<(usize, &Vec<toml::Value>)> = sel
                 .select
                 .iter()
-                .map(|(k, v)| pts.need(k, id).map(|c| (c, v)))
+                .map(|(k, v)| need(pts, k, id).map(|c| (c, v)))
                 .collect::<Result<_, _>>()?;
-            for (r, row) in pts.rows.iter().enumerate() {
+            for r in 0..pts.height() {
                 if cols
                     .iter()
-                    .all(|(c, vals)| vals.iter().any(|v| matches(&row[*c], v)))
+                    .all(|(c, vals)| vals.iter().any(|v| matches(pts.cell(r, *c), v)))
                 {
+                    let Some(point) = pts.cell(r, pc).int() else {
+                        continue;
+                    };
                     out.push(Point {
                         table: t.clone(),
-                        id: row[pc].clone(),
+                        id: point,
                         row: r,
                     });
                 }
@@ -120,53 +125,63 @@ impl Store {
     }
 
     /// A points.csv cell of a selected point.
-    pub fn point_cell(&mut self, p: &Point, column: &str, id: &str) -> Result<String, Error> {
+    pub fn point_cell(&mut self, p: &Point, column: &str, id: &str) -> Result<Level, Error> {
         let pts = self.file(&p.table, "points", id)?;
-        let c = pts.need(column, id)?;
-        Ok(pts.rows[p.row][c].clone())
+        let c = need(pts, column, id)?;
+        Ok(Level::of(pts.cell(p.row, c)))
     }
 
-    /// The runs.csv rows of a point that meet every `among` condition, as cell vectors.
+    /// A point's runs.csv table and its rows that meet every `among` condition.
     pub fn runs(
         &mut self,
         p: &Point,
         among: &[Condition],
         id: &str,
-    ) -> Result<Vec<Vec<String>>, Error> {
+    ) -> Result<(&Table, Vec<usize>), Error> {
         let runs = self.file(&p.table, "runs", id)?;
-        let pc = runs.need("point", id)?;
+        let pc = need(runs, "point", id)?;
         let conds: Vec<(usize, &Condition)> = among
             .iter()
-            .map(|c| runs.need(&c.column, id).map(|i| (i, c)))
+            .map(|c| need(runs, &c.column, id).map(|i| (i, c)))
             .collect::<Result<_, _>>()?;
-        Ok(runs
-            .rows
-            .iter()
-            .filter(|r| r[pc] == p.id && conds.iter().all(|(i, c)| c.holds(&r[*i])))
-            .cloned()
-            .collect())
-    }
-
-    /// The runs.csv column index of `column` in a point's table.
-    pub fn runs_column(&mut self, p: &Point, column: &str, id: &str) -> Result<usize, Error> {
-        self.file(&p.table, "runs", id)?.need(column, id)
+        let rows = (0..runs.height())
+            .filter(|&r| {
+                runs.cell(r, pc).int() == Some(p.id)
+                    && conds.iter().all(|(i, c)| c.holds(runs.cell(r, *i)))
+            })
+            .collect();
+        Ok((runs, rows))
     }
 }
 
 /// Whether a cell equals a select value: numbers to 1e-9 relative, text exactly.
-pub fn matches(cell: &str, v: &toml::Value) -> bool {
-    let num = match v {
-        toml::Value::Integer(i) => Some(*i as f64),
-        toml::Value::Float(f) => Some(*f),
-        _ => None,
-    };
-    match (num, cell.parse::<f64>()) {
-        (Some(a), Ok(b)) => (a - b).abs() <= 1e-9 * a.abs().max(1.0),
-        (None, _) => match v {
-            toml::Value::String(s) => cell == s,
-            toml::Value::Boolean(b) => cell == if *b { "true" } else { "false" },
+pub fn matches(cell: Cell, v: &toml::Value) -> bool {
+    Level::of(cell).matches(v)
+}
+
+impl Level {
+    /// Whether the level equals a select or reference value: numbers to 1e-9 relative, text
+    /// exactly.
+    pub fn matches(&self, v: &toml::Value) -> bool {
+        let num = match v {
+            toml::Value::Integer(i) => Some(*i as f64),
+            toml::Value::Float(f) => Some(*f),
+            _ => None,
+        };
+        match (num, self.num) {
+            (Some(a), b) if !b.is_nan() => (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+            (None, _) => match v {
+                toml::Value::String(s) => self.text == *s,
+                toml::Value::Boolean(b) => self.text == if *b { "true" } else { "false" },
+                _ => false,
+            },
             _ => false,
-        },
-        _ => false,
+        }
+    }
+}
+
+impl std::fmt::Display for Level {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
     }
 }

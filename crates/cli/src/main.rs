@@ -291,9 +291,9 @@ fn run(cli: Cli) -> Result<(), String> {
             Ok(())
         }
         Command::Columns { markdown } => {
-            use linkbots_analysis::schema::TABLES;
+            use linkbots_tables::schema::TABLES;
             if markdown {
-                print!("{}", linkbots_analysis::schema::markdown());
+                print!("{}", linkbots_tables::schema::markdown());
             } else {
                 for t in TABLES {
                     for c in t.columns {
@@ -320,7 +320,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 for p in linkbots_sim::params::PARAMS {
                     println!(
                         "[{}] {} = {} {}  allowed {}  {}",
-                        p.section.table(),
+                        p.section().table(),
                         p.key,
                         p.default,
                         p.unit,

@@ -10,6 +10,7 @@ use crate::error::{Error, io};
 use crate::goal::{Goal, Objective};
 use crate::search::{Batch, Count, Evaluator, Moments, Tally};
 use linkbots_analysis::analyze::{V, analyze_point};
+use linkbots_tables::Cell;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -95,13 +96,13 @@ impl<'a> Engine<'a> {
     }
 }
 
-/// A table cell as the claims read runs.csv: numbers as Rust prints them, null as "".
-fn cell(v: &V) -> String {
+/// A run's value as the claims read it from runs.csv: a non-finite float is null there.
+fn cell(v: &V) -> Cell<'_> {
     match v {
-        V::F(x) if x.is_finite() => format!("{x}"),
-        V::F(_) => String::new(),
-        V::I(i) => i.to_string(),
-        V::S(s) => s.clone(),
+        V::F(x) if x.is_finite() => Cell::Float(*x),
+        V::F(_) => Cell::Null,
+        V::I(i) => Cell::Int(*i),
+        V::S(s) => Cell::Text(s),
     }
 }
 
@@ -190,19 +191,17 @@ impl Evaluator for Engine<'_> {
                     linkbots_analysis::point::load(&linkbots_ensemble::store::point_path(&dir, p))?;
                 let out = analyze_point(&pd, &linkbots_analysis::Options::default())?;
                 for row in &out.runs {
-                    let cells: BTreeMap<&str, String> =
+                    let cells: BTreeMap<&str, Cell> =
                         row.iter().map(|(k, v)| (k.as_str(), cell(v))).collect();
-                    let get = |c: &str| cells.get(c).map_or("", |s| s.as_str());
+                    let get = |c: &str| cells.get(c).copied().unwrap_or(Cell::Null);
                     for &j in &targets {
                         let st = &g.targets[j].statement;
                         let (among, hit) = st.classify(get);
                         let c: &mut Count = &mut t.targets[j];
                         // A mean target counts the runs with a finite value of its column.
                         if let Some(column) = &g.targets[j].mean {
-                            if among
-                                && let Ok(x) = get(column).parse::<f64>()
-                                && x.is_finite()
-                            {
+                            let x = get(column).num();
+                            if among && x.is_finite() {
                                 c.among += 1;
                                 c.moments.add(x);
                             }
@@ -218,9 +217,9 @@ impl Evaluator for Engine<'_> {
                     }
                     if let Some((column, among)) = mean
                         && among.iter().all(|c| c.holds(get(&c.column)))
-                        && let Ok(x) = get(column).parse::<f64>()
-                        && x.is_finite()
+                        && get(column).num().is_finite()
                     {
+                        let x = get(column).num();
                         t.moments.add(x);
                     }
                 }

@@ -1,13 +1,13 @@
 //! Why a design search could not run: each message is one line naming the file, the field and
 //! what is allowed, or the ensemble's or the analysis's own message.
 
-use std::fmt;
 use std::path::PathBuf;
 
 /// A design error.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A goal file field is missing, of the wrong type or out of range.
+    #[error("{}: {field}: {problem}", file.display())]
     Goal {
         /// The goal file.
         file: PathBuf,
@@ -17,6 +17,7 @@ pub enum Error {
         problem: String,
     },
     /// A file or directory could not be read or written.
+    #[error("{}: {doing}: {source}", path.display())]
     Io {
         /// The path.
         path: PathBuf,
@@ -26,6 +27,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The budget cannot pay for what the goal asks.
+    #[error("--budget {budget} bot-steps is below the {needed} that {what} needs; raise --budget")]
     Budget {
         /// The budget given (bot-steps).
         budget: u64,
@@ -35,10 +37,13 @@ pub enum Error {
         what: String,
     },
     /// The ensemble runner refused or failed (its message names the file).
+    #[error("{0}")]
     Ensemble(Box<linkbots_ensemble::Error>),
     /// The analysis of a batch failed (its message names the file).
+    #[error("{0}")]
     Analysis(Box<linkbots_analysis::Error>),
     /// A stored batch tally is unreadable: it names the file and says to delete it.
+    #[error("{}: {problem}; delete it to recompute that batch", path.display())]
     Tally {
         /// The file.
         path: PathBuf,
@@ -46,43 +51,9 @@ pub enum Error {
         problem: String,
     },
     /// The figure could not be drawn.
+    #[error("design figure: {0}")]
     Figure(String),
 }
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Goal {
-                file,
-                field,
-                problem,
-            } => write!(f, "{}: {field}: {problem}", file.display()),
-            Error::Io {
-                path,
-                doing,
-                source,
-            } => write!(f, "{}: {doing}: {source}", path.display()),
-            Error::Budget {
-                budget,
-                needed,
-                what,
-            } => write!(
-                f,
-                "--budget {budget} bot-steps is below the {needed} that {what} needs; raise --budget"
-            ),
-            Error::Ensemble(e) => write!(f, "{e}"),
-            Error::Analysis(e) => write!(f, "{e}"),
-            Error::Tally { path, problem } => write!(
-                f,
-                "{}: {problem}; delete it to recompute that batch",
-                path.display()
-            ),
-            Error::Figure(m) => write!(f, "design figure: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for Error {}
 
 impl From<linkbots_ensemble::Error> for Error {
     fn from(e: linkbots_ensemble::Error) -> Self {

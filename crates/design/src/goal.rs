@@ -201,7 +201,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Goal, Error> {
     let objective = parse_objective(root.get("objective"), &scenes, &targets, &err)?;
     // Every runs column a target or the objective names, against the tables' schema: a
     // mistyped column fails here, with the line of the target, not after a search has run.
-    let runs = &linkbots_analysis::schema::RUNS;
+    let runs = &linkbots_tables::schema::RUNS;
     for t in &targets {
         let line = linkbots_claims::spec::id_line(text, &t.id);
         for c in t.statement.columns().into_iter().chain(t.mean.as_deref()) {

@@ -218,6 +218,8 @@ pub enum FileProblem {
         /// The reader's reason.
         source: Box<H5Error>,
     },
+    /// The `point` group (the point's swept values) cannot be read.
+    Swept(Box<H5Error>),
     /// A dataset's shape differs from the schema's for the sizes of the sweep or file.
     Shape {
         /// The dataset path, without the leading `/`.
@@ -385,6 +387,9 @@ impl fmt::Display for Error {
                     FileProblem::Dataset { dataset, source } => {
                         write!(f, "dataset /{dataset}: {source}")
                     }
+                    FileProblem::Swept(source) => {
+                        write!(f, "group /point (the swept values): {source}")
+                    }
                     FileProblem::Shape {
                         dataset,
                         found,
@@ -469,6 +474,7 @@ impl std::error::Error for Error {
             Error::File { problem, .. } => match problem.as_ref() {
                 FileProblem::Open(e)
                 | FileProblem::NotHdf5(e)
+                | FileProblem::Swept(e)
                 | FileProblem::Dataset { source: e, .. } => Some(e.as_ref()),
                 _ => None,
             },

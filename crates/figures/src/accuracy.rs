@@ -12,7 +12,7 @@ fn work_precision(c: &Inputs, statistic: &str, what: &str, unit: &str) -> Result
     for k in ["method", "dt", "wall_s", "statistic", "error", "error_se"] {
         t.need(k)?;
     }
-    let rows: Vec<usize> = (0..t.rows.len())
+    let rows: Vec<usize> = (0..t.height())
         .filter(|&r| t.text(r, "statistic") == statistic)
         .collect();
     let mut methods: Vec<String> = Vec::new();

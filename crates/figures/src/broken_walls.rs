@@ -104,7 +104,7 @@ fn broken_walls_of(c: &Inputs, closed: bool) -> Result<Figure, Error> {
     t.runs.need("barrier_outcome")?;
     let outcomes = ["passed", "trapped (stationary)", "moving, not passed"];
     let mut conditions = Vec::new();
-    let mut order: Vec<usize> = (0..t.points.rows.len()).collect();
+    let mut order: Vec<usize> = (0..t.points.height()).collect();
     order.sort_by(|&a, &b| {
         let key = |r: usize| {
             (
@@ -119,7 +119,7 @@ fn broken_walls_of(c: &Inputs, closed: bool) -> Result<Figure, Error> {
         let point = t.points.num(row, "point");
         let mut k = [0usize; 3];
         let mut n = 0;
-        for r in 0..t.runs.rows.len() {
+        for r in 0..t.runs.height() {
             if t.runs.num(r, "point") != point || t.runs.num(r, "status") != 0.0 {
                 continue;
             }
@@ -179,7 +179,7 @@ fn broken_walls_of(c: &Inputs, closed: bool) -> Result<Figure, Error> {
                  round a far end, docs/claims.md)"
             },
             fmt_num(t.points.num(0, "duration_s")),
-            size_note(runs, t.points.rows.len(), true)
+            size_note(runs, t.points.height(), true)
         ),
     ))
 }
@@ -190,7 +190,7 @@ fn broken_walls_of(c: &Inputs, closed: bool) -> Result<Figure, Error> {
 pub fn broken_walls_z(c: &Inputs) -> Result<Figure, Error> {
     let t = Tables::read(c.input(0)?)?;
     let design = |t: &Tables, tc: f64| {
-        let alpha = (0..t.points.rows.len())
+        let alpha = (0..t.points.height())
             .find(|&r| t.points.num(r, "linkbot0.theta_c") == tc)
             .map_or(f64::NAN, |r| t.points.num(r, "linkbot0.alpha_s"));
         format!("({}°, {}°)", fmt_num(tc), fmt_num(alpha))

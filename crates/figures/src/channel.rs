@@ -81,7 +81,7 @@ pub fn channel_speed(c: &Inputs) -> Result<Figure, Error> {
             continue;
         }
         let t = Tables::read(dir)?;
-        points.push(t.points.rows.len());
+        points.push(t.points.height());
         t.points.need("channel_speed")?;
         let mut s = grouped_series(
             &t.points,

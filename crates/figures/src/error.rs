@@ -1,12 +1,12 @@
 //! Why a figure could not be built, with the file, column or input it concerns.
 
-use std::fmt;
 use std::path::PathBuf;
 
 /// A figure's inputs are missing, unreadable, or do not hold what the figure shows.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The stage declares fewer inputs than the figure reads.
+    #[error("figure {figure} needs at least {need} input(s), the stage declares {declared}")]
     Inputs {
         /// The figure (its output stem).
         figure: String,
@@ -16,6 +16,7 @@ pub enum Error {
         declared: usize,
     },
     /// A file could not be read.
+    #[error("{}: cannot read ({source})", path.display())]
     Read {
         /// The file.
         path: PathBuf,
@@ -23,6 +24,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A table lacks a column the figure reads.
+    #[error("{}: no column `{column}` (does the analysis apply to this ensemble?)", path.display())]
     Column {
         /// The table file.
         path: PathBuf,
@@ -31,41 +33,18 @@ pub enum Error {
     },
     /// A point file or table was read but does not hold what the figure needs (a point, a seed,
     /// full-chain tracks, a labelled example of a class).
+    #[error("{0}")]
     Data(String),
-    /// The analysis crate could not read a point file, the labelled set or a replay.
+    /// A table file could not be read, or holds a column of another type than its schema's.
+    #[error("{0}")]
+    Table(#[from] linkbots_tables::Error),
+    /// A run could not be read back from its point file.
+    #[error("{0}")]
+    Replay(#[from] linkbots_formats::error::ReadError),
+    /// The analysis crate could not read a point file or the labelled set.
+    #[error("{0}")]
     Analysis(linkbots_analysis::Error),
     /// Drawing failed.
-    Render(linkbots_report::ReportError),
-}
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Inputs {
-                figure,
-                need,
-                declared,
-            } => write!(
-                f,
-                "figure {figure} needs at least {need} input(s), the stage declares {declared}"
-            ),
-            Error::Read { path, source } => write!(f, "{}: cannot read ({source})", path.display()),
-            Error::Column { path, column } => write!(
-                f,
-                "{}: no column `{column}` (does the analysis apply to this ensemble?)",
-                path.display()
-            ),
-            Error::Data(s) => f.write_str(s),
-            Error::Analysis(e) => write!(f, "{e}"),
-            Error::Render(e) => write!(f, "{e}"),
-        }
-    }
-}
-
-impl std::error::Error for Error {}
-
-impl From<linkbots_report::ReportError> for Error {
-    fn from(e: linkbots_report::ReportError) -> Error {
-        Error::Render(e)
-    }
+    #[error("{0}")]
+    Render(#[from] linkbots_report::ReportError),
 }

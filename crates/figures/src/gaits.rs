@@ -24,7 +24,7 @@ fn gait_examples(t: &Tables, labels: &[Label]) -> Vec<(&'static str, i64, i64, S
         .iter()
         .filter_map(|&g| {
             let p_of = |point: i64| {
-                (0..t.points.rows.len())
+                (0..t.points.height())
                     .find(|&r| t.points.num(r, "point") == point as f64)
                     .map_or(0.0, |r| t.points.num(r, &format!("p_{g}")))
             };
@@ -225,14 +225,14 @@ pub fn gait_phase(c: &Inputs) -> Result<Figure, Error> {
     let ph = Csv::read(&dir.join("phase.csv"))?;
     let t = Tables::read(dir)?;
     ph.need("linkbot0.theta_c")?;
-    let cells: Vec<PhaseCell> = (0..ph.rows.len())
+    let cells: Vec<PhaseCell> = (0..ph.height())
         .map(|r| PhaseCell {
             x: ph.num(r, "linkbot0.theta_c"),
             y: ph.num(r, "linkbot0.alpha_s"),
             probabilities: GAITS.iter().map(|g| ph.num(r, &format!("p_{g}"))).collect(),
         })
         .collect();
-    let runs = (0..ph.rows.len())
+    let runs = (0..ph.height())
         .map(|r| ph.num(r, "runs"))
         .fold(f64::INFINITY, f64::min) as usize;
     let (n, ts) = (
@@ -257,7 +257,7 @@ pub fn gait_phase(c: &Inputs) -> Result<Figure, Error> {
          runs only), not only the dominant gait. {}",
             deg(ts),
             fmt_num(n),
-            size_note(runs, ph.rows.len(), true)
+            size_note(runs, ph.height(), true)
         ),
     ))
 }
@@ -267,7 +267,7 @@ pub fn gait_n_l(c: &Inputs) -> Result<Figure, Error> {
     let t = Tables::read(c.input(0)?)?;
     t.points.need("linkbot0.n")?;
     t.points.need("linkbot0.l")?;
-    let cells: Vec<PhaseCell> = (0..t.points.rows.len())
+    let cells: Vec<PhaseCell> = (0..t.points.height())
         .map(|r| PhaseCell {
             x: t.points.num(r, "linkbot0.n"),
             y: t.points.num(r, "linkbot0.l"),
@@ -299,7 +299,7 @@ pub fn gait_n_l(c: &Inputs) -> Result<Figure, Error> {
             deg(t.points.num(0, "linkbot0.theta_s")),
             deg(a),
             fmt_num(t.points.num(0, "duration_s")),
-            size_note(runs, t.points.rows.len(), true)
+            size_note(runs, t.points.height(), true)
         ),
     ))
 }
@@ -308,7 +308,7 @@ pub fn gait_n_l(c: &Inputs) -> Result<Figure, Error> {
 fn gait_cells(t: &Tables, x: &str, y: &str) -> Result<Vec<PhaseCell>, Error> {
     t.points.need(x)?;
     t.points.need(y)?;
-    Ok((0..t.points.rows.len())
+    Ok((0..t.points.height())
         .map(|r| PhaseCell {
             x: t.points.num(r, x),
             y: t.points.num(r, y),
@@ -343,7 +343,7 @@ pub fn gait_theta_s(c: &Inputs) -> Result<Figure, Error> {
              (Fig 2C iii). {}",
             deg(tc),
             fmt_num(t.points.num(0, "linkbot0.n")),
-            size_note(runs, t.points.rows.len(), true)
+            size_note(runs, t.points.height(), true)
         ),
     ))
 }
@@ -372,7 +372,7 @@ pub fn gait_n(c: &Inputs) -> Result<Figure, Error> {
             deg(tc),
             deg(t.points.num(0, "linkbot0.theta_s")),
             deg(a),
-            size_note(runs, t.points.rows.len(), true)
+            size_note(runs, t.points.height(), true)
         ),
     ))
 }
@@ -398,7 +398,7 @@ pub fn no_constraint(c: &Inputs) -> Result<Figure, Error> {
             deg(t.points.num(1, "linkbot0.theta_s")),
             fmt_num(t.points.num(0, "linkbot0.n")),
             deg(t.points.num(0, "linkbot0.alpha_s")),
-            size_note(runs, t.points.rows.len(), true)
+            size_note(runs, t.points.height(), true)
         ),
     ))
 }

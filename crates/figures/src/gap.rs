@@ -12,7 +12,7 @@ use linkbots_report::{Plot, Series, Trajectories};
 pub fn gap_trajectories(c: &Inputs) -> Result<Figure, Error> {
     let t = Tables::read(c.input(0)?)?;
     // The point whose passage probability is nearest 1/2 shows both outcomes side by side.
-    let row = (0..t.points.rows.len())
+    let row = (0..t.points.height())
         .min_by(|&a, &b| {
             let d = |r: usize| (t.points.num(r, "passage_prob") - 0.5).abs();
             d(a).total_cmp(&d(b))

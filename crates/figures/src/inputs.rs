@@ -8,6 +8,7 @@ use linkbots_analysis::labels::Label;
 use linkbots_analysis::point::{PointData, load, point_files};
 use linkbots_report::{ChainSnapshot, Series};
 use linkbots_sim::scene::Wall;
+use linkbots_tables::{Cell, Table};
 use std::path::{Path, PathBuf};
 
 /// What a figure reads: the input paths its stage declares, in order, and the figure's name for
@@ -33,73 +34,64 @@ impl Inputs<'_> {
     }
 }
 
-/// A CSV table as written by polars: a header line, comma-separated cells, quotes around cells
-/// that contain commas or quotes. An empty cell is null (read as NaN by [`Csv::num`]).
+/// A table file as a figure reads it: the typed table ([`linkbots_tables::Table`], each cell
+/// parsed once by polars into its schema type), looked up by column names that the schema
+/// must know.
 pub struct Csv {
-    path: PathBuf,
-    /// The analysis table this file is (by its stem), whose schema names are checked.
-    table: Option<&'static linkbots_analysis::schema::Table>,
-    header: Vec<String>,
-    /// The cells, one vector per row, as text.
-    pub rows: Vec<Vec<String>>,
+    table: Table,
 }
 
 impl Csv {
-    /// Reads a table file (`linkbots_analysis::csv::read`: every row as wide as the header); an
-    /// error names the file.
+    /// Reads a table file (CSV, or its Parquet twin); an error names the file.
     pub fn read(path: &Path) -> Result<Csv, Error> {
-        let (header, rows) = linkbots_analysis::csv::read(path).map_err(Error::Analysis)?;
-        let table = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .and_then(linkbots_analysis::schema::table);
         Ok(Csv {
-            path: path.to_path_buf(),
-            table,
-            header,
-            rows,
+            table: Table::read(path)?,
         })
+    }
+
+    /// Rows.
+    pub fn height(&self) -> usize {
+        self.table.height()
     }
 
     /// Index of column `name`, if the table has it.
     ///
-    /// A name that no analysis table can have (`linkbots_analysis::schema`) is a bug in the
+    /// A name that no analysis table can have (`linkbots_tables::schema`) is a bug in the
     /// figure, not a property of the data (every name comes from figure code, none from a
     /// user): it panics, so the figure tests fail on a renamed or mistyped column instead of
     /// drawing NaN.
     pub fn col(&self, name: &str) -> Option<usize> {
-        if let Some(t) = self.table {
+        if let Some(t) = self.table.schema() {
             assert!(
                 t.knows(name),
                 "a figure reads {}: {}",
-                self.path.display(),
+                self.table.path().display(),
                 t.check(name).err().unwrap_or_default()
             );
         }
-        self.header.iter().position(|h| h == name)
+        self.table.index(name)
     }
 
     /// Index of column `name`, or an error naming the table and the column.
     pub fn need(&self, name: &str) -> Result<usize, Error> {
         self.col(name).ok_or_else(|| Error::Column {
-            path: self.path.clone(),
+            path: self.table.path().to_path_buf(),
             column: name.to_string(),
         })
     }
 
-    /// Cell as a number; NaN when null, missing or not a number.
+    /// Cell as a number; NaN when null, missing or text.
     pub fn num(&self, row: usize, name: &str) -> f64 {
         self.col(name)
-            .and_then(|c| self.rows.get(row)?.get(c))
-            .and_then(|s| s.parse::<f64>().ok())
-            .unwrap_or(f64::NAN)
+            .map_or(f64::NAN, |c| self.table.cell(row, c).num())
     }
 
-    /// Cell as text; empty when null or missing.
+    /// A text column's cell; empty when null, missing or not text.
     pub fn text(&self, row: usize, name: &str) -> &str {
-        self.col(name)
-            .and_then(|c| self.rows.get(row)?.get(c))
-            .map_or("", String::as_str)
+        match self.col(name).map(|c| self.table.cell(row, c)) {
+            Some(Cell::Text(t)) => t,
+            _ => "",
+        }
     }
 }
 
@@ -122,7 +114,7 @@ impl Tables {
 
     /// Runs per point (the smallest over points, which is what limits the intervals).
     pub fn runs_per_point(&self) -> usize {
-        (0..self.points.rows.len())
+        (0..self.points.height())
             .map(|r| self.points.num(r, "runs"))
             .filter(|v| v.is_finite())
             .fold(f64::INFINITY, f64::min)
@@ -284,7 +276,7 @@ impl Point {
 
 /// The runs-table row of (point, seed).
 pub(crate) fn run_row(t: &Tables, point: i64, seed: i64) -> Option<usize> {
-    (0..t.runs.rows.len()).find(|&r| {
+    (0..t.runs.height()).find(|&r| {
         t.runs.num(r, "point") == point as f64 && t.runs.num(r, "seed_index") == seed as f64
     })
 }
@@ -311,14 +303,13 @@ pub(crate) fn agreed_runs(
 
 /// Every bot of chain 0 of seed `seed` of a point file at the given times: recorded full
 /// tracks where the file has them, otherwise the run simulated again bit-identically
-/// (`linkbots_analysis::replay`).
+/// (`linkbots_formats::replay`).
 pub(crate) fn chain_snapshots(
     p: &Point,
     seed: i64,
     times: &[f64],
 ) -> Result<Vec<ChainSnapshot>, Error> {
-    let run = linkbots_analysis::replay::load_run(&p.data.path, seed as u64, false)
-        .map_err(Error::Analysis)?;
+    let run = linkbots_formats::replay::load_run(&p.data.path, seed as u64, false)?;
     let n = p.data.scene.linkbots.first().map_or(0, |l| l.n);
     Ok(times
         .iter()

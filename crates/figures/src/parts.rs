@@ -44,13 +44,13 @@ pub(crate) fn grouped_series(
     ycol: &str,
     se: bool,
 ) -> Vec<ErrorSeries> {
-    let mut groups: Vec<f64> = (0..t.rows.len()).map(|r| t.num(r, group)).collect();
+    let mut groups: Vec<f64> = (0..t.height()).map(|r| t.num(r, group)).collect();
     groups.sort_by(|a, b| a.total_cmp(b));
     groups.dedup();
     groups
         .into_iter()
         .map(|g| {
-            let mut rows: Vec<usize> = (0..t.rows.len())
+            let mut rows: Vec<usize> = (0..t.height())
                 .filter(|&r| t.num(r, group) == g || (g.is_nan() && t.num(r, group).is_nan()))
                 .collect();
             rows.sort_by(|&a, &b| t.num(a, xcol).total_cmp(&t.num(b, xcol)));
@@ -111,7 +111,7 @@ pub(crate) fn class_conditions(
     classes: &[&str],
     label: impl Fn(usize) -> String,
 ) -> Vec<Condition> {
-    (0..t.points.rows.len())
+    (0..t.points.height())
         .map(|r| Condition {
             label: label(r),
             probabilities: classes
@@ -202,7 +202,7 @@ pub(crate) fn passage_against_length(
          95 % intervals (series shifted slightly along x so the whiskers do not overlap). {}",
             fmt_num(t.points.num(0, "duration_s")),
             fmt_num(d),
-            size_note(runs, t.points.rows.len(), true)
+            size_note(runs, t.points.height(), true)
         ),
     ))
 }

@@ -21,21 +21,26 @@ pub fn performance(c: &Inputs) -> Result<Figure, Error> {
     let file = files
         .last()
         .ok_or_else(|| Error::Data(format!("{}: no results CSV", dir.display())))?;
-    let text = std::fs::read_to_string(file).map_err(|source| Error::Read {
-        path: file.clone(),
-        source,
-    })?;
     // measurement,scene,threads,isa,repeat,value,unit
+    let t = linkbots_tables::Table::read_as(file, None)?;
+    let (m, sc, th, va) = (
+        t.need("measurement")?,
+        t.need("scene")?,
+        t.need("threads")?,
+        t.need("value")?,
+    );
     let mut by: std::collections::BTreeMap<String, Vec<(f64, f64)>> = Default::default();
-    for line in text.lines().skip(1) {
-        let f = linkbots_analysis::csv::split_line(line);
-        if f.len() < 7 || f[0] != "bench" {
+    for r in 0..t.height() {
+        if t.cell(r, m).to_string() != "bench" {
             continue;
         }
-        let (Ok(t), Ok(v)) = (f[2].parse::<f64>(), f[5].parse::<f64>()) else {
+        let (t_, v) = (t.cell(r, th).num(), t.cell(r, va).num());
+        if !(t_.is_finite() && v.is_finite()) {
             continue;
-        };
-        by.entry(f[1].clone()).or_default().push((t, v));
+        }
+        by.entry(t.cell(r, sc).to_string())
+            .or_default()
+            .push((t_, v));
     }
     if by.is_empty() {
         return Err(Error::Data(format!("{}: no bench rows", file.display())));

@@ -111,7 +111,7 @@ pub fn free_bot_msd(c: &Inputs) -> Result<Figure, Error> {
     for k in ["lag_s", "msd", "msd_se"] {
         msd.need(k)?;
     }
-    let rows: Vec<usize> = (0..msd.rows.len())
+    let rows: Vec<usize> = (0..msd.height())
         .filter(|&r| msd.num(r, "point") == 0.0)
         .collect();
     let lag: Vec<f64> = rows.iter().map(|&r| msd.num(r, "lag_s")).collect();

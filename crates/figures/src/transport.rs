@@ -138,7 +138,7 @@ fn transport_of(
          (`docs/analysis.md`, Transport). {}",
             fmt_num(d),
             deg(t.points.num(0, "linkbot0.theta_c")),
-            size_note(runs, t.points.rows.len(), true)
+            size_note(runs, t.points.height(), true)
         ),
     ))
 }
@@ -198,7 +198,7 @@ fn transport_snapshots_of(c: &Inputs, class: &str) -> Result<Figure, Error> {
         "pull" => "the one carried farthest backwards",
         _ => "the earliest seed",
     };
-    let row = (0..t.points.rows.len())
+    let row = (0..t.points.height())
         .find(|&r| t.points.num(r, "point") == point as f64)
         .ok_or_else(|| {
             Error::Data(format!(
@@ -290,7 +290,7 @@ pub fn enclosure(c: &Inputs) -> Result<Figure, Error> {
             fmt_num(t.points.num(0, "linkbot0.n")),
             deg(t.points.num(0, "linkbot0.theta_c")),
             deg(t.points.num(0, "linkbot0.alpha_s")),
-            size_note(runs, t.points.rows.len(), true)
+            size_note(runs, t.points.height(), true)
         ),
     ))
 }
@@ -314,7 +314,7 @@ pub fn enclosure_snapshots(c: &Inputs) -> Result<Figure, Error> {
         // Prefer a full-track run classified as enclosure, so the picture shows the outcome.
         let point = p.data.index as f64;
         let class_of = |seed: i64| {
-            (0..t.runs.rows.len())
+            (0..t.runs.height())
                 .find(|&r| {
                     t.runs.num(r, "point") == point && t.runs.num(r, "seed_index") == seed as f64
                 })

@@ -2,7 +2,7 @@
 //! K] --format gsd|xyz|csv --out FILE`) (`docs/data-format.md`, "Exports").
 //!
 //! Every format is a pure function of the run ([`FullRun`], read through
-//! `linkbots_analysis::replay` like `inspect`, `movie` and `view`), so the same run exports to the
+//! `crate::replay` like `inspect`, `movie` and `view`), so the same run exports to the
 //! same bytes, whether it came from a run file, a point file's full tracks or a re-simulation.
 //! Particles are the bots in scene order (chain after chain) and then the objects, the order of
 //! the run file's `/particles/all`, with the same type numbering (`run_file::species`). A run that
@@ -10,8 +10,8 @@
 //! way to mark them that its readers would respect), and the command says how many it dropped.
 
 use crate::gsd::{Builder, Chunk, Values};
+use crate::replay::{FullRun, load_run, load_run_file};
 use crate::write_atomic;
-use linkbots_analysis::replay::{FullRun, load_run, load_run_file};
 use linkbots_sim::scene::ObjectShape;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -366,7 +366,7 @@ fn csv_text(run: &FullRun, fr: &Frames) -> String {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use linkbots_analysis::replay::Source;
+    use crate::replay::Source;
 
     /// A free bot whose run went non-finite after `finite` of 4 frames.
     fn failed_run(finite: usize) -> FullRun {

@@ -6,7 +6,6 @@
 //! Backend errors are kept as boxed trait objects so that no `hdf5_pure` type
 //! leaks into the public API: swapping the backend must not change it.
 
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// A boxed backend or I/O error, kept opaque so the backend can be swapped.
@@ -17,12 +16,13 @@ type Source = Box<dyn std::error::Error + Send + Sync + 'static>;
 /// Why one enum with a file path in every variant: callers (the CLI, analysis
 /// code) mostly just print the error, and the printed line must be enough to
 /// find the offending file and object without a debugger.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum H5Error {
     /// The [`FileSpec`](crate::FileSpec) was rejected before anything was
     /// written: bad shape, bad chunk, bad path, duplicate name. Nothing on disk
     /// changed.
+    #[error("{}: invalid object `{object}`: {reason}", file.display())]
     Invalid {
         /// The file that would have been written.
         file: PathBuf,
@@ -35,6 +35,11 @@ pub enum H5Error {
     /// the attribute `("allow_nonfinite", I64(1))`. Refused because a
     /// non-finite value in simulation output almost always means a blown-up
     /// integrator, and silently storing it hides the bug.
+    #[error(
+        "{}: dataset `{dataset}` holds non-finite value {value} at flat index {index} \
+         (set attribute allow_nonfinite=1 on the dataset to permit this)",
+        file.display()
+    )]
     NonFinite {
         /// The file that would have been written.
         file: PathBuf,
@@ -47,6 +52,7 @@ pub enum H5Error {
     },
     /// An operating-system I/O operation failed (create, write, fsync,
     /// rename, read).
+    #[error("{}: (whole file) I/O error during {op}: {source}", file.display())]
     Io {
         /// The file concerned (for a write: the final path, not the `.partial`).
         file: PathBuf,
@@ -57,6 +63,10 @@ pub enum H5Error {
     },
     /// The file could not be opened as HDF5: not HDF5 at all, truncated, or
     /// corrupt metadata.
+    #[error(
+        "{}: (whole file) cannot open as HDF5 (not HDF5, truncated or corrupt): {source}",
+        file.display()
+    )]
     Open {
         /// The file.
         file: PathBuf,
@@ -64,6 +74,7 @@ pub enum H5Error {
         source: Source,
     },
     /// No object (group or dataset) exists at the given path.
+    #[error("{}: no group or dataset `{object}`", file.display())]
     NotFound {
         /// The file.
         file: PathBuf,
@@ -71,6 +82,7 @@ pub enum H5Error {
         object: String,
     },
     /// The object exists but has no attribute of that name.
+    #[error("{}: object `{object}` has no attribute `{name}`", file.display())]
     AttrNotFound {
         /// The file.
         file: PathBuf,
@@ -81,6 +93,7 @@ pub enum H5Error {
     },
     /// The object or attribute exists but holds a type this API cannot
     /// return losslessly (e.g. reading an f32 dataset through `f64s`).
+    #[error("{}: `{object}` holds {found}, expected {expected}", file.display())]
     TypeMismatch {
         /// The file.
         file: PathBuf,
@@ -93,6 +106,7 @@ pub enum H5Error {
     },
     /// The backend failed while serializing or reading a specific object
     /// (corrupt chunk, decompression failure, unsupported layout, ...).
+    #[error("{}: HDF5 error at `{object}`: {source}", file.display())]
     Backend {
         /// The file.
         file: PathBuf,
@@ -116,74 +130,6 @@ impl H5Error {
             | H5Error::AttrNotFound { file, .. }
             | H5Error::TypeMismatch { file, .. }
             | H5Error::Backend { file, .. } => file,
-        }
-    }
-}
-
-impl fmt::Display for H5Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            H5Error::Invalid {
-                file,
-                object,
-                reason,
-            } => write!(f, "{}: invalid object `{object}`: {reason}", file.display()),
-            H5Error::NonFinite {
-                file,
-                dataset,
-                index,
-                value,
-            } => write!(
-                f,
-                "{}: dataset `{dataset}` holds non-finite value {value} at flat index {index} \
-                 (set attribute allow_nonfinite=1 on the dataset to permit this)",
-                file.display()
-            ),
-            H5Error::Io { file, op, source } => {
-                write!(
-                    f,
-                    "{}: (whole file) I/O error during {op}: {source}",
-                    file.display()
-                )
-            }
-            H5Error::Open { file, source } => write!(
-                f,
-                "{}: (whole file) cannot open as HDF5 (not HDF5, truncated or corrupt): {source}",
-                file.display()
-            ),
-            H5Error::NotFound { file, object } => {
-                write!(f, "{}: no group or dataset `{object}`", file.display())
-            }
-            H5Error::AttrNotFound { file, object, name } => write!(
-                f,
-                "{}: object `{object}` has no attribute `{name}`",
-                file.display()
-            ),
-            H5Error::TypeMismatch {
-                file,
-                object,
-                expected,
-                found,
-            } => write!(
-                f,
-                "{}: `{object}` holds {found}, expected {expected}",
-                file.display()
-            ),
-            H5Error::Backend {
-                file,
-                object,
-                source,
-            } => write!(f, "{}: HDF5 error at `{object}`: {source}", file.display()),
-        }
-    }
-}
-
-impl std::error::Error for H5Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            H5Error::Io { source, .. } => Some(source),
-            H5Error::Open { source, .. } | H5Error::Backend { source, .. } => Some(source.as_ref()),
-            _ => None,
         }
     }
 }

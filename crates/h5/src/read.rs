@@ -318,6 +318,27 @@ impl H5Reader {
         })
     }
 
+    /// The names of every attribute of the group or dataset at `object_path`, sorted (HDF5
+    /// keeps no order a reader can rely on).
+    pub fn attr_names(&self, object_path: &str) -> Result<Vec<String>, H5Error> {
+        let shown = display_path(object_path);
+        let at = format!("{shown}@");
+        let obj = self.object(object_path)?;
+        guarded(
+            || {
+                let attrs = match &obj {
+                    Object::Group(g) => g.attrs(),
+                    Object::Dataset(d) => d.attrs(),
+                }
+                .map_err(|e| self.backend(&at, e))?;
+                let mut names: Vec<String> = attrs.into_keys().collect();
+                names.sort();
+                Ok(names)
+            },
+            || self.panicked(&at),
+        )
+    }
+
     /// Whether a group or dataset exists at `object_path` (`""`/`"/"` is the
     /// root and always exists). Corrupt objects count as absent; use
     /// [`attr`](Self::attr) or the dataset readers to see why.

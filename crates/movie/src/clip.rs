@@ -1,6 +1,6 @@
 //! The clip: one run as a sequence of frames to draw, in the plane's units (cm, s, rad), with no
 //! reference to the engine or the files it came from. The command line builds clips from runs
-//! (recorded or re-simulated, `linkbots_analysis::replay`); the movie encoders and the HTML viewer
+//! (recorded or re-simulated, `linkbots_formats::replay`); the movie encoders and the HTML viewer
 //! only read them, so both show exactly the same thing.
 
 /// One chain of the run: a contiguous range of bots, linked in order.

@@ -4,7 +4,7 @@
 use crate::field::FieldPath;
 use crate::read::{Cx, section_keys, wrong_type};
 use crate::{Problem, SceneError};
-use linkbots_sim::params::Section;
+use linkbots_sim::params::{Fields, Section};
 use linkbots_sim::scene::{Jitter, LinkbotSpec, NotchForm, Scene, Scheme};
 use toml::{Table, Value};
 
@@ -45,10 +45,7 @@ impl Cx<'_> {
             )?;
             let it = &mut scene.integrator;
             it.scheme = self.choice(t, "scheme", &Scheme::ALL, Scheme::Consistent, &at)?;
-            it.dt = self.param(t, Section::Integrator, "dt", &at)?;
-            it.duration = self.param(t, Section::Integrator, "duration", &at)?;
-            it.record_every = self.param(t, Section::Integrator, "record_every", &at)? as u64;
-            it.substeps = self.param(t, Section::Integrator, "substeps", &at)? as u64;
+            it.set_all(|s| self.param(t, s, &at))?;
         }
         if let Some(t) = self.subtable(root, "physics")? {
             let at = FieldPath::table("physics");
@@ -56,19 +53,7 @@ impl Cx<'_> {
             keys.push("notch_form");
             self.unknown_keys(t, &keys, &at)?;
             let ph = &mut scene.physics;
-            let g = |k| self.param(t, Section::Physics, k, &at);
-            ph.d = g("d")?;
-            ph.v0 = g("v0")?;
-            ph.d_t = g("d_t")?;
-            ph.d_r = g("d_r")?;
-            ph.link_rate = g("link_rate")?;
-            ph.steric_rate = g("steric_rate")?;
-            ph.notch_rate = g("notch_rate")?;
-            ph.notch_onset = g("notch_onset")?.to_radians();
-            ph.align_length = g("align_length")?;
-            ph.contact_rate = g("contact_rate")?;
-            ph.link_width = g("link_width")?;
-            ph.link_iterations = g("link_iterations")? as u64;
+            ph.set_all(|s| self.param(t, s, &at))?;
             ph.notch_form = self.choice(
                 t,
                 "notch_form",
@@ -83,8 +68,7 @@ impl Cx<'_> {
         if let Some(t) = self.subtable(root, "paper")? {
             let at = FieldPath::table("paper");
             self.unknown_keys(t, &section_keys(Section::Paper), &at)?;
-            scene.paper.k = self.param(t, Section::Paper, "k", &at)?;
-            scene.paper.noise = self.param(t, Section::Paper, "noise", &at)?;
+            scene.paper.set_all(|s| self.param(t, s, &at))?;
         }
         let d = scene.physics.d;
         for (i, t) in self

@@ -2,10 +2,9 @@
 //! wrong and allowed ([`Problem`]), with the values a message names kept as fields so callers
 //! and tests can check them without parsing text.
 
-use std::fmt;
-
 /// A problem with a scene file. Display gives `file:line: field: message`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}{}: {field}: {message}", at_line(*line))]
 pub struct SceneError {
     /// The scene file (or `<string>`).
     pub file: String,
@@ -18,27 +17,20 @@ pub struct SceneError {
     pub message: Box<Problem>,
 }
 
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(l) => write!(f, "{}:{}: {}: {}", self.file, l, self.field, self.message),
-            None => write!(f, "{}: {}: {}", self.file, self.field, self.message),
-        }
-    }
-}
-
-impl std::error::Error for SceneError {}
-
 /// What is wrong with a field, and what is allowed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Problem {
     /// The file could not be read (the OS's reason).
+    #[error("cannot read scene file: {0}")]
     CannotRead(String),
     /// The text is not valid TOML (the parser's message).
+    #[error("{0}")]
     Syntax(String),
     /// A bug: a parameter the code asks for has no spec.
+    #[error("{0}")]
     Internal(String),
     /// A key this table does not define.
+    #[error("unknown field `{key}`; allowed here: {}", allowed.join(", "))]
     UnknownField {
         /// The key.
         key: String,
@@ -46,6 +38,7 @@ pub enum Problem {
         allowed: Vec<String>,
     },
     /// A value of the wrong TOML type or shape.
+    #[error("expected {expected}, found {found}")]
     WrongType {
         /// What was expected, e.g. `a number`.
         expected: String,
@@ -53,6 +46,11 @@ pub enum Problem {
         found: String,
     },
     /// A number outside its allowed range.
+    #[error(
+        "{key} = {value}{} is out of range; allowed: {allowed}{}",
+        with_unit(unit),
+        with_unit(unit)
+    )]
     OutOfRange {
         /// The key.
         key: &'static str,
@@ -64,6 +62,7 @@ pub enum Problem {
         unit: &'static str,
     },
     /// A command-line value outside its allowed range.
+    #[error("{value} {unit} is out of range; allowed: {allowed} {unit}")]
     FlagOutOfRange {
         /// The value given.
         value: f64,
@@ -73,6 +72,7 @@ pub enum Problem {
         unit: &'static str,
     },
     /// A string value that is not one of the choices.
+    #[error("unknown value \"{value}\"; allowed: {}", allowed.join(", "))]
     UnknownValue {
         /// The value given.
         value: String,
@@ -80,6 +80,7 @@ pub enum Problem {
         allowed: Vec<String>,
     },
     /// An `[[object]]` shape that is not one of the known kinds.
+    #[error("unknown shape \"{shape}\"; allowed: {}", allowed.join(", "))]
     UnknownShape {
         /// The shape given.
         shape: String,
@@ -87,11 +88,15 @@ pub enum Problem {
         allowed: Vec<String>,
     },
     /// A point coordinate outside [-1e4, 1e4] cm.
+    #[error("coordinate {value} cm outside [-1e4, 1e4] cm")]
     CoordinateOutOfRange {
         /// The coordinate (cm).
         value: f64,
     },
     /// The time step is at or above the scene's stability limit.
+    #[error(
+        "dt = {dt} s is above the stability limit of this scene's stiffest effect ({effect}): dt must be below {dt_max:.4e} s"
+    )]
     AboveStabilityLimit {
         /// The time step (s).
         dt: f64,
@@ -101,6 +106,7 @@ pub enum Problem {
         dt_max: f64,
     },
     /// Bots, links, walls or objects overlap in the initial configuration (without jitter).
+    #[error("initial bots overlap: {detail}")]
     InitialOverlap {
         /// The chain (in the engine's chain order) of the first overlapping bot or link.
         chain: usize,
@@ -108,6 +114,9 @@ pub enum Problem {
         detail: String,
     },
     /// `notch_onset` is not below a chain's narrowest joint, so the barrier never vanishes.
+    #[error(
+        "notch_onset = {onset_deg} deg must be below the narrowest joint of linkbot {chain} ({limit_deg} deg: min(theta_c, theta_s))"
+    )]
     NotchOnsetTooWide {
         /// The onset (degrees).
         onset_deg: f64,
@@ -117,13 +126,16 @@ pub enum Problem {
         limit_deg: f64,
     },
     /// No `[[linkbot]]` and no `[[bot]]`.
+    #[error("a scene needs at least one [[linkbot]] or [[bot]]")]
     NoBots,
     /// A chain with an even number of bots (a V needs a centre bot).
+    #[error("n = {n} is even; a V needs an odd number of bots, allowed: odd integers in [3, 31]")]
     EvenChain {
         /// The bot count given.
         n: usize,
     },
     /// A link no longer than the bot diameter.
+    #[error("l = {l} cm must exceed the bot diameter d = {d} cm (allowed: ({d}, 10] cm)")]
     LinkTooShort {
         /// The link length (cm).
         l: f64,
@@ -131,8 +143,10 @@ pub enum Problem {
         d: f64,
     },
     /// Both `shape` and `positions` are given.
+    #[error("give either shape or positions, not both")]
     ShapeAndPositions,
     /// `positions` does not give one point per bot.
+    #[error("{given} points given, but n = {n}: give one [x, y] per bot")]
     PositionCount {
         /// Points given.
         given: usize,
@@ -140,8 +154,14 @@ pub enum Problem {
         n: usize,
     },
     /// Shape jitter with explicit positions (it needs a generated shape).
+    #[error(
+        "shape jitter needs a generated shape (neutral); explicit positions take position and heading jitter only"
+    )]
     ShapeJitterWithPositions,
     /// An `inverted` entry that names no link.
+    #[error(
+        "invalid link {given}; allowed: \"left_end\", \"right_end\" or link indices 0..={max} (link j joins bots j and j+1)"
+    )]
     InvalidLink {
         /// What was given, described.
         given: String,
@@ -149,10 +169,13 @@ pub enum Problem {
         max: usize,
     },
     /// `gap` or `gap_at` on an arc wall.
+    #[error("gap applies to segment walls only")]
     GapOnArc,
     /// A segment wall whose end points coincide.
+    #[error("segment has zero length; give two distinct end points")]
     ZeroLengthSegment,
     /// A gap that does not fit inside its segment at `gap_at`.
+    #[error("a gap of {gap} cm at gap_at = {gap_at} does not fit inside the {len} cm segment")]
     GapDoesNotFit {
         /// The gap width (cm).
         gap: f64,
@@ -162,99 +185,25 @@ pub enum Problem {
         len: f64,
     },
     /// An arc wall without a radius.
+    #[error("arc needs a radius in cm")]
     ArcWithoutRadius,
     /// A wall that is neither a segment nor an arc.
+    #[error(
+        "a wall is either segment = [[x1, y1], [x2, y2]] or arc = {{ center, radius, start, sweep }}"
+    )]
     NotAWall,
 }
 
-impl fmt::Display for Problem {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        use Problem::*;
-        match self {
-            CannotRead(why) => write!(f, "cannot read scene file: {why}"),
-            Syntax(m) | Internal(m) => f.write_str(m),
-            UnknownField { key, allowed } => write!(
-                f,
-                "unknown field `{key}`; allowed here: {}",
-                allowed.join(", ")
-            ),
-            WrongType { expected, found } => write!(f, "expected {expected}, found {found}"),
-            OutOfRange {
-                key,
-                value,
-                allowed,
-                unit,
-            } => {
-                let sp = if unit.is_empty() { "" } else { " " };
-                write!(
-                    f,
-                    "{key} = {value}{sp}{unit} is out of range; allowed: {allowed}{sp}{unit}"
-                )
-            }
-            FlagOutOfRange {
-                value,
-                allowed,
-                unit,
-            } => write!(f, "{value} {unit} is out of range; allowed: {allowed} {unit}"),
-            UnknownValue { value, allowed } => write!(
-                f,
-                "unknown value \"{value}\"; allowed: {}",
-                allowed.join(", ")
-            ),
-            UnknownShape { shape, allowed } => write!(
-                f,
-                "unknown shape \"{shape}\"; allowed: {}",
-                allowed.join(", ")
-            ),
-            CoordinateOutOfRange { value } => {
-                write!(f, "coordinate {value} cm outside [-1e4, 1e4] cm")
-            }
-            AboveStabilityLimit { dt, effect, dt_max } => write!(
-                f,
-                "dt = {dt} s is above the stability limit of this scene's stiffest effect ({effect}): dt must be below {dt_max:.4e} s"
-            ),
-            InitialOverlap { detail, .. } => write!(f, "initial bots overlap: {detail}"),
-            NotchOnsetTooWide {
-                onset_deg,
-                chain,
-                limit_deg,
-            } => write!(
-                f,
-                "notch_onset = {onset_deg} deg must be below the narrowest joint of linkbot {chain} ({limit_deg} deg: min(theta_c, theta_s))"
-            ),
-            NoBots => f.write_str("a scene needs at least one [[linkbot]] or [[bot]]"),
-            EvenChain { n } => write!(
-                f,
-                "n = {n} is even; a V needs an odd number of bots, allowed: odd integers in [3, 31]"
-            ),
-            LinkTooShort { l, d } => write!(
-                f,
-                "l = {l} cm must exceed the bot diameter d = {d} cm (allowed: ({d}, 10] cm)"
-            ),
-            ShapeAndPositions => f.write_str("give either shape or positions, not both"),
-            PositionCount { given, n } => write!(
-                f,
-                "{given} points given, but n = {n}: give one [x, y] per bot"
-            ),
-            ShapeJitterWithPositions => f.write_str(
-                "shape jitter needs a generated shape (neutral); explicit positions take position and heading jitter only",
-            ),
-            InvalidLink { given, max } => write!(
-                f,
-                "invalid link {given}; allowed: \"left_end\", \"right_end\" or link indices 0..={max} (link j joins bots j and j+1)"
-            ),
-            GapOnArc => f.write_str("gap applies to segment walls only"),
-            ZeroLengthSegment => {
-                f.write_str("segment has zero length; give two distinct end points")
-            }
-            GapDoesNotFit { gap, gap_at, len } => write!(
-                f,
-                "a gap of {gap} cm at gap_at = {gap_at} does not fit inside the {len} cm segment"
-            ),
-            ArcWithoutRadius => f.write_str("arc needs a radius in cm"),
-            NotAWall => f.write_str(
-                "a wall is either segment = [[x1, y1], [x2, y2]] or arc = { center, radius, start, sweep }",
-            ),
-        }
+/// `:LINE` after the file name, when the line is known.
+fn at_line(line: Option<usize>) -> String {
+    line.map(|l| format!(":{l}")).unwrap_or_default()
+}
+
+/// A unit printed after a number (` cm`), or nothing for a unitless value.
+fn with_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
     }
 }

@@ -55,6 +55,13 @@ pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
 
 /// Parses and validates scene text; `file` is used in messages, `name` when the text has none.
 pub fn parse(text: &str, file: &str, name: &str) -> Result<Scene, SceneError> {
+    parse_document(text, file, name).map(|(scene, _)| scene)
+}
+
+/// [`parse`], also handing back the TOML document the scene was read from: a reader that needs
+/// entries as written (a gap wall before it is split, an object's shape name:
+/// [`wall_entries`]) takes them from it instead of parsing the text a second time.
+pub fn parse_document(text: &str, file: &str, name: &str) -> Result<(Scene, Table), SceneError> {
     let root: Table = text.parse::<Table>().map_err(|e| {
         let line = e.span().map(|s| locate::line_of_offset(text, s.start));
         SceneError {
@@ -87,7 +94,7 @@ pub fn parse(text: &str, file: &str, name: &str) -> Result<Scene, SceneError> {
             },
         )
     })?;
-    Ok(scene)
+    Ok((scene, root))
 }
 
 #[cfg(test)]

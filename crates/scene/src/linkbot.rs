@@ -3,7 +3,7 @@
 use crate::field::FieldPath;
 use crate::read::{Cx, describe, section_keys, wrong_type};
 use crate::{Problem, SceneError};
-use linkbots_sim::params::Section;
+use linkbots_sim::params::{Fields, Section};
 use linkbots_sim::scene::{LinkbotSpec, Shape};
 use toml::{Table, Value};
 
@@ -20,15 +20,17 @@ impl Cx<'_> {
             "jitter",
         ]);
         self.unknown_keys(t, &keys, &at)?;
-        let g = |k| self.param(t, Section::Linkbot, k, &at);
-        let n = g("n")? as usize;
+        // Every per-chain model parameter (n, l and the angles), from the table of specs.
+        let mut params = LinkbotSpec::default_chain();
+        params.set_all(|s| self.param(t, s, &at))?;
+        let n = params.n;
         if n.is_multiple_of(2) {
             return Err(self.err(
                 &FieldPath::item("linkbot", i, "n"),
                 Problem::EvenChain { n },
             ));
         }
-        let l = g("l")?;
+        let l = params.l;
         if l <= d {
             return Err(self.err(
                 &FieldPath::item("linkbot", i, "l"),
@@ -84,11 +86,6 @@ impl Cx<'_> {
         };
         let inverted = self.inverted(t, i, n)?;
         Ok(LinkbotSpec {
-            n,
-            l,
-            theta_c: g("theta_c")?.to_radians(),
-            theta_s: g("theta_s")?.to_radians(),
-            alpha_s: g("alpha_s")?.to_radians(),
             inverted,
             chirality: 1.0,
             x: pos[0],
@@ -96,6 +93,7 @@ impl Cx<'_> {
             heading,
             shape,
             jitter,
+            ..params
         })
     }
 

@@ -4,7 +4,7 @@
 use crate::field::FieldPath;
 use crate::locate;
 use crate::{Problem, SceneError};
-use linkbots_sim::params::{ParamSpec, Section, spec};
+use linkbots_sim::params::{ParamSpec, Section};
 use toml::{Table, Value};
 
 /// Scene text being read, and the file name its errors carry.
@@ -45,24 +45,15 @@ impl Cx<'_> {
         Ok(())
     }
 
-    /// A numeric parameter from the table of specs: default when absent, else type- and
+    /// A numeric parameter of the table of specs: default when absent, else type- and
     /// range-checked.
     pub(crate) fn param(
         &self,
         t: &Table,
-        section: Section,
-        key: &'static str,
+        s: &ParamSpec,
         at: &FieldPath,
     ) -> Result<f64, SceneError> {
-        let s: &ParamSpec = match spec(section, key) {
-            Some(s) => s,
-            None => {
-                return Err(self.err(
-                    at,
-                    Problem::Internal(format!("internal: no parameter spec for {key}")),
-                ));
-            }
-        };
+        let key = s.key;
         let mut p = at.clone();
         p.key = Some(key.into());
         let v = match t.get(key) {
@@ -227,7 +218,7 @@ impl Cx<'_> {
 pub(crate) fn section_keys(section: Section) -> Vec<&'static str> {
     linkbots_sim::params::PARAMS
         .iter()
-        .filter(|p| p.section == section)
+        .filter(|p| p.section() == section)
         .map(|p| p.key)
         .collect()
 }

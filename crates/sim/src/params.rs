@@ -1,8 +1,14 @@
-//! The one table of model parameters: name, unit, default and allowed range.
+//! The one table of model parameters: name, unit, default, allowed range, and the scene field
+//! each one sets.
 //!
-//! Scene files, validation messages, `linkbots params` and the table in `docs/model.md` are all
-//! generated from [`PARAMS`], so a default or a range changes in exactly one place. Interface units
-//! are cm, s and degrees; the engine converts angles to radians once, when a scene is built.
+//! Scene files, validation messages, the in-code defaults, the resolved parameters every output
+//! records ([`crate::scene::resolved`]), the analysis tables' parameter columns, `linkbots
+//! params` and the table in `docs/model.md` all follow from [`PARAMS`]: a parameter is added,
+//! renamed or re-ranged in exactly one place. Interface units are cm, s and degrees; a spec's
+//! [`Field`] converts to internal units (radians) once, when a scene is built, and back when it
+//! is recorded.
+
+use crate::scene::{Integrator, LinkbotSpec, PaperConstants, Physics};
 
 /// Which table of a scene file a parameter lives in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,8 +40,8 @@ impl Section {
 pub struct ParamSpec {
     /// Key in the scene file.
     pub key: &'static str,
-    /// Table the key belongs to.
-    pub section: Section,
+    /// The scene field it sets, which also says the table it belongs to ([`ParamSpec::section`]).
+    pub field: Field,
     /// Interface unit (cm, s, deg, 1/s, ...).
     pub unit: &'static str,
     /// Value used when the scene file omits the key.
@@ -52,9 +58,95 @@ pub struct ParamSpec {
     pub integer: bool,
     /// One line on what it means and where the default comes from.
     pub doc: &'static str,
+    /// Whether the analysis `points` table has a column for it (`physics.v0`, `linkbot0.n`):
+    /// the parameters the figures and claims read.
+    pub in_tables: bool,
 }
 
+/// Where a parameter lives in a scene: the getter and setter of its field, in interface units
+/// (the setter converts to internal units, the getter back).
+#[derive(Clone, Copy)]
+pub enum Field {
+    /// A field of [`Physics`].
+    Physics(fn(&Physics) -> f64, fn(&mut Physics, f64)),
+    /// A field of [`LinkbotSpec`] (each chain has its own).
+    Linkbot(fn(&LinkbotSpec) -> f64, fn(&mut LinkbotSpec, f64)),
+    /// A field of [`Integrator`].
+    Integrator(fn(&Integrator) -> f64, fn(&mut Integrator, f64)),
+    /// A field of [`PaperConstants`].
+    Paper(fn(&PaperConstants) -> f64, fn(&mut PaperConstants, f64)),
+}
+
+impl std::fmt::Debug for Field {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Field::Physics(..) => "Field::Physics",
+            Field::Linkbot(..) => "Field::Linkbot",
+            Field::Integrator(..) => "Field::Integrator",
+            Field::Paper(..) => "Field::Paper",
+        })
+    }
+}
+
+/// A scene struct whose numeric fields are parameters of [`PARAMS`]: the one generic way to
+/// set them all (to their defaults, or to what a scene file says).
+pub trait Fields: Sized {
+    /// The setter of `field` when it is one of this struct's.
+    fn setter(field: &Field) -> Option<fn(&mut Self, f64)>;
+
+    /// Sets every parameter of this struct, in [`PARAMS`] order, to `value(spec)`; the first
+    /// error stops it.
+    fn set_all<E>(&mut self, mut value: impl FnMut(&ParamSpec) -> Result<f64, E>) -> Result<(), E> {
+        for s in PARAMS {
+            if let Some(set) = Self::setter(&s.field) {
+                set(self, value(s)?);
+            }
+        }
+        Ok(())
+    }
+
+    /// `self` with every parameter at its default.
+    fn with_defaults(mut self) -> Self {
+        let Ok(()) = self.set_all(|s| Ok::<f64, std::convert::Infallible>(s.default));
+        self
+    }
+}
+
+macro_rules! fields {
+    ($($ty:ident => $variant:ident),*) => {$(
+        impl Fields for $ty {
+            fn setter(field: &Field) -> Option<fn(&mut Self, f64)> {
+                match field {
+                    Field::$variant(_, set) => Some(*set),
+                    _ => None,
+                }
+            }
+        }
+    )*};
+}
+
+fields!(Physics => Physics, LinkbotSpec => Linkbot, Integrator => Integrator, PaperConstants => Paper);
+
 impl ParamSpec {
+    /// The table the key belongs to.
+    pub fn section(&self) -> Section {
+        match self.field {
+            Field::Physics(..) => Section::Physics,
+            Field::Linkbot(..) => Section::Linkbot,
+            Field::Integrator(..) => Section::Integrator,
+            Field::Paper(..) => Section::Paper,
+        }
+    }
+
+    /// The key as the resolved parameters and the analysis tables name it: `table.key`, and
+    /// `linkbot<i>.key` for chain `i`'s.
+    pub fn resolved_key(&self, chain: usize) -> String {
+        match self.section() {
+            Section::Linkbot => format!("linkbot{chain}.{}", self.key),
+            s => format!("{}.{}", s.table(), self.key),
+        }
+    }
+
     /// Whether `v` lies inside the allowed interval (and is an integer where required).
     pub fn allows(&self, v: f64) -> bool {
         let lo = if self.min_inclusive {
@@ -93,7 +185,7 @@ fn fmt_num(v: f64) -> String {
 
 const fn p(
     key: &'static str,
-    section: Section,
+    field: Field,
     unit: &'static str,
     default: f64,
     (min, min_inclusive): (f64, bool),
@@ -102,7 +194,7 @@ const fn p(
 ) -> ParamSpec {
     ParamSpec {
         key,
-        section,
+        field,
         unit,
         default,
         min,
@@ -111,6 +203,7 @@ const fn p(
         max_inclusive,
         integer: false,
         doc,
+        in_tables: false,
     }
 }
 
@@ -119,50 +212,71 @@ const fn int(mut s: ParamSpec) -> ParamSpec {
     s
 }
 
+/// A parameter with a column in the analysis `points` table.
+const fn tabled(mut s: ParamSpec) -> ParamSpec {
+    s.in_tables = true;
+    s
+}
+
+/// The [`Field`] of `Struct.name`: `as f64` (a plain number), `deg` (stored in radians), `u64` or
+/// `usize` (counts; the range check has made them integers).
+macro_rules! field {
+    ($variant:ident, $name:ident) => {
+        Field::$variant(|s| s.$name, |s, v| s.$name = v)
+    };
+    ($variant:ident, $name:ident, deg) => {
+        Field::$variant(|s| s.$name.to_degrees(), |s, v| s.$name = v.to_radians())
+    };
+    ($variant:ident, $name:ident, $int:ty) => {
+        Field::$variant(|s| s.$name as f64, |s, v| s.$name = v as $int)
+    };
+}
+
 const OPEN: bool = false;
 const CLOSED: bool = true;
 
-/// Every numeric parameter of the model. Order is the order of the docs table.
+/// Every numeric parameter of the model. Order is the order of the docs table, of the resolved
+/// parameters every output records, and of the parameter columns of the analysis tables.
 pub const PARAMS: &[ParamSpec] = &[
-    p(
+    tabled(p(
         "d",
-        Section::Physics,
+        field!(Physics, d),
         "cm",
         1.5,
         (0.1, OPEN),
         (10.0, CLOSED),
         "bot diameter (paper: 1.5 cm); sterics act below this distance",
-    ),
-    p(
+    )),
+    tabled(p(
         "v0",
-        Section::Physics,
+        field!(Physics, v0),
         "cm/s",
         8.0,
         (0.0, CLOSED),
         (100.0, CLOSED),
         "self-propulsion speed (paper: mean single-bot speed 8 cm/s)",
-    ),
-    p(
+    )),
+    tabled(p(
         "d_t",
-        Section::Physics,
+        field!(Physics, d_t),
         "cm^2/s",
         0.02,
         (0.0, CLOSED),
         (100.0, CLOSED),
         "translational diffusion D_t (dt-consistent model); calibrated so the single-bot speed stays about v0",
-    ),
-    p(
+    )),
+    tabled(p(
         "d_r",
-        Section::Physics,
+        field!(Physics, d_r),
         "rad^2/s",
         2.0,
         (0.0, CLOSED),
         (1000.0, CLOSED),
         "rotational diffusion D_r (dt-consistent model); ballistic-to-diffusive crossover at 1/D_r = 0.5 s",
-    ),
+    )),
     p(
         "link_rate",
-        Section::Physics,
+        field!(Physics, link_rate),
         "1/s",
         200.0,
         (0.0, OPEN),
@@ -171,7 +285,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     p(
         "steric_rate",
-        Section::Physics,
+        field!(Physics, steric_rate),
         "1/s",
         200.0,
         (0.0, OPEN),
@@ -180,7 +294,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     p(
         "notch_rate",
-        Section::Physics,
+        field!(Physics, notch_rate),
         "cm^2/s",
         400.0,
         (0.0, OPEN),
@@ -189,7 +303,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     p(
         "notch_onset",
-        Section::Physics,
+        field!(Physics, notch_onset, deg),
         "deg",
         0.0,
         (0.0, CLOSED),
@@ -198,7 +312,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     p(
         "align_length",
-        Section::Physics,
+        field!(Physics, align_length),
         "cm",
         2.0,
         (0.0, OPEN),
@@ -207,7 +321,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     p(
         "contact_rate",
-        Section::Physics,
+        field!(Physics, contact_rate),
         "1/s",
         200.0,
         (0.0, OPEN),
@@ -216,7 +330,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     p(
         "link_width",
-        Section::Physics,
+        field!(Physics, link_width),
         "cm",
         0.25,
         (0.0, CLOSED),
@@ -225,70 +339,70 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     int(p(
         "link_iterations",
-        Section::Physics,
+        field!(Physics, link_iterations, u64),
         "-",
         1.0,
         (0.0, CLOSED),
         (16.0, CLOSED),
         "rigid links: rounds per step of (wall projection, Newton step that restores every link to length L by an exact tridiagonal solve per chain); 0: penalty springs at link_rate, as the paper map always uses",
     )),
-    int(p(
+    tabled(int(p(
         "n",
-        Section::Linkbot,
+        field!(Linkbot, n, usize),
         "-",
         7.0,
         (3.0, CLOSED),
         (31.0, CLOSED),
         "number of bots in the chain (odd, paper: 3-31)",
-    )),
+    ))),
     p(
         "l",
-        Section::Linkbot,
+        field!(Linkbot, l),
         "cm",
         1.6,
         (0.0, OPEN),
         (10.0, CLOSED),
         "link length between notches; must exceed d (paper: 1.6 cm)",
     ),
-    p(
+    tabled(p(
         "theta_c",
-        Section::Linkbot,
+        field!(Linkbot, theta_c, deg),
         "deg",
         20.0,
         (0.0, OPEN),
         (180.0, CLOSED),
         "centre link notch angle (window width of the two centre links)",
-    ),
-    p(
+    )),
+    tabled(p(
         "theta_s",
-        Section::Linkbot,
+        field!(Linkbot, theta_s, deg),
         "deg",
         60.0,
         (0.0, OPEN),
         (180.0, CLOSED),
         "side link notch angle (paper keeps 60 deg)",
-    ),
-    p(
+    )),
+    tabled(p(
         "alpha_s",
-        Section::Linkbot,
+        field!(Linkbot, alpha_s, deg),
         "deg",
         15.0,
         (0.0, OPEN),
         (180.0, CLOSED),
         "side link spread angle: neutral angle between a side link and the heading",
-    ),
-    p(
+    )),
+    tabled(p(
         "dt",
-        Section::Integrator,
+        field!(Integrator, dt),
         "s",
         1.0e-3,
         (0.0, OPEN),
         (0.1, CLOSED),
         "time step; refused above the scene's stability limit",
-    ),
+    )),
     p(
         "duration",
-        Section::Integrator,
+        field!(Integrator, duration),
         "s",
         20.0,
         (0.0, OPEN),
@@ -297,7 +411,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     int(p(
         "record_every",
-        Section::Integrator,
+        field!(Integrator, record_every, u64),
         "steps",
         10.0,
         (1.0, CLOSED),
@@ -306,7 +420,7 @@ pub const PARAMS: &[ParamSpec] = &[
     )),
     int(p(
         "substeps",
-        Section::Integrator,
+        field!(Integrator, substeps, u64),
         "-",
         4.0,
         (1.0, CLOSED),
@@ -315,7 +429,7 @@ pub const PARAMS: &[ParamSpec] = &[
     )),
     p(
         "k",
-        Section::Paper,
+        field!(Paper, k),
         "1/s^2",
         2.0e5,
         (0.0, OPEN),
@@ -324,7 +438,7 @@ pub const PARAMS: &[ParamSpec] = &[
     ),
     p(
         "noise",
-        Section::Paper,
+        field!(Paper, noise),
         "cm/s",
         0.75,
         (0.0, CLOSED),
@@ -335,17 +449,9 @@ pub const PARAMS: &[ParamSpec] = &[
 
 /// Looks up a parameter by section and key.
 pub fn spec(section: Section, key: &str) -> Option<&'static ParamSpec> {
-    PARAMS.iter().find(|p| p.section == section && p.key == key)
-}
-
-/// The default of a parameter that is known to exist (used for in-code defaults).
-///
-/// Panics only on a typo in engine code, which the unit tests would catch.
-pub fn default_of(section: Section, key: &str) -> f64 {
-    match spec(section, key) {
-        Some(s) => s.default,
-        None => panic!("no parameter {key} in [{}]", section.table()),
-    }
+    PARAMS
+        .iter()
+        .find(|p| p.section() == section && p.key == key)
 }
 
 /// The Markdown table of every parameter, as embedded in `docs/model.md`.
@@ -356,7 +462,7 @@ pub fn markdown_table() -> String {
     for s in PARAMS {
         out.push_str(&format!(
             "| `[{}]` | `{}` | {} | {} | {} | {} |\n",
-            s.section.table(),
+            s.section().table(),
             s.key,
             s.unit,
             fmt_num(s.default),

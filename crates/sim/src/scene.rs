@@ -5,7 +5,7 @@
 //! engine never re-validates. [`Scene::rotated`] and [`Scene::mirrored`] exist because the
 //! symmetry tests need exact images of a scene.
 
-use crate::params::{PARAMS, Section, default_of};
+use crate::params::{Field, Fields, PARAMS};
 use std::f64::consts::PI;
 
 /// Which discrete dynamics a run uses.
@@ -80,24 +80,26 @@ pub struct Physics {
     pub link_iterations: u64,
 }
 
+/// The defaults of [`PARAMS`] (every numeric field is set from its spec; the zeros below are
+/// overwritten).
 impl Default for Physics {
     fn default() -> Self {
-        let g = |k| default_of(Section::Physics, k);
         Physics {
-            d: g("d"),
-            v0: g("v0"),
-            d_t: g("d_t"),
-            d_r: g("d_r"),
-            link_rate: g("link_rate"),
-            steric_rate: g("steric_rate"),
-            notch_rate: g("notch_rate"),
-            notch_onset: g("notch_onset").to_radians(),
+            d: 0.0,
+            v0: 0.0,
+            d_t: 0.0,
+            d_r: 0.0,
+            link_rate: 0.0,
+            steric_rate: 0.0,
+            notch_rate: 0.0,
+            notch_onset: 0.0,
             notch_form: NotchForm::Continuous,
-            align_length: g("align_length"),
-            contact_rate: g("contact_rate"),
-            link_width: g("link_width"),
-            link_iterations: g("link_iterations") as u64,
+            align_length: 0.0,
+            contact_rate: 0.0,
+            link_width: 0.0,
+            link_iterations: 0,
         }
+        .with_defaults()
     }
 }
 
@@ -110,12 +112,10 @@ pub struct PaperConstants {
     pub noise: f64,
 }
 
+/// The defaults of [`PARAMS`].
 impl Default for PaperConstants {
     fn default() -> Self {
-        PaperConstants {
-            k: default_of(Section::Paper, "k"),
-            noise: default_of(Section::Paper, "noise"),
-        }
+        PaperConstants { k: 0.0, noise: 0.0 }.with_defaults()
     }
 }
 
@@ -134,15 +134,17 @@ pub struct Integrator {
     pub substeps: u64,
 }
 
+/// The defaults of [`PARAMS`], with the consistent scheme.
 impl Default for Integrator {
     fn default() -> Self {
         Integrator {
             scheme: Scheme::Consistent,
-            dt: default_of(Section::Integrator, "dt"),
-            duration: default_of(Section::Integrator, "duration"),
-            record_every: default_of(Section::Integrator, "record_every") as u64,
-            substeps: default_of(Section::Integrator, "substeps") as u64,
+            dt: 0.0,
+            duration: 0.0,
+            record_every: 0,
+            substeps: 0,
         }
+        .with_defaults()
     }
 }
 
@@ -208,13 +210,12 @@ pub struct LinkbotSpec {
 impl LinkbotSpec {
     /// A chain with the default link parameters at the origin, heading +y.
     pub fn default_chain() -> Self {
-        let g = |k| default_of(Section::Linkbot, k);
         LinkbotSpec {
-            n: g("n") as usize,
-            l: g("l"),
-            theta_c: g("theta_c").to_radians(),
-            theta_s: g("theta_s").to_radians(),
-            alpha_s: g("alpha_s").to_radians(),
+            n: 0,
+            l: 0.0,
+            theta_c: 0.0,
+            theta_s: 0.0,
+            alpha_s: 0.0,
             inverted: Vec::new(),
             chirality: 1.0,
             x: 0.0,
@@ -223,6 +224,7 @@ impl LinkbotSpec {
             shape: Shape::Neutral,
             jitter: Jitter::default(),
         }
+        .with_defaults()
     }
 
     /// A free bot (no links) at a position and heading.
@@ -439,54 +441,38 @@ pub enum Resolved {
 /// (from [`PARAMS`]), per-chain ones `linkbot<i>.key`. The one list every output file
 /// records.
 pub fn resolved(scene: &Scene) -> Vec<(String, Resolved)> {
-    let ph = &scene.physics;
-    let it = &scene.integrator;
     let mut v = Vec::new();
     for p in PARAMS {
-        let val = match (p.section, p.key) {
-            (Section::Physics, "d") => ph.d,
-            (Section::Physics, "v0") => ph.v0,
-            (Section::Physics, "d_t") => ph.d_t,
-            (Section::Physics, "d_r") => ph.d_r,
-            (Section::Physics, "link_rate") => ph.link_rate,
-            (Section::Physics, "steric_rate") => ph.steric_rate,
-            (Section::Physics, "notch_rate") => ph.notch_rate,
-            (Section::Physics, "notch_onset") => ph.notch_onset.to_degrees(),
-            (Section::Physics, "align_length") => ph.align_length,
-            (Section::Physics, "contact_rate") => ph.contact_rate,
-            (Section::Physics, "link_width") => ph.link_width,
-            (Section::Physics, "link_iterations") => ph.link_iterations as f64,
-            (Section::Integrator, "dt") => it.dt,
-            (Section::Integrator, "duration") => it.duration,
-            (Section::Integrator, "record_every") => it.record_every as f64,
-            (Section::Integrator, "substeps") => it.substeps as f64,
-            (Section::Paper, "k") => scene.paper.k,
-            (Section::Paper, "noise") => scene.paper.noise,
+        let val = match p.field {
+            Field::Physics(get, _) => get(&scene.physics),
+            Field::Integrator(get, _) => get(&scene.integrator),
+            Field::Paper(get, _) => get(&scene.paper),
             // Per-chain parameters are listed per chain below.
-            (Section::Linkbot, _) => continue,
-            (_, other) => panic!("parameter {other} has no resolved value; add it here"),
+            Field::Linkbot(..) => continue,
         };
-        v.push((
-            format!("{}.{}", p.section.table(), p.key),
-            Resolved::Num(val),
-        ));
+        v.push((p.resolved_key(0), Resolved::Num(val)));
     }
-    v.push(("integrator.scheme".into(), Resolved::Text(it.scheme.name())));
+    v.push((
+        "integrator.scheme".into(),
+        Resolved::Text(scene.integrator.scheme.name()),
+    ));
     v.push((
         "physics.notch_form".into(),
-        Resolved::Text(match ph.notch_form {
+        Resolved::Text(match scene.physics.notch_form {
             NotchForm::Literal => "literal",
             NotchForm::Continuous => "continuous",
         }),
     ));
     for (i, ch) in scene.linkbots.iter().enumerate() {
-        let k = |name: &str| format!("linkbot{i}.{name}");
-        v.push((k("n"), Resolved::Num(ch.n as f64)));
-        v.push((k("l"), Resolved::Num(ch.l)));
-        v.push((k("theta_c"), Resolved::Num(ch.theta_c.to_degrees())));
-        v.push((k("theta_s"), Resolved::Num(ch.theta_s.to_degrees())));
-        v.push((k("alpha_s"), Resolved::Num(ch.alpha_s.to_degrees())));
-        v.push((k("alpha_c"), Resolved::Num(ch.alpha_c(ph.d).to_degrees())));
+        for p in PARAMS {
+            if let Field::Linkbot(get, _) = p.field {
+                v.push((p.resolved_key(i), Resolved::Num(get(ch))));
+            }
+        }
+        v.push((
+            format!("linkbot{i}.alpha_c"),
+            Resolved::Num(ch.alpha_c(scene.physics.d).to_degrees()),
+        ));
     }
     v
 }
@@ -495,18 +481,53 @@ pub fn resolved(scene: &Scene) -> Vec<(String, Resolved)> {
 mod tests {
     use super::*;
 
+    /// Every spec owns its own field: setting one parameter through its spec changes its
+    /// resolved value, and no other, to what was set; and a default scene resolves to the
+    /// specs' defaults.
     #[test]
-    fn every_parameter_has_a_resolved_value() {
-        let mut scene = Scene::empty("t");
-        scene.linkbots.push(LinkbotSpec::default_chain());
-        let r = resolved(&scene);
-        for p in PARAMS.iter().filter(|p| p.section != Section::Linkbot) {
-            let key = format!("{}.{}", p.section.table(), p.key);
-            assert!(r.iter().any(|(k, _)| *k == key), "{key}");
-        }
-        for p in PARAMS.iter().filter(|p| p.section == Section::Linkbot) {
-            let key = format!("linkbot0.{}", p.key);
-            assert!(r.iter().any(|(k, _)| *k == key), "{key}");
+    fn every_parameter_owns_its_field() {
+        let mut base = Scene::empty("t");
+        base.linkbots.push(LinkbotSpec::default_chain());
+        let num = |r: &[(String, Resolved)], key: &str| match r.iter().find(|(k, _)| k == key) {
+            Some((_, Resolved::Num(v))) => *v,
+            _ => panic!("no resolved value {key}"),
+        };
+        let r0 = resolved(&base);
+        for p in PARAMS {
+            let key = p.resolved_key(0);
+            let d = num(&r0, &key);
+            assert!(
+                (d - p.default).abs() <= 1e-12 * p.default.abs().max(1.0),
+                "{key}: {d}"
+            );
+            // A value inside the range that differs from the default, integral where needed.
+            let hi = if p.max.is_finite() {
+                p.max
+            } else {
+                p.default + 1.0
+            };
+            let v = if p.integer {
+                hi
+            } else {
+                (p.default + hi) / 2.0
+            };
+            assert_ne!(v, p.default, "{key}");
+            let mut scene = base.clone();
+            match p.field {
+                Field::Physics(_, set) => set(&mut scene.physics, v),
+                Field::Integrator(_, set) => set(&mut scene.integrator, v),
+                Field::Paper(_, set) => set(&mut scene.paper, v),
+                Field::Linkbot(_, set) => set(&mut scene.linkbots[0], v),
+            }
+            let r = resolved(&scene);
+            assert_eq!(r.len(), r0.len());
+            for ((k, a), (_, b)) in r0.iter().zip(&r) {
+                if *k == key {
+                    assert!((num(&r, k) - v).abs() <= 1e-12 * v.abs().max(1.0), "{key}");
+                } else if k != "linkbot0.alpha_c" {
+                    assert_eq!(a, b, "setting {key} changed {k}");
+                }
+            }
         }
     }
 }

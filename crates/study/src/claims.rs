@@ -63,10 +63,13 @@ fn roots(st: &Stage, ins: &[PathBuf]) -> Vec<(PathBuf, String)> {
 fn seeds(root: &Path, ins: &[PathBuf]) -> usize {
     ins.iter()
         .filter(|p| p.parent() == Some(root))
-        .filter_map(|p| linkbots_analysis::csv::read(&p.join("points.csv")).ok())
-        .filter_map(|(h, rows)| {
-            let c = h.iter().position(|x| x == "runs")?;
-            rows.iter().filter_map(|r| r[c].parse::<usize>().ok()).max()
+        .filter_map(|p| linkbots_tables::Table::read(&p.join("points.csv")).ok())
+        .filter_map(|t| {
+            let c = t.index("runs")?;
+            (0..t.height())
+                .filter_map(|r| t.cell(r, c).int())
+                .max()
+                .map(|n| n.max(0) as usize)
         })
         .max()
         .unwrap_or(0)

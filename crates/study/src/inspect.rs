@@ -9,10 +9,10 @@
 //! and, with objects, the object's displacement, its distance from the centre bot and the
 //! surface gap to the nearest bot of any chain (the transport classifier's contact signal). A seed
 //! beyond the point's `full_tracks` is simulated again, bit-identically
-//! (`linkbots_analysis::replay`).
+//! (`linkbots_formats::replay`).
 
 use linkbots_analysis::gait::{GaitParams, moving_average};
-use linkbots_analysis::replay::{FullRun, Source, load_run};
+use linkbots_formats::replay::{FullRun, Source, load_run};
 use linkbots_report::{
     Axis, ChainSnapshot, ContactSheet, Corner, Panel, Series, Style, TimeSeries, Trajectories,
 };

@@ -28,13 +28,14 @@ pub fn code_version(kind: &str) -> String {
             env!("LINKBOTS_CODE_REPORT"),
             env!("LINKBOTS_CODE_ANALYSIS"),
             env!("LINKBOTS_CODE_FIGURES"),
+            env!("LINKBOTS_CODE_TABLES"),
+            env!("LINKBOTS_CODE_FORMATS"),
         ],
         "index" => &[env!("LINKBOTS_CODE_FIGURES")],
-        // The movie stage lives in this crate's movie.rs, which reads runs through the analysis
-        // crate's replay and the formats crate, and draws scenes with the figures' helpers.
+        // The movie stage lives in this crate's movie.rs, which reads runs through the formats
+        // crate's replay and draws scenes with the figures' helpers.
         "movie" => &[
             env!("LINKBOTS_CODE_MOVIE"),
-            env!("LINKBOTS_CODE_ANALYSIS"),
             env!("LINKBOTS_CODE_FIGURES"),
             env!("LINKBOTS_CODE_FORMATS"),
             MOVIE_CODE,
@@ -43,6 +44,7 @@ pub fn code_version(kind: &str) -> String {
             env!("LINKBOTS_CODE_CLAIMS"),
             env!("LINKBOTS_CODE_STATS"),
             env!("LINKBOTS_CODE_ANALYSIS"),
+            env!("LINKBOTS_CODE_TABLES"),
         ],
         "design" => &[
             engine,
@@ -50,6 +52,7 @@ pub fn code_version(kind: &str) -> String {
             env!("LINKBOTS_CODE_CLAIMS"),
             env!("LINKBOTS_CODE_ANALYSIS"),
             env!("LINKBOTS_CODE_STATS"),
+            env!("LINKBOTS_CODE_TABLES"),
         ],
         _ => &["unknown"],
     };

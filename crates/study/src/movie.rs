@@ -1,13 +1,13 @@
 //! `linkbots movie` and `linkbots view`: runs shown in time, as an MP4/GIF movie or as a
-//! self-contained HTML viewer. Both read runs through `linkbots_analysis::replay` (recorded
+//! self-contained HTML viewer. Both read runs through `linkbots_formats::replay` (recorded
 //! full-chain tracks, or the run simulated again bit-identically for seeds beyond a point's
 //! `full_tracks`, the same code as `linkbots inspect`), turn each into a
 //! [`linkbots_movie::Clip`] here, and hand the clips to `linkbots-movie`. Also the `movie` stage
 //! of the manifest.
 
-use linkbots_analysis::replay::{FullRun, Source, load_run};
 use linkbots_figures::scene_draw::{object_outline, wall_polylines};
 use linkbots_formats::export::load_input;
+use linkbots_formats::replay::{FullRun, Source, load_run};
 use linkbots_movie::{Chain, Clip, Colour, Follow, Look, Object, Page, Timeline};
 use linkbots_pipeline::Stage;
 use std::io::Write;

@@ -99,6 +99,11 @@ pub struct PointFile {
     pub name: String,
     /// The sweep file's text.
     pub sweep_text: String,
+    /// The point's swept values: the `point` group, one attribute per dotted key of the sweep
+    /// that this point sets (`linkbot.0.alpha_s`, `wall.0.gap`), in TOML's key order (by key,
+    /// segment by segment, as the sweep's `[grid]` lists them). What the sweep varies is
+    /// recorded here, so no reader parses the sweep's text again.
+    pub swept: Vec<(String, Attr)>,
     /// The point's resolved scene document (TOML).
     pub scene_text: String,
     /// Frame times (s).
@@ -215,6 +220,7 @@ pub fn read_point(path: &Path) -> Result<PointFile, Error> {
         dt,
     };
     let records = read_datasets(&r, &dims, runs, full, &bad)?;
+    let swept = swept_values(&r).map_err(|e| bad(FileProblem::Swept(Box::new(e))))?;
     let (_, time) = r.f64s("time").map_err(|e| bad(dataset_err("time", e)))?;
     Ok(PointFile {
         path: path.to_path_buf(),
@@ -224,6 +230,7 @@ pub fn read_point(path: &Path) -> Result<PointFile, Error> {
             _ => String::new(),
         },
         sweep_text: text("sweep_text")?,
+        swept,
         scene_text: text("scene_text")?,
         time,
         dims,
@@ -231,4 +238,15 @@ pub fn read_point(path: &Path) -> Result<PointFile, Error> {
         records,
         reader: r,
     })
+}
+
+/// The `point` group's attributes, ordered by their dotted keys segment by segment (`a.b`
+/// before `a_c`, `linkbot.10` before `linkbot.2`, as TOML orders a table's keys).
+fn swept_values(r: &H5Reader) -> Result<Vec<(String, Attr)>, linkbots_h5::H5Error> {
+    let mut names = r.attr_names("point")?;
+    names.sort_by(|a, b| a.split('.').cmp(b.split('.')));
+    names
+        .into_iter()
+        .map(|k| Ok((k.clone(), r.attr("point", &k)?)))
+        .collect()
 }

@@ -673,6 +673,34 @@ pub const PHASE: Table = Table {
     families: &[],
 };
 
+/// The labelled set (`data/labels/labels.csv`, `docs/analysis.md`, "Labelled runs"): written by
+/// hand, not by the analysis, so it is not one of [`TABLES`].
+pub const LABELS: Table = Table {
+    name: "labels",
+    row: "one run labelled by eye from its contact sheet",
+    columns: &[
+        col("id", Text, "-", "opaque id the labeller saw (`r000`, ...)"),
+        col(
+            "sweep",
+            Text,
+            "-",
+            "sweep file stem: its tables are `<tables>/<sweep>/runs.csv`",
+        ),
+        col("point", Int, "-", "point index"),
+        col("seed_index", Int, "-", "seed index"),
+        col(
+            "drawn",
+            Text,
+            "-",
+            "`random` per point, or `stratified` from a rare predicted class",
+        ),
+        col("label", Text, "-", "the eye's class"),
+        col("confidence", Text, "-", "`sure` or `unsure`"),
+        col("reason", Text, "-", "one line: what the labeller saw"),
+    ],
+    families: &[],
+};
+
 /// Every table, in the order of the docs.
 pub const TABLES: &[Table] = &[RUNS, POINTS, MSD, SURVIVAL, SHAPE_MODES, PHASE];
 

@@ -10,7 +10,7 @@
 //! Both give the same [`FullRun`], so every command that shows or exports a run (`inspect`,
 //! `movie`, `view`, `export`) treats `RUN.h5` and `DIR --point P --seed K` alike.
 
-use crate::error::{DatasetProblem, Error, RunFileProblem};
+use crate::error::{DatasetProblem, ReadError as Error, RunFileProblem};
 use linkbots_h5::{Attr, H5Reader};
 use linkbots_scene::{Overrides, with_overrides};
 use linkbots_sim::{Plan, Scene, Scheme, run_one};
