@@ -161,6 +161,35 @@ pub fn parse_with(
     seeds_override: Option<u64>,
     read_scene: &dyn Fn(&Path) -> std::io::Result<String>,
 ) -> Result<Sweep, Error> {
+    let root: Table = text.parse::<Table>().map_err(|source| Error::SweepSyntax {
+        file: path.display().to_string(),
+        source: Box::new(source),
+    })?;
+    from_document(root, text, path, seeds_override, read_scene)
+}
+
+/// A sweep from a TOML document a caller has already parsed and edited (a pipeline stage sets
+/// the profile's duration and scheme): its text, recorded in every point file, is the
+/// document's, and it is not parsed again.
+pub fn parse_document(
+    root: Table,
+    path: &Path,
+    seeds_override: Option<u64>,
+) -> Result<Sweep, Error> {
+    let text = root.to_string();
+    from_document(root, &text, path, seeds_override, &|p| {
+        std::fs::read_to_string(p)
+    })
+}
+
+/// The sweep of document `root`, whose text is `text`.
+fn from_document(
+    root: Table,
+    text: &str,
+    path: &Path,
+    seeds_override: Option<u64>,
+    read_scene: &dyn Fn(&Path) -> std::io::Result<String>,
+) -> Result<Sweep, Error> {
     let file = path.display().to_string();
     let err = |field: &str, problem: String| sweep_err(&file, field, problem);
     let edit = |field: &str, source: EditError| Error::Edit {
@@ -168,10 +197,6 @@ pub fn parse_with(
         field: field.to_string(),
         source: Box::new(source),
     };
-    let root: Table = text.parse::<Table>().map_err(|source| Error::SweepSyntax {
-        file: file.clone(),
-        source: Box::new(source),
-    })?;
     for k in root.keys() {
         if !TOP_KEYS.contains(&k.as_str()) {
             return Err(err(
@@ -273,9 +298,11 @@ pub fn parse_with(
     for (key, p, v) in &base_edits {
         set_path(&mut base, p, v.clone()).map_err(|m| edit(key, m))?;
     }
+    // The point's scene text (recorded in its files) is the edited document's; the scene is
+    // read from the document itself, the text only placing its errors on lines.
     let check = |doc: &Table| -> Result<(String, Scene), SceneError> {
         let text = doc.to_string();
-        let scene = linkbots_scene::parse(&text, &scene_shown, &scene_name)?;
+        let scene = linkbots_scene::from_document(doc, &text, &scene_shown, &scene_name)?;
         Ok((text, scene))
     };
     check(&base).map_err(|source| {

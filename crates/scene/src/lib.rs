@@ -71,8 +71,20 @@ pub fn parse_document(text: &str, file: &str, name: &str) -> Result<(Scene, Tabl
             message: Box::new(Problem::Syntax(e.message().to_string())),
         }
     })?;
+    let scene = from_document(&root, text, file, name)?;
+    Ok((scene, root))
+}
+
+/// Validates a scene document that is already parsed (a sweep's point: the scene file with the
+/// point's values set); `text` is the document's text, used only to put errors on lines.
+pub fn from_document(
+    root: &Table,
+    text: &str,
+    file: &str,
+    name: &str,
+) -> Result<Scene, SceneError> {
     let mut cx = Cx { text, file };
-    let scene = cx.scene(&root, name)?;
+    let scene = cx.scene(root, name)?;
     let plan = Plan::compile(&scene);
     let lim = plan.stability_limit();
     if scene.integrator.dt >= lim.dt_max {
@@ -94,7 +106,7 @@ pub fn parse_document(text: &str, file: &str, name: &str) -> Result<(Scene, Tabl
             },
         )
     })?;
-    Ok((scene, root))
+    Ok(scene)
 }
 
 #[cfg(test)]

@@ -139,8 +139,7 @@ pub fn stage_sweep(
     if let Some(scheme) = param(st, profile_name, profile, "scheme") {
         set_scheme(&mut doc, scheme);
     }
-    let edited = doc.to_string();
-    linkbots_ensemble::sweep::parse(&edited, path, seeds).map_err(|e| e.to_string())
+    linkbots_ensemble::sweep::parse_document(doc, path, seeds).map_err(|e| e.to_string())
 }
 
 /// The pipeline owns an ensemble stage's directory. Its finished blocks are reused (an
