@@ -4,7 +4,10 @@
 # state; prints the medians and their ratio (new / old) as a Markdown table. Quicker than
 # benches/speed.sh (no ensembles, no LAMMPS anchor): the check that a change costs nothing.
 #   bash benches/bench-ab.sh OLD_BINARY NEW_BINARY [REPEATS] [OUT.csv]
+# SCENES="n7-wall two-linkbots" picks scenes (default: all eight); benches/solid-cost.sh is this
+# script on the scenes solid bodies touch.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 old=$1; new=$2; reps=${3:-5}
 machine=$(lscpu | sed -n 's/^Model name: *//p' | tr ' ()' '-__' | head -1)-$(nproc)cpu
 out=${4:-benches/results/speed/$(date -u +%Y-%m-%d)-ab-$machine.csv}
@@ -12,7 +15,7 @@ echo "binary,scene,repeat,bot_steps_per_s" > "$out"
 for rep in $(seq 1 "$reps"); do
   for which in old new; do
     bin=$old; [ "$which" = new ] && bin=$new
-    for scene in free-bot n7-free n7-wall n7-disc n3-wall n31-wall two-linkbots ten-linkbots; do
+    for scene in ${SCENES:-free-bot n7-free n7-wall n7-disc n3-wall n31-wall two-linkbots ten-linkbots}; do
       rate=$("$bin" bench --scene "$scene" --threads 1 --work 20000000 | awk '{print $2}')
       echo "$which,$scene,$rep,$rate" >> "$out"
     done
