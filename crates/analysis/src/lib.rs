@@ -24,4 +24,4 @@ pub mod transport;
 
 pub use analyze::{Analysis, Options};
 pub use error::Error;
-pub use tables::{Report, analyze_dir};
+pub use tables::{Report, Tables, analyze_dir, analyze_tables};

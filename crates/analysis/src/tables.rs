@@ -262,10 +262,23 @@ fn write(
     Ok(())
 }
 
-/// Analyses every point file of the ensemble in `dir` and writes the tables into `out`:
-/// `runs`, `points`, `msd`, `survival`, `shape_modes` and (with gaits) `phase`, each `.parquet`
-/// and `.csv`. Every error is one line naming the file and the problem.
-pub fn analyze_dir(dir: &Path, out: &Path, o: &Options) -> Result<Report, Error> {
+/// The tables of one ensemble, in memory: what [`analyze_dir`] writes (the Python bindings
+/// hand them to polars as they are, without files).
+#[derive(Debug, Clone)]
+pub struct Tables {
+    /// `(name, table)` in the order they are written: `points`, then `runs`, `msd`,
+    /// `survival`, `shape_modes` where they have columns, then `phase` with gaits.
+    pub tables: Vec<(&'static str, DataFrame)>,
+    /// Notes (analyses skipped and why), one line each.
+    pub notes: Vec<String>,
+    /// Point files read.
+    pub points: usize,
+    /// Runs read.
+    pub runs: usize,
+}
+
+/// Analyses every point file of the ensemble in `dir` into its tables ([`Tables`]).
+pub fn analyze_tables(dir: &Path, o: &Options) -> Result<Tables, Error> {
     let files = point_files(dir)?;
     let mut all: Vec<PointOut> = Vec::new();
     let mut runs = 0;
@@ -274,39 +287,59 @@ pub fn analyze_dir(dir: &Path, out: &Path, o: &Options) -> Result<Report, Error>
         runs += p.runs;
         all.push(analyze_point(&p, o)?);
     }
+    let pl = Error::Tables;
+    let points = frame(&all.iter().map(|a| a.point.clone()).collect::<Vec<_>>()).map_err(pl)?;
+    let cat = |pick: &dyn Fn(&PointOut) -> &Vec<Row>| -> Vec<Row> {
+        all.iter().flat_map(|a| pick(a).iter().cloned()).collect()
+    };
+    let phase = phase_diagram(&points).map_err(pl)?;
+    let mut tables = vec![("points", points)];
+    for (name, df) in [
+        ("runs", frame(&cat(&|a| &a.runs)).map_err(pl)?),
+        ("msd", frame(&cat(&|a| &a.msd)).map_err(pl)?),
+        ("survival", frame(&cat(&|a| &a.survival)).map_err(pl)?),
+        ("shape_modes", frame(&cat(&|a| &a.modes)).map_err(pl)?),
+    ] {
+        if df.width() > 0 {
+            tables.push((name, df));
+        }
+    }
+    if let Some(ph) = phase {
+        tables.push(("phase", ph));
+    }
+    let mut notes: Vec<String> = all.iter().flat_map(|a| a.notes.iter().cloned()).collect();
+    notes.dedup();
+    Ok(Tables {
+        tables,
+        notes,
+        points: files.len(),
+        runs,
+    })
+}
+
+/// Analyses every point file of the ensemble in `dir` and writes the tables into `out`:
+/// `runs`, `points`, `msd`, `survival`, `shape_modes` and (with gaits) `phase`, each `.parquet`
+/// and `.csv`. Every error is one line naming the file and the problem.
+pub fn analyze_dir(dir: &Path, out: &Path, o: &Options) -> Result<Report, Error> {
+    let mut t = analyze_tables(dir, o)?;
     std::fs::create_dir_all(out).map_err(|source| Error::CreateDir {
         path: out.to_path_buf(),
         source,
     })?;
     let mut written = Vec::new();
-    let pl = Error::Tables;
-    let mut points = frame(&all.iter().map(|a| a.point.clone()).collect::<Vec<_>>()).map_err(pl)?;
-    let cat = |pick: &dyn Fn(&PointOut) -> &Vec<Row>| -> Vec<Row> {
-        all.iter().flat_map(|a| pick(a).iter().cloned()).collect()
-    };
-    let mut tables = [
-        ("runs", frame(&cat(&|a| &a.runs)).map_err(pl)?),
-        ("msd", frame(&cat(&|a| &a.msd)).map_err(pl)?),
-        ("survival", frame(&cat(&|a| &a.survival)).map_err(pl)?),
-        ("shape_modes", frame(&cat(&|a| &a.modes)).map_err(pl)?),
-    ];
-    let phase = phase_diagram(&points).map_err(pl)?;
-    write(&mut points, out, "points", &mut written)?;
-    for (name, df) in tables.iter_mut() {
-        if df.width() > 0 {
-            write(df, out, name, &mut written)?;
-        }
+    for (name, df) in t.tables.iter_mut() {
+        write(df, out, name, &mut written)?;
     }
-    if let Some(mut ph) = phase.clone() {
-        write(&mut ph, out, "phase", &mut written)?;
-    }
-    let mut notes: Vec<String> = all.iter().flat_map(|a| a.notes.iter().cloned()).collect();
-    notes.dedup();
+    let phase = t
+        .tables
+        .iter()
+        .find(|(n, _)| *n == "phase")
+        .map(|(_, df)| df.clone());
     Ok(Report {
         written,
-        notes,
-        points: files.len(),
-        runs,
+        notes: t.notes,
+        points: t.points,
+        runs: t.runs,
         phase,
     })
 }

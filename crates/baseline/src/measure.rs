@@ -167,6 +167,7 @@ pub fn measure(
             threads,
             shard: None,
             created: None,
+            cancel: None,
         };
         let summary = linkbots_ensemble::run(&sweep, &dir.0, &opts, &|_| {})?;
         let mut points: Vec<usize> = mine.iter().map(|&i| spec.stats[i].point).collect();

@@ -91,6 +91,16 @@ pub enum Error {
         /// `N`.
         count: usize,
     },
+    /// The caller asked the run to stop ([`crate::Options::cancel`]) before every block was
+    /// done; the blocks written stay on disk and the next run resumes after them.
+    Cancelled {
+        /// The output directory.
+        dir: PathBuf,
+        /// Blocks written before the stop.
+        blocks_written: usize,
+        /// Blocks of the run left to do.
+        blocks_left: usize,
+    },
     /// The rayon thread pool cannot be started.
     Threads {
         /// The thread count asked for (`None`: all cores).
@@ -318,6 +328,15 @@ impl fmt::Display for Error {
                 f,
                 "--shard {index}/{count}: allowed: I/N with N >= 1 and 0 <= I < N"
             ),
+            Error::Cancelled {
+                dir,
+                blocks_written,
+                blocks_left,
+            } => write!(
+                f,
+                "{}: stopped on request after {blocks_written} block(s), {blocks_left} left; run again to resume (finished blocks are kept)",
+                dir.display()
+            ),
             Error::Threads { threads, source } => {
                 write!(f, "cannot start {threads:?} threads: {source}")
             }
@@ -483,6 +502,7 @@ impl std::error::Error for Error {
             Error::Sweep { .. }
             | Error::Seeds { .. }
             | Error::Shard { .. }
+            | Error::Cancelled { .. }
             | Error::MissingBlocks { .. }
             | Error::NoBlocks { .. } => None,
         }

@@ -15,7 +15,8 @@ use crate::{Error, LockProblem, StaleFile, sweep};
 use linkbots_sim::Plan;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// How to run.
@@ -28,6 +29,10 @@ pub struct Options {
     /// The `created` attribute of every file written, instead of the time of writing: the
     /// engine probe ([`crate::probe`]) fixes it so its files' bytes depend on the code alone.
     pub created: Option<String>,
+    /// Set to `true` (from any thread) to stop: blocks not yet started are skipped, blocks in
+    /// flight finish and are written, and the run returns [`Error::Cancelled`]. The Python
+    /// bindings set it on Ctrl-C; what was written resumes like a killed run's.
+    pub cancel: Option<Arc<AtomicBool>>,
 }
 
 /// Where a run is, for progress displays.
@@ -216,10 +221,22 @@ pub fn run(
         })?;
     let done = AtomicU64::new(0);
     let work = AtomicU64::new(0);
+    let written = AtomicUsize::new(0);
     let t0 = Instant::now();
     let failed = std::sync::Mutex::new(Vec::new());
     let result: Result<(), Error> = pool.install(|| {
         pending.par_iter().try_for_each(|&(p, b)| {
+            if opts
+                .cancel
+                .as_ref()
+                .is_some_and(|c| c.load(Ordering::Relaxed))
+            {
+                return Err(Error::Cancelled {
+                    dir: dir.to_path_buf(),
+                    blocks_written: written.load(Ordering::Relaxed),
+                    blocks_left: pending.len() - written.load(Ordering::Relaxed),
+                });
+            }
             let job = &jobs[p];
             let point = &sweep.points[p];
             let seeds = sweep.block_seeds(b);
@@ -246,6 +263,7 @@ pub fn run(
                 }
             }
             linkbots_h5::write_atomic(&path, &spec).map_err(|e| Error::Write(Box::new(e)))?;
+            written.fetch_add(1, Ordering::Relaxed);
             let fails: Vec<FailedRun> = (0..rec.status.len())
                 .filter(|&l| rec.status[l] != STATUS_OK)
                 .map(|l| FailedRun {

@@ -173,6 +173,7 @@ fn point_files(pr: &Probe) -> Result<Vec<Vec<u8>>, Error> {
         threads: Some(1),
         shard: None,
         created: Some(CREATED.into()),
+        cancel: None,
     };
     exec::run(&sw, &dir.0, &opts, &|_| {})?;
     (0..sw.points.len())

@@ -8,7 +8,7 @@
 //! length units (not cm). The cm groups are kept unchanged for everyone else.
 
 use linkbots_h5::{Attr, Data, Dataset, FileSpec};
-use linkbots_scene::{Overrides, load, with_overrides};
+use linkbots_scene::{LoadedScene, Overrides, load, with_overrides};
 use linkbots_sim::scene::Resolved;
 use linkbots_sim::scene::Scene;
 use linkbots_sim::{Plan, Track, run_one};
@@ -300,6 +300,23 @@ pub struct Simulated {
     pub steps: u64,
 }
 
+/// Runs a loaded scene (`shown` names it in messages) with `seed` and `replica`, after
+/// `overrides`: the plan and the track `linkbots simulate` writes. A run that goes unstable
+/// returns its frames up to the failure, with `track.failure` set.
+pub fn run_scene(
+    loaded: LoadedScene,
+    shown: &str,
+    overrides: &Overrides,
+    seed: u64,
+    replica: u64,
+) -> Result<(Plan, Track), String> {
+    let sc = with_overrides(loaded.scene, overrides).map_err(|e| e.to_string())?;
+    let plan = Plan::compile(&sc);
+    let every = sc.integrator.record_every;
+    let track = run_one(&plan, seed, replica, every).map_err(|e| format!("{shown}: {e}"))?;
+    Ok((plan, track))
+}
+
 /// `linkbots simulate`: runs scene file `scene` with `seed` and `replica` (after `overrides`)
 /// and writes its run file to `out`, atomically. A run that goes unstable still writes the
 /// frames before its failure (status "failed") and then returns the error that says where.
@@ -311,27 +328,33 @@ pub fn simulate(
     out: &Path,
 ) -> Result<Simulated, String> {
     let loaded = load(scene).map_err(|e| e.to_string())?;
-    let sc = with_overrides(loaded.scene, overrides).map_err(|e| e.to_string())?;
-    let plan = Plan::compile(&sc);
-    let every = sc.integrator.record_every;
-    let track =
-        run_one(&plan, seed, replica, every).map_err(|e| format!("{}: {e}", scene.display()))?;
-    let file = run_file(
-        &plan,
-        &track,
-        &RunInfo {
-            scene_file: &scene.display().to_string(),
-            scene_text: &loaded.text,
-            seed,
-            replica,
-        },
-    );
-    linkbots_h5::write_atomic(out, &file).map_err(|e| e.to_string())?;
+    let text = loaded.text.clone();
+    let shown = scene.display().to_string();
+    let (plan, track) = run_scene(loaded, &shown, overrides, seed, replica)?;
+    let info = RunInfo {
+        scene_file: &shown,
+        scene_text: &text,
+        seed,
+        replica,
+    };
+    write_run(&plan, &track, &info, out)
+}
+
+/// Writes the run file of `track` to `out`, atomically; for a failed run, after writing, the
+/// error that says where it failed.
+pub fn write_run(
+    plan: &Plan,
+    track: &Track,
+    info: &RunInfo,
+    out: &Path,
+) -> Result<Simulated, String> {
+    let (seed, replica) = (info.seed, info.replica);
+    linkbots_h5::write_atomic(out, &run_file(plan, track, info)).map_err(|e| e.to_string())?;
     if let Some(f) = track.failure {
         return Err(format!(
             "run went unstable ({}): scene {}, seed {seed}, replica {replica}, step {}, first offending bot {} (the {} frames before it were written to {} with status = \"failed\")",
             f.kind.name(),
-            scene.display(),
+            info.scene_file,
             f.step,
             f.bot,
             track.frames(),

@@ -150,6 +150,7 @@ pub fn run_loaded(
         threads: threads_opt,
         shard,
         created: None,
+        cancel: None,
     };
     let sum = linkbots_ensemble::run(sweep, out, &opts, &|p| rep.report(p));
     if rep.tty {
