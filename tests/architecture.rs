@@ -80,8 +80,14 @@ fn every_crate_imports_only_what_its_layer_allows() {
             panic!("crates/{dir} has no row in docs/architecture.md's Layers table")
         });
         let Some(list) = &row.1 else {
-            // The orchestration layer may import every crate below it, never the binary.
-            assert!(!ours.contains("study") && !ours.contains("cli"), "{ours:?}");
+            // The orchestration layer may import every crate below it, never the binary. The
+            // Python binding is a front end like the binary: it may import `study` too (the
+            // claims stage), never the binary.
+            let front_end = dir == "python";
+            assert!(
+                (front_end || !ours.contains("study")) && !ours.contains("cli"),
+                "crates/{dir} imports {ours:?}"
+            );
             continue;
         };
         let extra: Vec<&String> = ours.iter().filter(|d| !list.contains(d)).collect();
