@@ -155,6 +155,32 @@ def test_ensemble_equals_the_cli_and_tables_match_parquet(tmp_path: Path) -> Non
     assert t.n_runs == 32 and t.n_points == 2
 
 
+def test_ensemble_releases_the_gil(tmp_path: Path) -> None:
+    """A Python thread keeps running while an ensemble computes: it would stand still for the
+    whole call if the GIL were held."""
+    import threading
+    import time
+
+    sw = sweep_file(tmp_path, seeds=256, duration=12.0, thetas=(40,))
+    ticks, stop = [0], threading.Event()
+
+    def count() -> None:
+        while not stop.is_set():
+            ticks[0] += 1
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    t0 = time.perf_counter()
+    linkbots.ensemble(sw, tmp_path / "e", threads=1, progress=False)
+    seconds = time.perf_counter() - t0
+    stop.set()
+    t.join()
+    # Sleeping 1 ms per tick, a free thread ticks several hundred times a second; a thread
+    # starved by a held GIL would tick about ten times (once per 100 ms progress poll).
+    assert seconds > 0.2 and ticks[0] > 100 * seconds, (ticks[0], seconds)
+
+
 def test_tables_to_pandas(tmp_path: Path) -> None:
     pytest.importorskip("pandas")
     pytest.importorskip("pyarrow")
