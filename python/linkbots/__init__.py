@@ -351,8 +351,10 @@ def claims(
         )
         for label, source, csv in rows
     ]
-    df = pl.concat(frames, how="diagonal_relaxed") if frames else pl.DataFrame()
-    return df.select(["reading", *[c for c in df.columns if c != "reading"]]) if frames else df
+    if not frames:
+        return pl.DataFrame()
+    df = pl.concat(frames, how="diagonal_relaxed")
+    return df.select(["reading", *[c for c in df.columns if c != "reading"]])
 
 
 def figure(

@@ -303,6 +303,9 @@ def test_sweep_ensemble_runfile_analysis_claims_figure_errors(tmp_path: Path) ->
     junk.write_bytes(b"not hdf5")
     with pytest.raises(linkbots.RunFileError):
         linkbots.load(junk)
+    with pytest.raises(linkbots.RunFileError) as e:
+        linkbots.simulate(WALL, seed=1, duration=0.1, out=tmp_path / "no-such-dir" / "run.h5")
+    assert "no-such-dir" in str(e.value)
     with pytest.raises(linkbots.RunFileError):
         linkbots.load(tmp_path / "e", point=0, seed=99)
     with pytest.raises(linkbots.AnalysisError):

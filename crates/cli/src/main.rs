@@ -260,7 +260,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     .iter()
                     .map(|e| dir.join(format!("{name}.{e}")))
                     .collect();
-                linkbots_figures::registry::make(&name, &inputs, &outs, "none")
+                linkbots_figures::registry::make(&name, &inputs, &outs, "none").map(|_| ())
             }
             _ => {
                 print!(

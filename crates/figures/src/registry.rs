@@ -155,8 +155,14 @@ pub fn names() -> Vec<&'static str> {
 }
 
 /// Runs figure `name` for a `figure` stage. `outs` must be `DIR/STEM.png`, `DIR/STEM.svg` and
-/// `DIR/STEM.md` (the caption, read by the `index` stage), in any order.
-pub fn make(name: &str, inputs: &[PathBuf], outs: &[PathBuf], profile: &str) -> Result<(), String> {
+/// `DIR/STEM.md` (the caption, read by the `index` stage), in any order. Returns the figure
+/// drawn, for a caller that also wants its digest.
+pub fn make(
+    name: &str,
+    inputs: &[PathBuf],
+    outs: &[PathBuf],
+    profile: &str,
+) -> Result<Figure, String> {
     let (_, paper, f) = lookup(name)?;
     let png = outs
         .iter()
@@ -190,9 +196,10 @@ pub fn make(name: &str, inputs: &[PathBuf], outs: &[PathBuf], profile: &str) -> 
     })
     .map_err(|e| e.to_string())?;
     figure.render(dir, stem).map_err(|e| e.to_string())?;
-    let caption = figure.caption;
+    let caption = &figure.caption;
     let text = format!("<!-- {paper} -->\n**{paper}.** {caption} Profile `{profile}`.\n");
-    write_atomic(&want[2], &text)
+    write_atomic(&want[2], &text)?;
+    Ok(figure)
 }
 
 /// Builds figure `name` from its inputs without drawing it.

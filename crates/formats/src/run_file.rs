@@ -8,7 +8,7 @@
 //! length units (not cm). The cm groups are kept unchanged for everyone else.
 
 use linkbots_h5::{Attr, Data, Dataset, FileSpec};
-use linkbots_scene::{LoadedScene, Overrides, load, with_overrides};
+use linkbots_scene::{Overrides, load, with_overrides};
 use linkbots_sim::scene::Resolved;
 use linkbots_sim::scene::Scene;
 use linkbots_sim::{Plan, Track, run_one};
@@ -300,19 +300,17 @@ pub struct Simulated {
     pub steps: u64,
 }
 
-/// Runs a loaded scene (`shown` names it in messages) with `seed` and `replica`, after
-/// `overrides`: the plan and the track `linkbots simulate` writes. A run that goes unstable
+/// Runs `scene` (its overrides applied; `shown` names it in messages) with `seed` and
+/// `replica`: the plan and the track `linkbots simulate` writes. A run that goes unstable
 /// returns its frames up to the failure, with `track.failure` set.
 pub fn run_scene(
-    loaded: LoadedScene,
+    scene: &Scene,
     shown: &str,
-    overrides: &Overrides,
     seed: u64,
     replica: u64,
 ) -> Result<(Plan, Track), String> {
-    let sc = with_overrides(loaded.scene, overrides).map_err(|e| e.to_string())?;
-    let plan = Plan::compile(&sc);
-    let every = sc.integrator.record_every;
+    let plan = Plan::compile(scene);
+    let every = scene.integrator.record_every;
     let track = run_one(&plan, seed, replica, every).map_err(|e| format!("{shown}: {e}"))?;
     Ok((plan, track))
 }
@@ -328,39 +326,38 @@ pub fn simulate(
     out: &Path,
 ) -> Result<Simulated, String> {
     let loaded = load(scene).map_err(|e| e.to_string())?;
-    let text = loaded.text.clone();
+    let sc = with_overrides(loaded.scene, overrides).map_err(|e| e.to_string())?;
     let shown = scene.display().to_string();
-    let (plan, track) = run_scene(loaded, &shown, overrides, seed, replica)?;
+    let (plan, track) = run_scene(&sc, &shown, seed, replica)?;
     let info = RunInfo {
         scene_file: &shown,
-        scene_text: &text,
+        scene_text: &loaded.text,
         seed,
         replica,
     };
-    write_run(&plan, &track, &info, out)
-}
-
-/// Writes the run file of `track` to `out`, atomically; for a failed run, after writing, the
-/// error that says where it failed.
-pub fn write_run(
-    plan: &Plan,
-    track: &Track,
-    info: &RunInfo,
-    out: &Path,
-) -> Result<Simulated, String> {
-    let (seed, replica) = (info.seed, info.replica);
-    linkbots_h5::write_atomic(out, &run_file(plan, track, info)).map_err(|e| e.to_string())?;
+    let written = write_run(&plan, &track, &info, out)?;
     if let Some(f) = track.failure {
         return Err(format!(
-            "run went unstable ({}): scene {}, seed {seed}, replica {replica}, step {}, first offending bot {} (the {} frames before it were written to {} with status = \"failed\")",
+            "run went unstable ({}): scene {shown}, seed {seed}, replica {replica}, step {}, first offending bot {} (the {} frames before it were written to {} with status = \"failed\")",
             f.kind.name(),
-            info.scene_file,
             f.step,
             f.bot,
             track.frames(),
             out.display()
         ));
     }
+    Ok(written)
+}
+
+/// Writes the run file of `track` to `out`, atomically (a failed run's with status "failed");
+/// the error is the write's.
+pub fn write_run(
+    plan: &Plan,
+    track: &Track,
+    info: &RunInfo,
+    out: &Path,
+) -> Result<Simulated, String> {
+    linkbots_h5::write_atomic(out, &run_file(plan, track, info)).map_err(|e| e.to_string())?;
     Ok(Simulated {
         frames: track.frames(),
         bots: plan.topo.bots,

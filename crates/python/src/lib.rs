@@ -130,39 +130,24 @@ fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let ov = overrides(duration, dt, record_every, scheme.as_deref())?;
     let (loaded, shown) = source_of(scene)?;
-    let text = loaded.text.clone();
     // The overrides are checked here, so that their errors are SceneErrors with the field;
     // what `run_scene` can still refuse is the initial condition.
-    let scene = linkbots_scene::with_overrides(loaded.scene, &ov).map_err(scene_err)?;
-    let loaded = linkbots_scene::LoadedScene { scene, text };
-    let text = loaded.text.clone();
-    let (plan, track, written) = py
-        .detach(|| {
-            let (plan, track) = linkbots_formats::run_file::run_scene(
-                loaded,
-                &shown,
-                &linkbots_scene::Overrides::default(),
-                seed,
-                replica,
-            )?;
-            let written = out.as_ref().map(|o| {
-                let info = linkbots_formats::run_file::RunInfo {
-                    scene_file: &shown,
-                    scene_text: &text,
-                    seed,
-                    replica,
-                };
-                linkbots_formats::run_file::write_run(&plan, &track, &info, o)
-            });
-            Ok((plan, track, written))
-        })
-        .map_err(|e: String| SimulationError::new_err(e))?;
-    // A failed run's file is written with status "failed"; the error says so, and the frames
-    // before the failure come back to Python with `failure` set (the caller decides).
-    if let Some(Err(e)) = &written
-        && track.failure.is_none()
-    {
-        return Err(RunFileError::new_err(e.clone()));
+    let sc = linkbots_scene::with_overrides(loaded.scene, &ov).map_err(scene_err)?;
+    let text = loaded.text;
+    let (plan, track) = py
+        .detach(|| linkbots_formats::run_file::run_scene(&sc, &shown, seed, replica))
+        .map_err(SimulationError::new_err)?;
+    // A failed run's file is written too (status "failed"): its frames come back to Python
+    // with `failure` set, and the caller decides.
+    if let Some(o) = &out {
+        let info = linkbots_formats::run_file::RunInfo {
+            scene_file: &shown,
+            scene_text: &text,
+            seed,
+            replica,
+        };
+        py.detach(|| linkbots_formats::run_file::write_run(&plan, &track, &info, o))
+            .map_err(RunFileError::new_err)?;
     }
     let bots = plan.topo.bots;
     let failure = track.failure;
@@ -442,22 +427,20 @@ fn figure<'py>(
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (digest, paths) = py
-        .detach(|| {
-            let fig = linkbots_figures::registry::build(&name, &inputs)?;
-            let paths: Vec<PathBuf> = match &out {
-                Some(dir) => {
-                    std::fs::create_dir_all(dir)
-                        .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
-                    let outs: Vec<PathBuf> = ["png", "svg", "md"]
-                        .iter()
-                        .map(|e| dir.join(format!("{name}.{e}")))
-                        .collect();
-                    linkbots_figures::registry::make(&name, &inputs, &outs, "none")?;
-                    outs
-                }
-                None => Vec::new(),
-            };
-            Ok((fig.digest(), paths))
+        .detach(|| match &out {
+            Some(dir) => {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+                let outs: Vec<PathBuf> = ["png", "svg", "md"]
+                    .iter()
+                    .map(|e| dir.join(format!("{name}.{e}")))
+                    .collect();
+                let fig = linkbots_figures::registry::make(&name, &inputs, &outs, "none")?;
+                Ok((fig.digest(), outs))
+            }
+            None => {
+                linkbots_figures::registry::build(&name, &inputs).map(|f| (f.digest(), Vec::new()))
+            }
         })
         .map_err(|e: String| FigureError::new_err(e))?;
     let d = PyDict::new(py);

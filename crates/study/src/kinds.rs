@@ -232,6 +232,7 @@ pub fn run_stage(
                 }
             };
             linkbots_figures::registry::make(&name, ins, outs, profile_name)
+                .map(|_| ())
                 .map_err(|e| format!("figure {name}: {e}"))
         }
         "index" => {
