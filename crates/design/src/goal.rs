@@ -136,9 +136,15 @@ pub fn parse(text: &str, path: &Path) -> Result<Goal, Error> {
         field: field.to_string(),
         problem,
     };
-    let root: Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| err("(syntax)", e.to_string().replace('\n', " ")))?;
+    let root: Table = text.parse().map_err(|e: toml::de::Error| {
+        let at = e.span().map_or(0, |s| s.start.min(text.len()));
+        let line = text.as_bytes()[..at]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1;
+        err("(syntax)", format!("line {line}: {}", e.message()))
+    })?;
     for k in root.keys() {
         if !TOP_KEYS.contains(&k.as_str()) {
             return Err(err(

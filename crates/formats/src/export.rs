@@ -51,24 +51,33 @@ pub fn export(
     out: &Path,
 ) -> Result<Exported, String> {
     let run = load_input(input, point, seed, resimulate)?;
-    let frames = Frames::of(&run).ok_or_else(|| {
-        format!(
-            "{}: the run has no finite frame: nothing to export",
-            input.display()
-        )
-    })?;
-    let bytes = match format {
-        Format::Gsd => gsd_file(&run, &frames),
-        Format::Xyz => xyz_text(&run, &frames).into_bytes(),
-        Format::Csv => csv_text(&run, &frames).into_bytes(),
-    };
+    let (bytes, exported) =
+        encode(&run, format).map_err(|e| format!("{}: {e}", input.display()))?;
     write_atomic(out, &bytes)?;
-    Ok(Exported {
+    Ok(exported)
+}
+
+/// The bytes of `run` in `format`, and what they hold: the pure half of [`export`] (the fuzz
+/// harness round-trips it through readers of each format). Refused: a run without a finite
+/// frame, and (GSD) a coordinate beyond float32's range, which GSD would store as infinite.
+pub fn encode(run: &FullRun, format: Format) -> Result<(Vec<u8>, Exported), String> {
+    let frames =
+        Frames::of(run).ok_or("the run has no finite frame: nothing to export".to_string())?;
+    let bytes = match format {
+        Format::Gsd => {
+            frames.fits_f32(run)?;
+            gsd_file(run, &frames)
+        }
+        Format::Xyz => xyz_text(run, &frames).into_bytes(),
+        Format::Csv => csv_text(run, &frames).into_bytes(),
+    };
+    let exported = Exported {
         frames: frames.count,
         run_frames: run.frames(),
         bots: frames.bots,
         objects: frames.objects,
-    })
+    };
+    Ok((bytes, exported))
 }
 
 /// The run named on the command line: a run file, or (point, seed) of an ensemble directory.
@@ -203,6 +212,33 @@ impl Frames {
 
     fn particles(&self) -> usize {
         self.bots + self.objects
+    }
+
+    /// GSD stores positions, the box and diameters as float32: a finite value beyond its range
+    /// would be written as infinite, so such a run is refused, naming the first one.
+    fn fits_f32(&self, run: &FullRun) -> Result<(), String> {
+        let fits = |v: f64| (v as f32).is_finite();
+        if let Some(i) = self.diameter.iter().position(|&d| !fits(d)) {
+            return Err(format!(
+                "particle {i}'s diameter ({:?} cm) is beyond GSD's float32 range",
+                self.diameter[i]
+            ));
+        }
+        if !fits(2.0 * self.half[0]) || !fits(2.0 * self.half[1]) {
+            let margin = self.diameter.iter().copied().fold(0.0, f64::max);
+            for f in 0..self.count {
+                for i in 0..self.particles() {
+                    let [x, y, _] = self.pose(run, f, i);
+                    if !fits(2.0 * (x.abs().max(y.abs()) + margin)) {
+                        return Err(format!(
+                            "frame {f}, particle {i} at ({x:?}, {y:?}) cm: beyond GSD's float32 range (GSD stores positions and the box as float32)"
+                        ));
+                    }
+                }
+            }
+            return Err("the box is beyond GSD's float32 range".to_string());
+        }
+        Ok(())
     }
 }
 

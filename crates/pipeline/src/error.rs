@@ -16,12 +16,14 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The manifest is not valid TOML.
-    #[error("{}: not valid TOML: {source}", .path.display())]
+    #[error("{}:{line}: not valid TOML: {message}", .path.display())]
     Syntax {
         /// The manifest file.
         path: PathBuf,
-        /// The parser's error.
-        source: toml::de::Error,
+        /// Line of the error (1-based).
+        line: usize,
+        /// The parser's message, one line.
+        message: String,
     },
     /// A top-level key the manifest does not define.
     #[error("{}: unknown top-level key `{key}`; allowed: root, lock, description, [profile.NAME], [[stage]]", .path.display())]
@@ -178,6 +180,24 @@ pub enum Error {
         from: PathBuf,
         /// The profile's lock.
         to: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Another `linkbots reproduce` (or Slurm driver) of this profile is running: it holds the
+    /// writer lock beside the profile's lock.
+    #[error(
+        "{}: another linkbots reproduce of this profile is running (it holds this lock): wait for it to finish or stop it, then run again; finished stages are kept",
+        .path.display()
+    )]
+    Busy {
+        /// The writer lock.
+        path: PathBuf,
+    },
+    /// The writer lock beside the profile's lock cannot be opened or taken.
+    #[error("{}: cannot take the writer lock: {source}", .path.display())]
+    Hold {
+        /// The writer lock.
+        path: PathBuf,
         /// Why.
         source: std::io::Error,
     },

@@ -67,6 +67,17 @@ fn strings(v: Option<&Value>, path: &Path, stage: &str, key: &str) -> Result<Vec
     }
 }
 
+/// The 1-based line of a TOML error (its span's start; line 1 when it has none). The parser's
+/// own `Display` quotes the line with a caret under it, several lines: messages here are one.
+fn line_of(text: &str, e: &toml::de::Error) -> usize {
+    let at = e.span().map_or(0, |s| s.start.min(text.len()));
+    text.as_bytes()[..at]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
 /// Reads and validates a manifest file.
 pub fn load(path: &Path) -> Result<Manifest, Error> {
     let text = std::fs::read_to_string(path).map_err(|source| Error::ReadManifest {
@@ -79,9 +90,10 @@ pub fn load(path: &Path) -> Result<Manifest, Error> {
 /// Parses and validates manifest text (`path` locates relative paths and names errors).
 pub fn parse(text: &str, path: &Path) -> Result<Manifest, Error> {
     let file = || path.to_path_buf();
-    let t: Table = text.parse().map_err(|source| Error::Syntax {
+    let t: Table = text.parse().map_err(|e: toml::de::Error| Error::Syntax {
         path: file(),
-        source,
+        line: line_of(text, &e),
+        message: e.message().to_string(),
     })?;
     for k in t.keys() {
         if !["root", "lock", "profile", "stage", "description"].contains(&k.as_str()) {

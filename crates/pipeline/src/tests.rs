@@ -317,7 +317,7 @@ fn manifest_messages_keep_their_text() {
     for (text, want) in cases {
         assert_eq!(msg(&text), want, "for:\n{text}");
     }
-    assert!(msg("[").starts_with(&format!("{f}: not valid TOML: ")));
+    assert!(msg("[").starts_with(&format!("{f}:1: not valid TOML: ")));
     let e = load(Path::new("/nonexistent/m.toml"))
         .unwrap_err()
         .to_string();

@@ -22,8 +22,9 @@ pub enum Error {
         /// The cause.
         source: std::io::Error,
     },
-    /// polars could not parse it.
-    #[error("{}: not a readable table: {source}", path.display())]
+    /// polars could not parse it (its message on one line: polars quotes the offending bytes,
+    /// newlines included, and adds a paragraph on the offset).
+    #[error("{}: not a readable table: {}", path.display(), one_line(source))]
     Parse {
         /// The file.
         path: PathBuf,
@@ -343,6 +344,16 @@ fn values(
         _ if all_null => Values::Text(vec![None; s.len()]),
         _ => return Err(wrong()),
     })
+}
+
+/// `e`'s message on one line, at most 300 characters: an error is one line naming the file.
+fn one_line(e: &PolarsError) -> String {
+    let text = e.to_string();
+    let mut words = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    if words.chars().count() > 300 {
+        words = words.chars().take(300).collect::<String>() + "...";
+    }
+    words
 }
 
 #[cfg(test)]

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Runs the coverage-guided fuzz targets (libFuzzer via cargo-fuzz, docs/reliability.md).
+#
+#   bash fuzz/run.sh SECONDS [--all] [TARGET...]
+#
+# Each target runs for SECONDS from the committed seed corpus (fuzz/corpus/TARGET, read only)
+# and the inputs that ever failed (fuzz/regressions/TARGET), with libFuzzer's limits as the pass
+# condition: no panic, no input taking over 1 s (-timeout=1), no allocation over 1 GiB
+# (-malloc_limit_mb=1024). New corpus entries and any crashing input go to
+# $FUZZ_WORK (default $HOME/.cache/linkbots-fuzz-work), not into the tree; a crash is copied to
+# fuzz/regressions/TARGET/ for the corpus test to replay once it is fixed. Without --all or a
+# target list, the targets built without polars (CI's set); --all adds claims, design and labels
+# (their build compiles polars under the coverage flags: about 16 minutes on 2 cores).
+# Instrumented builds go to $FUZZ_TARGET_DIR (default $HOME/.cache/linkbots-fuzz-target).
+set -euo pipefail
+cd "$(dirname "$0")"
+secs=${1:?usage: fuzz/run.sh SECONDS [--all] [TARGET...]}
+shift
+features=()
+targets=()
+light=(scene sweep manifest cluster point_file run_file export)
+for a in "$@"; do
+  if [[ $a == --all ]]; then
+    features=(--features table-readers)
+    targets+=("${light[@]}" claims design labels)
+  else
+    targets+=("$a")
+  fi
+done
+(( ${#targets[@]} )) || targets=("${light[@]}")
+for t in "${targets[@]}"; do
+  case $t in claims|design|labels) features=(--features table-readers) ;; esac
+done
+export CARGO_TARGET_DIR="${FUZZ_TARGET_DIR:-$HOME/.cache/linkbots-fuzz-target}"
+work="${FUZZ_WORK:-$HOME/.cache/linkbots-fuzz-work}"
+if ! cargo fuzz --version >/dev/null 2>&1; then
+  echo "=== fuzz: installing cargo-fuzz (crates.io)"
+  cargo install cargo-fuzz --version 0.13.2 --locked
+fi
+t0=$(date +%s)
+# Stable toolchain, no sanitizer: coverage instrumentation (sancov) needs no nightly flag, and
+# the workspace forbids unsafe code, which is what AddressSanitizer would watch.
+cargo fuzz build -s none --release "${features[@]}"
+echo "=== fuzz: built in $(( $(date +%s) - t0 )) s"
+status=0
+for t in "${targets[@]}"; do
+  mkdir -p "$work/corpus/$t" "$work/artifacts/$t" "regressions/$t"
+  log="$work/$t.log"
+  if cargo fuzz run -s none --release "${features[@]}" "$t" "$work/corpus/$t" "corpus/$t" "regressions/$t" -- \
+      -max_total_time="$secs" -timeout=1 -malloc_limit_mb=1024 -rss_limit_mb=2048 \
+      -artifact_prefix="$work/artifacts/$t/" -print_final_stats=1 >"$log" 2>&1; then
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+    cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo "?")
+    echo "=== fuzz: $t: ${runs} executions in ${secs} s, coverage ${cov} edges, no failure"
+  else
+    status=1
+    echo "=== fuzz: $t FAILED; its log ($log) ends:"
+    tail -40 "$log"
+    for a in "$work/artifacts/$t"/*; do
+      [[ -f $a ]] && cp "$a" "regressions/$t/" && echo "=== fuzz: kept $a as fuzz/regressions/$t/$(basename "$a")"
+    done
+  fi
+done
+exit $status
