@@ -3,7 +3,8 @@
 # C library's h5dump (Debian hdf5-tools), ffprobe (Debian ffmpeg: an independent decoder for the
 # movies), a headless browser and its WebDriver (Debian chromium, chromium-driver: the viewer's
 # tests) and the Python readers of requirements-test.txt (h5py; MDAnalysis and pyh5md for H5MD
-# run files; gsd and ASE for the GSD and XYZ exports).
+# run files; gsd and ASE for the GSD and XYZ exports), and a C++ compiler (Debian g++: libFuzzer,
+# which the fuzz harness builds from source, `fuzz/run.sh`).
 # Idempotent: does nothing for tools already present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,6 +13,7 @@ command -v h5dump >/dev/null 2>&1 || missing+=(hdf5-tools)
 command -v ffprobe >/dev/null 2>&1 || missing+=(ffmpeg)
 command -v chromium >/dev/null 2>&1 || missing+=(chromium)
 command -v chromedriver >/dev/null 2>&1 || missing+=(chromium-driver)
+command -v c++ >/dev/null 2>&1 || missing+=(g++)
 if [ ${#missing[@]} -gt 0 ]; then
   sudo_=""
   [ "$(id -u)" -ne 0 ] && sudo_="sudo"

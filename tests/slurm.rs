@@ -479,7 +479,7 @@ fn a_cancelled_stage_job_is_reported_failed_and_resubmitted_with_its_downstream(
     let second = reproduce(&dir, &["--executor", "slurm"]);
     assert!(
         second.contains(&format!(
-            "analyze/a: failed: job {analyze} ended without a completion record"
+            "analyze/a: failed: job {analyze} ended without a readable completion record"
         )),
         "{second}"
     );

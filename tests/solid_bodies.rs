@@ -3,7 +3,7 @@
 //! length.
 //!
 //! Every sweep in `pipelines/sweeps/` and `pipelines/check/` whose scene has walls, objects or
-//! several chains runs `LINKBOTS_SOLID_SEEDS` seeds (default 64) at each of its points, or at
+//! several chains runs `LINKBOTS_SOLID_SEEDS` seeds (default 32) at each of its points, or at
 //! `LINKBOTS_SOLID_POINTS` of them (default 64) spread evenly through a larger sweep (every k-th
 //! point; `all` for every point), with the sweep's own duration, time step and record interval.
 //! Every recorded frame of every bot is checked by `linkbots_analysis::solid`, which works from
@@ -15,6 +15,11 @@
 //! panels at other angles; 62 of them (every 5th: all 18 theta_c and all 17 alpha_s values
 //! occur, 5 being coprime to both) keep every angle in the audit. The hand-run 1000-seed audit
 //! covers every point (`docs/scenes.md`).
+//!
+//! Why 32 seeds, not 64 (issue 31): this test was 600 s of a 2-core CI machine without
+//! AVX-512 and 199 s here, the largest single test; halving its seeds pays for the fuzzing and
+//! fault-injection phases added to CI (`docs/reliability.md`). No shipped sweep has ever shown a
+//! violation at any seed count, including the 1000-seed hand audit.
 //!
 //! Run: `cargo test --release -p linkbots --test solid_bodies -- --nocapture`; at 1000 seeds for
 //! some sweeps: `LINKBOTS_SOLID_SEEDS=1000 LINKBOTS_SOLID_POINTS=all
@@ -85,7 +90,7 @@ fn no_link_crosses_a_wall_an_object_or_another_link_in_any_shipped_sweep() {
     let seeds: u64 = std::env::var("LINKBOTS_SOLID_SEEDS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(64);
+        .unwrap_or(32);
     // LINKBOTS_SOLID_ONLY=a.toml,b.toml restricts the run to those sweeps (for the long
     // 1000-seed audit by hand); CI runs them all.
     let only: Option<Vec<String>> = std::env::var("LINKBOTS_SOLID_ONLY")

@@ -190,6 +190,13 @@ pub enum NotEnsemble {
     Unfinished,
     /// Neither: not an ensemble directory at all.
     Nothing,
+    /// Fewer point files than the sweep has points: the ensemble was stopped or is running.
+    Partial {
+        /// Point files present.
+        have: usize,
+        /// Points of the sweep (its `sweep.lock`).
+        points: usize,
+    },
 }
 
 /// What is wrong with a line of an MSD CSV file.
@@ -270,6 +277,13 @@ impl fmt::Display for Error {
             }
             Error::Tables(e) => write!(f, "building tables: {e}"),
             Error::Table(e) => write!(f, "{e}"),
+            // A point file the reader refuses is damaged (truncated, corrupt, not ours): say what
+            // makes it again. A point file is only ever renamed into place whole, so this is
+            // a file changed or cut after it was written.
+            Error::Point(e @ linkbots_ensemble::Error::File { .. }) => write!(
+                f,
+                "{e}; delete it and run `linkbots ensemble run` (or `linkbots reproduce`) again to recompute that point"
+            ),
             Error::Point(e) => write!(f, "{e}"),
             Error::SceneAttribute { path, source } => {
                 write!(f, "{}: attribute scene_text: {source}", path.display())
@@ -284,6 +298,10 @@ impl fmt::Display for Error {
                     NotEnsemble::Unfinished => write!(
                         f,
                         "{d}: has a sweep.lock but no point-NNNN.h5 files: the ensemble has not finished a point"
+                    ),
+                    NotEnsemble::Partial { have, points } => write!(
+                        f,
+                        "{d}: {have} of {points} point files: the ensemble is unfinished (stopped, or still running); run `linkbots ensemble run` (or `linkbots reproduce`) again to finish it"
                     ),
                     NotEnsemble::Nothing => write!(
                         f,

@@ -275,7 +275,47 @@ pub fn point_files(dir: &Path) -> Result<Vec<PathBuf>, Error> {
             },
         });
     }
+    // A killed or still-running ensemble has fewer point files than its lock says: refuse it
+    // rather than analyse the points that happen to be there as if they were the sweep.
+    if let Some(points) = locked_points(dir)
+        && files.len() < points
+    {
+        return Err(Error::NotAnEnsemble {
+            dir: dir.to_path_buf(),
+            why: NotEnsemble::Partial {
+                have: files.len(),
+                points,
+            },
+        });
+    }
     Ok(files)
+}
+
+/// Whether `dir` is an ensemble output directory (it has the ensemble's `sweep.lock`).
+pub fn is_ensemble(dir: &Path) -> bool {
+    dir.join(linkbots_ensemble::store::LOCK).is_file()
+}
+
+/// The `runs/status` of one point file (0 ok; the failure codes of
+/// `linkbots_ensemble::pointfile`), read alone: a caller that only counts failed runs need not
+/// load the tracks.
+pub fn statuses(path: &Path) -> Result<Vec<i64>, Error> {
+    let bad = |e| {
+        Error::Point(linkbots_ensemble::Error::File {
+            path: path.to_path_buf(),
+            problem: Box::new(linkbots_ensemble::FileProblem::NotHdf5(Box::new(e))),
+        })
+    };
+    let r = linkbots_h5::H5Reader::open(path).map_err(bad)?;
+    r.i64s("runs/status").map(|(_, v)| v).map_err(bad)
+}
+
+/// The point count `sweep.lock` records (`None` without a readable lock: a directory of point
+/// files copied without it is analysed as it is).
+fn locked_points(dir: &Path) -> Option<usize> {
+    let text = std::fs::read_to_string(dir.join(linkbots_ensemble::store::LOCK)).ok()?;
+    let t: toml::Table = text.parse().ok()?;
+    t.get("points")?.as_integer().map(|n| n as usize)
 }
 
 /// Point data built in memory for unit tests of per-run measurements.

@@ -240,22 +240,33 @@ fn write(
     for ext in ["parquet", "csv"] {
         let p = dir.join(format!("{name}.{ext}"));
         let tmp = dir.join(format!("{name}.{ext}.partial"));
-        let mut file = std::fs::File::create(&tmp).map_err(|source| Error::Create {
-            path: tmp.clone(),
-            source,
-        })?;
+        // Encoded in memory, then written with one call: the file system's own error (a full
+        // disk, a read-only directory) reaches the message as itself, where polars' Parquet
+        // writer would turn it into "Invalid thrift: transport error".
+        let mut bytes = Vec::new();
         let res = if ext == "csv" {
-            CsvWriter::new(&mut file).finish(df).map(|_| ())
+            CsvWriter::new(&mut bytes).finish(df).map(|_| ())
         } else {
-            ParquetWriter::new(&mut file).finish(df).map(|_| ())
+            ParquetWriter::new(&mut bytes).finish(df).map(|_| ())
         };
         res.map_err(|source| Error::Write {
             path: p.clone(),
             source,
         })?;
-        std::fs::rename(&tmp, &p).map_err(|source| Error::Rename {
-            path: p.clone(),
-            source,
+        // A failed write leaves nothing behind: the partial file goes too.
+        std::fs::write(&tmp, &bytes).map_err(|source| {
+            let _ = std::fs::remove_file(&tmp);
+            Error::Create {
+                path: p.clone(),
+                source,
+            }
+        })?;
+        std::fs::rename(&tmp, &p).map_err(|source| {
+            let _ = std::fs::remove_file(&tmp);
+            Error::Rename {
+                path: p.clone(),
+                source,
+            }
         })?;
         written.push(p);
     }

@@ -75,6 +75,10 @@ pub struct Evaluated {
     /// The classes it reads that miss the recall or precision floor on the held-out labelled
     /// round ([`reliability`]); empty when none does or no reliability file was given.
     pub weak: Vec<reliability::Weak>,
+    /// Runs of the points it reads that failed (a non-finite state, a broken link, no initial
+    /// condition: `status != 0` in runs.csv). They are in no class and no sample; the report
+    /// shows the count wherever it is not zero, so a claim never rests silently on fewer runs.
+    pub failed: usize,
 }
 
 /// Every evaluated claim of a spec over one tables directory.
@@ -180,6 +184,7 @@ pub fn evaluate(
     }
     let mut store = tables::Store::new(tables);
     let mut done = Vec::new();
+    let mut failed = Vec::new();
     for c in &spec.claims {
         if only.is_empty() || only.contains(&c.id) {
             let o = evaluate::evaluate(&c.statement, &mut store, spec.alpha, &c.id)?;
@@ -188,9 +193,13 @@ pub fn evaluate(
                 None => None,
             };
             done.push((c.clone(), o, k));
+            failed.push(store.take_failed());
         }
     }
     let mut e = verdicts(done, spec.alpha);
+    for (x, f) in e.claims.iter_mut().zip(failed) {
+        x.failed = f;
+    }
     e.model = model.map(|m| m.source.clone());
     Ok(e)
 }
@@ -227,6 +236,7 @@ pub fn verdicts(done: Vec<(Claim, Outcome, Option<Outcome>)>, alpha: f64) -> Eva
             p_contra_holm: hc[i],
             verdict: verdict(hs[i], hc[i], alpha),
             weak: Vec::new(),
+            failed: 0,
         })
         .collect();
     Evaluation {

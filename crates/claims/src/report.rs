@@ -48,8 +48,13 @@ fn cell(e: &Evaluated) -> String {
     } else {
         String::new()
     };
+    // Failed runs are in no class and no sample: shown wherever there are any.
+    let failed = match e.failed {
+        0 => String::new(),
+        k => format!(" (**{k} failed run(s)** not counted)"),
+    };
     format!(
-        "{}{}, n = {}{corrected} | {} / {} | **{}**{raw}",
+        "{}{}, n = {}{failed}{corrected} | {} / {} | **{}**{raw}",
         num(o.estimate),
         interval(o),
         o.n,

@@ -23,6 +23,8 @@ pub fn need(t: &Table, column: &str, id: &str) -> Result<usize, Error> {
 pub struct Store {
     root: PathBuf,
     files: BTreeMap<(String, &'static str), Table>,
+    /// Failed runs of each point read since the last [`Store::take_failed`], by (table, point).
+    failed: BTreeMap<(String, i64), usize>,
 }
 
 /// One selected point: its table, its id, and its points.csv row.
@@ -69,7 +71,27 @@ impl Store {
         Store {
             root: root.to_path_buf(),
             files: BTreeMap::new(),
+            failed: BTreeMap::new(),
         }
+    }
+
+    /// The failed runs of the points read since the last call (each point counted once), and
+    /// a fresh count from here on: what one claim rests on.
+    pub fn take_failed(&mut self) -> usize {
+        std::mem::take(&mut self.failed).values().sum()
+    }
+
+    /// Notes point `p`'s failed runs (its points.csv `failed_runs`; tables without the column
+    /// count none).
+    fn note_failed(&mut self, p: &Point, id: &str) -> Result<(), Error> {
+        let pts = self.file(&p.table, "points", id)?;
+        let failed = pts
+            .index("failed_runs")
+            .and_then(|c| pts.cell(p.row, c).int())
+            .unwrap_or(0);
+        self.failed
+            .insert((p.table.clone(), p.id), failed.max(0) as usize);
+        Ok(())
     }
 
     /// The file `<table>/<name>.csv`, read on first use.
@@ -126,6 +148,7 @@ impl Store {
 
     /// A points.csv cell of a selected point.
     pub fn point_cell(&mut self, p: &Point, column: &str, id: &str) -> Result<Level, Error> {
+        self.note_failed(p, id)?;
         let pts = self.file(&p.table, "points", id)?;
         let c = need(pts, column, id)?;
         Ok(Level::of(pts.cell(p.row, c)))
@@ -138,6 +161,7 @@ impl Store {
         among: &[Condition],
         id: &str,
     ) -> Result<(&Table, Vec<usize>), Error> {
+        self.note_failed(p, id)?;
         let runs = self.file(&p.table, "runs", id)?;
         let pc = need(runs, "point", id)?;
         let conds: Vec<(usize, &Condition)> = among

@@ -1,5 +1,5 @@
 //! `linkbots ensemble`: its subcommands and arguments; the work is `linkbots_study::ensemble`
-//! (run, merge) and `linkbots_study::slurm::ensemble` (slurm, status).
+//! (run, merge, estimate) and `linkbots_study::slurm::ensemble` (slurm, status).
 
 use clap::{Args, Subcommand};
 use linkbots_study::ensemble;
@@ -59,6 +59,15 @@ enum EnsembleCmd {
         /// Output directory of the ensemble.
         dir: PathBuf,
     },
+    /// The disk a sweep's point files take, estimated before running it (the estimate `run`
+    /// checks against the free space of its output directory).
+    Estimate {
+        /// Sweep file (TOML).
+        sweep: PathBuf,
+        /// Seeds per point (overrides the sweep file).
+        #[arg(long)]
+        seeds: Option<u64>,
+    },
     /// Points and blocks done, being written and missing in DIR; with a submission, which
     /// array tasks are queued, running or failed, and the command that resubmits.
     Status {
@@ -105,11 +114,15 @@ pub fn run(a: EnsembleArgs) -> Result<(), String> {
             submit,
         }),
         Some(EnsembleCmd::Status { dir }) => slurm::status(&dir),
+        Some(EnsembleCmd::Estimate { sweep, seeds }) => {
+            println!("{}", ensemble::estimate(&sweep, seeds)?);
+            Ok(())
+        }
         Some(EnsembleCmd::Merge { dir }) => ensemble::merge(&dir),
         None => match a.sweep {
             Some(sweep) => ensemble::run_sweep(&sweep, &a.opts.into()),
             None => Err(
-                "ensemble: give a sweep file (linkbots ensemble [run] SWEEP.toml --out DIR), or one of: run, slurm, merge, status"
+                "ensemble: give a sweep file (linkbots ensemble [run] SWEEP.toml --out DIR), or one of: run, slurm, merge, status, estimate"
                     .into(),
             ),
         },

@@ -314,7 +314,15 @@ fn clear_stale(
             batches.display()
         ));
     }
-    std::fs::write(&marker, want).map_err(error::io(&marker, "writing"))
+    if same {
+        return Ok(());
+    }
+    // Whole or not at all (temporary name, then rename): a marker cut short by a kill would
+    // read as another code version and clear every finished tally.
+    let part = marker.with_extension("partial");
+    std::fs::write(&part, want)
+        .and_then(|()| std::fs::rename(&part, &marker))
+        .map_err(error::io(&marker, "writing"))
 }
 
 /// Runs a goal with the engine under `out` and writes its report there.

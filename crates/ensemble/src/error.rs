@@ -117,6 +117,20 @@ pub enum Error {
         /// The I/O reason.
         source: std::io::Error,
     },
+    /// The sweep's outputs would not fit the free space of the output directory.
+    Disk {
+        /// The output directory.
+        dir: PathBuf,
+        /// Estimated bytes the pending runs write ([`crate::exec::estimate_bytes`]).
+        need: u64,
+        /// Free bytes there.
+        free: u64,
+    },
+    /// Another process writes this output directory: it holds `dir/.writer.lock`.
+    Busy {
+        /// The output directory.
+        dir: PathBuf,
+    },
     /// The lock of an output directory is unreadable, corrupt or belongs to another sweep.
     Lock {
         /// The output directory (the lock is `dir/sweep.lock`).
@@ -345,6 +359,19 @@ impl fmt::Display for Error {
                 action,
                 source,
             } => write!(f, "{}: {action}: {source}", path.display()),
+            Error::Disk { dir, need, free } => write!(
+                f,
+                "{}: the runs still to do write about {:.1} MiB of point and block files, but only {:.1} MiB is free there; free space or choose another --out (nothing was run; finished points are kept)",
+                dir.display(),
+                *need as f64 / 1048576.0,
+                *free as f64 / 1048576.0
+            ),
+            Error::Busy { dir } => write!(
+                f,
+                "{}: another linkbots process is writing this directory (it holds {}): wait for it to finish or stop it, then run again; finished blocks are kept",
+                dir.display(),
+                dir.join(crate::store::WRITER).display()
+            ),
             Error::Lock { dir, problem } => {
                 let lock = dir.join(LOCK);
                 let lock = lock.display();
@@ -356,10 +383,14 @@ impl fmt::Display for Error {
                         dir.display()
                     ),
                     LockProblem::Write(e) => write!(f, "{lock}: cannot write the lock file: {e}"),
-                    LockProblem::NotToml => write!(f, "{lock}: corrupt lock file (not TOML)"),
-                    LockProblem::NoFingerprint => {
-                        write!(f, "{lock}: corrupt lock file (no fingerprint)")
-                    }
+                    LockProblem::NotToml => write!(
+                        f,
+                        "{lock}: corrupt lock file (not TOML); delete it and run again (every finished block and point file is checked against the sweep's own fingerprint)"
+                    ),
+                    LockProblem::NoFingerprint => write!(
+                        f,
+                        "{lock}: corrupt lock file (no fingerprint); delete it and run again (every finished block and point file is checked against the sweep's own fingerprint)"
+                    ),
                     LockProblem::NoSweep => {
                         write!(f, "{lock}: corrupt lock file (needs sweep_path and seeds)")
                     }
@@ -504,6 +535,8 @@ impl std::error::Error for Error {
             | Error::Shard { .. }
             | Error::Cancelled { .. }
             | Error::MissingBlocks { .. }
+            | Error::Busy { .. }
+            | Error::Disk { .. }
             | Error::NoBlocks { .. } => None,
         }
     }

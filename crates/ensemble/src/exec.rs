@@ -5,7 +5,7 @@
 //! not blurred by different noise). Block b of a point holds seed indices `8b..8b+8`; blocks
 //! are the unit of parallelism (rayon), of sharding and of kill-safety.
 
-use crate::pointfile::{Dims, Records, STATUS_OK, file_spec, read_records};
+use crate::pointfile::{Dims, Records, STATUS_OK, datasets, file_spec, read_records};
 use crate::record::{BlockJob, CrossLine, plan_point, run_block};
 use crate::store::{
     LOCK, block_path, claim, lock_err, parts_dir, point_path, remove_lock_partials, remove_partial,
@@ -120,6 +120,81 @@ fn stale(point: usize, which: StaleFile, e: Error) -> Error {
     }
 }
 
+/// The bytes the pending blocks will write, estimated as their datasets' raw size (8 bytes a
+/// value): each point with a pending block once (its point file; a shard's blocks are the same
+/// values), plus its blocks for the largest point (they are on disk beside their point file
+/// until the merge removes them). Metadata (about 100 KB a file, mostly the scene and sweep
+/// text) is left out and deflate takes some back, so it is an estimate, not a bound
+/// (`docs/performance.md`, "Resource limits", compares it with the files written).
+pub fn estimate_bytes(sweep: &Sweep, dims: &[Dims], pending: &[(usize, usize)]) -> u64 {
+    let raw = |d: &Dims, runs: usize, full: usize| -> u64 {
+        datasets(d, runs, full)
+            .iter()
+            .map(|s| 8 * s.shape.iter().product::<usize>() as u64)
+            .sum()
+    };
+    let mut points: Vec<usize> = pending.iter().map(|&(p, _)| p).collect();
+    points.dedup();
+    let all: Vec<u64> = (0..sweep.seeds).collect();
+    let per_point: Vec<u64> = points
+        .iter()
+        .map(|&p| raw(&dims[p], sweep.seeds as usize, full_rows(sweep, &all)))
+        .collect();
+    per_point.iter().sum::<u64>() + per_point.iter().copied().max().unwrap_or(0)
+}
+
+/// [`estimate_bytes`] of a whole sweep from nothing: every point's file, plus the largest
+/// point's blocks.
+pub fn estimate_sweep(sweep: &Sweep) -> u64 {
+    let dims: Vec<Dims> = jobs(sweep).into_iter().map(|j| j.dims).collect();
+    let all: Vec<(usize, usize)> = (0..sweep.points.len())
+        .flat_map(|p| (0..sweep.blocks_per_point()).map(move |b| (p, b)))
+        .collect();
+    estimate_bytes(sweep, &dims, &all)
+}
+
+/// Free bytes on the file system of `dir`, from `df` (std has no `statvfs`, and the compiled
+/// `rustix` lacks its `fs` feature, which would rebuild polars' dependents); `None` where `df`
+/// cannot say.
+fn free_bytes(dir: &Path) -> Option<u64> {
+    let o = std::process::Command::new("df")
+        .args(["-Pk", "--"])
+        .arg(dir)
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&o.stdout);
+    let kib: u64 = text
+        .lines()
+        .nth(1)?
+        .split_whitespace()
+        .nth(3)?
+        .parse()
+        .ok()?;
+    Some(kib * 1024)
+}
+
+/// Refuses a run whose outputs would not fit the free space of `dir`, before any run starts.
+fn check_disk(
+    sweep: &Sweep,
+    dir: &Path,
+    jobs: &[PointJob],
+    pending: &[(usize, usize)],
+) -> Result<(), Error> {
+    if pending.is_empty() {
+        return Ok(());
+    }
+    let dims: Vec<Dims> = jobs.iter().map(|j| j.dims.clone()).collect();
+    let need = estimate_bytes(sweep, &dims, pending);
+    match free_bytes(dir) {
+        Some(free) if free < need => Err(Error::Disk {
+            dir: dir.to_path_buf(),
+            need,
+            free,
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Checks a finished point file; `Ok(true)` if it exists and is valid.
 fn point_done(sweep: &Sweep, dir: &Path, p: usize, job: &PointJob) -> Result<bool, Error> {
     let path = point_path(dir, p);
@@ -151,6 +226,7 @@ pub fn run(
     {
         return Err(Error::Shard { index: i, count: n });
     }
+    let _writer = crate::store::hold(dir, opts.shard.is_some())?;
     claim(dir, sweep)?;
     let fp = sweep.fingerprint();
     let jobs = jobs(sweep);
@@ -207,6 +283,7 @@ pub fn run(
     // compressed). Merging reads the blocks back in order, so the point file is the same
     // bytes whichever thread merges it, whenever.
     let local = opts.shard.is_none();
+    check_disk(sweep, dir, &jobs, &pending)?;
     let left: Vec<AtomicUsize> = (0..jobs.len()).map(|_| AtomicUsize::new(0)).collect();
     for &(p, _) in &pending {
         left[p].fetch_add(1, Ordering::Relaxed);
@@ -246,6 +323,10 @@ pub fn run(
                 events: &sweep.events,
                 dims: &job.dims,
                 full_tracks: sweep.full_tracks,
+                inject: sweep.inject_failure.map(|i| {
+                    let frame_s = job.plan.dt * job.dims.every as f64;
+                    (i.seed_index, (i.time / frame_s).ceil() as usize)
+                }),
             };
             let (rec, w) = run_block(&bj, sweep.base_seed, &seeds);
             let path = block_path(dir, p, b);
@@ -390,6 +471,7 @@ pub fn merge(dir: &Path) -> Result<Vec<PathBuf>, Error> {
     let lock = dir.join(LOCK);
     let text =
         std::fs::read_to_string(&lock).map_err(|e| lock_err(dir, LockProblem::NotOutputDir(e)))?;
+    let _writer = crate::store::hold(dir, false)?;
     let t: toml::Table = text
         .parse()
         .map_err(|_| lock_err(dir, LockProblem::NotToml))?;

@@ -94,6 +94,9 @@ pub struct BlockJob<'a> {
     pub dims: &'a Dims,
     /// Seeds `< full_tracks` keep full-chain tracks.
     pub full_tracks: u64,
+    /// The sweep's `inject_failure` as (seed index, frame): that seed's run is made
+    /// non-finite at that recorded frame and fails in the next step.
+    pub inject: Option<(u64, usize)>,
 }
 
 /// Runs seed indices `seeds` of a point with engine seed `base_seed`.
@@ -247,6 +250,15 @@ pub fn run_batch(job: &BlockJob, mut b: Batch, seeds: &[u64]) -> (Records, u64) 
     let mut done = vec![false; lanes];
     let mut frame = 0usize;
     record(job, &b, &centres, &mut rec, &mut ev, &done, frame);
+    let poison = |b: &mut Batch, frame: usize| {
+        if let Some((k, f)) = job.inject
+            && f == frame
+            && let Some(l) = seeds.iter().position(|&s| s == k)
+        {
+            b.poison(l);
+        }
+    };
+    poison(&mut b, frame);
     let mut work = 0u64;
     let bots = plan.topo.bots as u64;
     while b.steps_taken() < plan.steps {
@@ -267,6 +279,7 @@ pub fn run_batch(job: &BlockJob, mut b: Batch, seeds: &[u64]) -> (Records, u64) 
             frame += 1;
             if frame < d.frames {
                 record(job, &b, &centres, &mut rec, &mut ev, &done, frame);
+                poison(&mut b, frame);
             }
         }
         if done.iter().all(|&x| x) {
@@ -419,6 +432,7 @@ mod tests {
                 events: &ev,
                 dims: &dims,
                 full_tracks: 2,
+                inject: None,
             },
             1,
             &[0, 1, 2],
@@ -434,6 +448,7 @@ mod tests {
             events: &ev,
             dims: &dims,
             full_tracks: 2,
+            inject: None,
         };
         let (rec, _) = run_block(&job, 1, &[0, 1, 2]);
         for l in 0..3 {

@@ -101,6 +101,67 @@ pub fn lock_fingerprint(dir: &Path) -> Result<Option<String>, Error> {
     }
 }
 
+/// The file a writer of an output directory holds a lock (flock) on while it writes.
+pub const WRITER: &str = ".writer.lock";
+
+/// Takes the writer lock of `dir` (creating `dir`): shared for a shard (the tasks of one Slurm
+/// array write disjoint blocks side by side), exclusive for a whole run or a merge, which
+/// remove leftovers and merge blocks that another writer could be writing. Held for as long as
+/// the returned file lives; the kernel releases it when the process ends, however it ends
+/// (SIGKILL included), so it never goes stale. `None` where no lock can be had and none is
+/// needed: a file system without `flock` (Lustre mounted without it), or a directory this
+/// process cannot write at all (then any write fails on its own, naming its file).
+pub fn hold(dir: &Path, shared: bool) -> Result<Option<std::fs::File>, Error> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        action: "cannot create output directory",
+        source,
+    })?;
+    let path = dir.join(WRITER);
+    let file = match std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .truncate(false)
+        .open(&path)
+    {
+        Ok(f) => f,
+        Err(e)
+            if matches!(
+                e.kind(),
+                std::io::ErrorKind::PermissionDenied | std::io::ErrorKind::ReadOnlyFilesystem
+            ) =>
+        {
+            return Ok(None);
+        }
+        Err(source) => {
+            return Err(Error::Io {
+                path,
+                action: "cannot open the writer lock",
+                source,
+            });
+        }
+    };
+    let got = if shared {
+        file.try_lock_shared()
+    } else {
+        file.try_lock()
+    };
+    match got {
+        Ok(()) => Ok(Some(file)),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::Busy {
+            dir: dir.to_path_buf(),
+        }),
+        Err(std::fs::TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
+            Ok(None)
+        }
+        Err(std::fs::TryLockError::Error(source)) => Err(Error::Io {
+            path,
+            action: "cannot take the writer lock",
+            source,
+        }),
+    }
+}
+
 /// Creates `dir` and its lock, or checks that an existing lock belongs to this sweep.
 pub fn claim(dir: &Path, sweep: &Sweep) -> Result<(), Error> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io {

@@ -31,6 +31,7 @@ const TOP_KEYS: &[&str] = &[
     "grid",
     "point",
     "events",
+    "inject_failure",
 ];
 
 const EVENT_KEYS: &[&str] = &[
@@ -104,6 +105,22 @@ pub struct Sweep {
     pub events: EventSpec,
     /// Every point, in sweep order.
     pub points: Vec<Point>,
+    /// A failure injected on purpose (`inject_failure`), to prove that a failed run is counted
+    /// wherever results are shown; `None` in every study sweep.
+    pub inject_failure: Option<Injection>,
+}
+
+/// `inject_failure = { seed_index = K, time = T }`: run K of every point is made non-finite at
+/// its first recorded frame at or after T s, so it fails in the next step exactly as a
+/// blow-up would (status non-finite, that step recorded). For tests of the failure path
+/// (`tests/failed_runs.rs`, `docs/reliability.md`); the key is part of the sweep's text and so
+/// of its fingerprint, and a run's other seeds are untouched (lanes never interact).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Injection {
+    /// The seed index that fails.
+    pub seed_index: u64,
+    /// When (s).
+    pub time: f64,
 }
 
 impl Sweep {
@@ -349,6 +366,7 @@ fn from_document(
             scene,
         });
     }
+    let inject_failure = injection(&root, &file, seeds, &points)?;
     Ok(Sweep {
         file: path.to_path_buf(),
         text: text.to_string(),
@@ -359,7 +377,84 @@ fn from_document(
         full_tracks,
         events,
         points,
+        inject_failure,
     })
+}
+
+/// The `inject_failure` table, checked against the seeds and every point's duration.
+fn injection(
+    root: &Table,
+    file: &str,
+    seeds: u64,
+    points: &[Point],
+) -> Result<Option<Injection>, Error> {
+    let key = "inject_failure";
+    let err = |field: &str, problem: String| sweep_err(file, &format!("{key}.{field}"), problem);
+    let t = match root.get(key) {
+        None => return Ok(None),
+        Some(Value::Table(t)) => t,
+        Some(v) => {
+            return Err(sweep_err(
+                file,
+                key,
+                format!(
+                    "expected a table {{ seed_index = K, time = T }}, found {}",
+                    v.type_str()
+                ),
+            ));
+        }
+    };
+    for k in t.keys() {
+        if k != "seed_index" && k != "time" {
+            return Err(err(k, "unknown key; allowed: seed_index, time".into()));
+        }
+    }
+    let seed_index = match t.get("seed_index") {
+        Some(Value::Integer(i)) if *i >= 0 && (*i as u64) < seeds => *i as u64,
+        Some(v) => {
+            return Err(err(
+                "seed_index",
+                format!(
+                    "{v} is out of range; allowed: integers in [0, {}]",
+                    seeds - 1
+                ),
+            ));
+        }
+        None => {
+            return Err(err(
+                "seed_index",
+                "missing: the seed index that fails".into(),
+            ));
+        }
+    };
+    let time = match t.get("time") {
+        Some(Value::Float(f)) => *f,
+        Some(Value::Integer(i)) => *i as f64,
+        Some(v) => {
+            return Err(err(
+                "time",
+                format!("expected a number (s), found {}", v.type_str()),
+            ));
+        }
+        None => return Err(err("time", "missing: when the run fails (s)".into())),
+    };
+    // The run must step at least once after the frame it is poisoned at.
+    let last = points
+        .iter()
+        .map(|p| {
+            let it = &p.scene.integrator;
+            it.duration - it.dt * it.record_every as f64
+        })
+        .fold(f64::INFINITY, f64::min);
+    if !(time >= 0.0 && time < last) {
+        return Err(err(
+            "time",
+            format!(
+                "{time} s is out of range; allowed: [0, {last}) s (before the last recorded frame of the shortest point)"
+            ),
+        ));
+    }
+    Ok(Some(Injection { seed_index, time }))
 }
 
 /// A problem with `field` of the sweep file `file`.

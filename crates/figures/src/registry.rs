@@ -197,9 +197,49 @@ pub fn make(
     .map_err(|e| e.to_string())?;
     figure.render(dir, stem).map_err(|e| e.to_string())?;
     let caption = &figure.caption;
-    let text = format!("<!-- {paper} -->\n**{paper}.** {caption} Profile `{profile}`.\n");
+    let failed = failed_note(inputs).map_err(|e| format!("figure {name}: {e}"))?;
+    let text = format!("<!-- {paper} -->\n**{paper}.** {caption}{failed} Profile `{profile}`.\n");
     write_atomic(&want[2], &text)?;
     Ok(figure)
+}
+
+/// The caption's sentence on failed runs, empty when there are none: the runs of the figure's
+/// ensembles that the engine stopped (a non-finite state, a broken link, no initial
+/// condition), summed over its table inputs (`failed_runs` of each points.csv) and its
+/// ensemble inputs (`runs/status` of each point file) when it has no table input (a figure
+/// that reads an ensemble's tables and its point files reads the same runs twice). A figure
+/// never shows fewer runs than its ensembles ran without saying so.
+fn failed_note(inputs: &[PathBuf]) -> Result<String, String> {
+    let (mut failed, mut runs) = (0usize, 0usize);
+    let (mut e_failed, mut e_runs) = (0usize, 0usize);
+    for p in inputs {
+        let points = p.join("points.csv");
+        if points.is_file() {
+            let t = crate::inputs::Csv::read(&points).map_err(|e| e.to_string())?;
+            for r in 0..t.height() {
+                let n = |c: &str| t.num(r, c);
+                if n("failed_runs").is_finite() {
+                    failed += n("failed_runs") as usize;
+                    runs += n("runs") as usize;
+                }
+            }
+        } else if linkbots_analysis::point::is_ensemble(p) {
+            for f in linkbots_analysis::point::point_files(p).map_err(|e| e.to_string())? {
+                let status = linkbots_analysis::point::statuses(&f).map_err(|e| e.to_string())?;
+                e_failed += status.iter().filter(|&&s| s != 0).count();
+                e_runs += status.len();
+            }
+        }
+    }
+    if runs == 0 {
+        (failed, runs) = (e_failed, e_runs);
+    }
+    Ok(match failed {
+        0 => String::new(),
+        k => format!(
+            " **{k} of {runs} runs failed** (stopped by the engine: a non-finite state, a broken link or no initial condition; `failed_runs` in points.csv, `status` in runs.csv): they are in no gait, class or sample shown here."
+        ),
+    })
 }
 
 /// Builds figure `name` from its inputs without drawing it.

@@ -7,8 +7,7 @@ use linkbots_fingerprint::Hasher;
 use std::path::Path;
 
 /// Hash of a file's bytes, or of a directory's files (sorted relative paths and contents);
-/// `None` if the path does not exist. Files ending in `.partial` (unfinished writes) and the
-/// lock file are ignored.
+/// `None` if the path does not exist. Unfinished writes (`*.partial`) and `.writer.lock` (the empty file a running writer holds a lock on) are ignored.
 pub fn hash_path(path: &Path) -> Result<Option<String>, Error> {
     if !path.exists() {
         return Ok(None);
@@ -40,7 +39,7 @@ fn collect(root: &Path, p: &Path, out: &mut Vec<String>) -> Result<(), Error> {
             .strip_prefix(root)
             .map(|r| r.to_string_lossy().into_owned())
             .unwrap_or_default();
-        if !rel.ends_with(".partial") {
+        if !rel.ends_with(".partial") && !rel.ends_with(".writer.lock") {
             out.push(rel);
         }
         return Ok(());

@@ -270,6 +270,44 @@ pub fn stage_hashes(
     ))
 }
 
+/// The writer lock of a profile: `{stem}.{profile}.writer.lock` beside its lock, held (flock)
+/// for as long as the returned file lives. The kernel releases it when the process ends, however
+/// it ends (SIGKILL included), so it never goes stale. A file system without `flock` (Lustre
+/// mounted without it) runs unlocked, as before.
+pub fn hold(m: &Manifest, opts: &Options) -> Result<Option<std::fs::File>, Error> {
+    let workdir = m.workdir(opts.profile, opts.workdir);
+    let lock = m.lock_path(opts.profile, workdir.as_deref());
+    let name = lock
+        .file_name()
+        .map(|n| n.to_string_lossy().replace(".lock", ".writer.lock"))
+        .unwrap_or("pipeline.writer.lock".into());
+    let path = lock.with_file_name(name);
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|source| Error::CreateDir {
+            stage: "(lock)".into(),
+            dir: dir.to_path_buf(),
+            source,
+        })?;
+    }
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|source| Error::Hold {
+            path: path.clone(),
+            source,
+        })?;
+    match file.try_lock() {
+        Ok(()) => Ok(Some(file)),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::Busy { path }),
+        Err(std::fs::TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
+            Ok(None)
+        }
+        Err(std::fs::TryLockError::Error(source)) => Err(Error::Hold { path, source }),
+    }
+}
+
 /// Records stages that finished elsewhere (name, deps hash, outputs hash) in the profile's lock,
 /// in one write: the lock stays the single source of truth of what is done.
 pub fn record(
@@ -277,6 +315,7 @@ pub fn record(
     opts: &Options,
     done: &[(String, String, String)],
 ) -> Result<(), Error> {
+    let _writer = hold(m, opts)?;
     let workdir = m.workdir(opts.profile, opts.workdir);
     let lock_path = m.lock_path(opts.profile, workdir.as_deref());
     let mut lock = Lock::read(&lock_to_read(m, opts))?;
@@ -304,6 +343,9 @@ pub fn reproduce(m: &Manifest, opts: &Options, exec: &Executor) -> Result<Vec<Re
     let workdir = m.workdir(opts.profile, opts.workdir);
     let workdir = workdir.as_deref();
     let lock_path = m.lock_path(opts.profile, workdir);
+    // Held until every stage is done: a second reproduce of this profile is refused rather than
+    // left to delete what this one writes.
+    let _writer = if opts.dry_run { None } else { hold(m, opts)? };
     let mut read_from = lock_path.clone();
     if let Some(old) = m.legacy_lock(opts.profile, workdir)
         && old.exists()

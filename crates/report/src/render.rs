@@ -122,8 +122,7 @@ fn render_svg<P: Draw>(plot: &P, style: &Style) -> Result<String, Fail> {
 }
 
 /// Writes `dir/name.png` and `dir/name.svg`, each first to a `.partial` file and then renamed, so
-/// a reader (or an interrupted pipeline) never sees a half-written figure. The PNG's temporary file
-/// is `name.partial.png` because plotters' encoder picks the format from the extension.
+/// a reader (or an interrupted pipeline) never sees a half-written figure.
 pub(crate) fn write_figure<P: Draw>(
     plot: &P,
     style: &Style,
@@ -138,17 +137,23 @@ pub(crate) fn write_figure<P: Draw>(
     std::fs::create_dir_all(dir).map_err(|e| ReportError::new(&png, ErrorKind::Io(e)))?;
 
     let (pixels, size) = render_rgb(plot, style).map_err(|e| e.at(&png))?;
-    let png_partial = dir.join(format!("{name}.partial.png"));
-    let encoded = (|| -> Result<(), Fail> {
-        let mut backend = BitMapBackend::new(&png_partial, size);
-        backend
-            .blit_bitmap((0, 0), size, &pixels)
-            .map_err(|e| Fail::Draw(e.to_string()))?;
-        backend.present().map_err(|e| Fail::Draw(e.to_string()))
-    })();
-    if let Err(e) = encoded {
+    // Encoded in memory (the encoder plotters' bitmap backend calls, with its defaults: the
+    // same bytes) and written with one call, so a write error is the file system's own and
+    // reaches the message as itself; the backend's buffered file writer would drop an error of
+    // its last write and leave a PNG cut short.
+    let mut encoded = Vec::new();
+    image::ImageEncoder::write_image(
+        image::codecs::png::PngEncoder::new(&mut encoded),
+        &pixels,
+        size.0,
+        size.1,
+        image::ColorType::Rgb8,
+    )
+    .map_err(|e| Fail::Draw(e.to_string()).at(&png))?;
+    let png_partial = dir.join(format!("{name}.png.partial"));
+    if let Err(e) = std::fs::write(&png_partial, &encoded) {
         let _ = std::fs::remove_file(&png_partial);
-        return Err(e.at(&png));
+        return Err(ReportError::new(&png, ErrorKind::Io(e)));
     }
     rename(&png_partial, &png)?;
 

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use crate::render::{Draw, render_rgb, write_figure};
 use crate::*;
+use plotters::prelude::{BitMapBackend, DrawingBackend};
 
 /// A small deterministic generator (xorshift64*), so tests need no rand dependency.
 struct Rng(u64);
@@ -83,7 +84,7 @@ fn check_written_ink<P: Draw>(fig: &P, name: &str, texts: &[&str], min_ink: f64)
         svg.contains("DejaVu Sans"),
         "{name}.svg does not name the font"
     );
-    for leftover in [format!("{name}.partial.png"), format!("{name}.svg.partial")] {
+    for leftover in [format!("{name}.png.partial"), format!("{name}.svg.partial")] {
         assert!(!dir.join(leftover).exists(), "partial file left behind");
     }
     let f = ink(fig);
@@ -695,4 +696,26 @@ fn files_are_replaced_atomically() {
         .collect();
     assert_eq!(names.len(), 2, "{names:?}");
     let _ = Path::new("");
+}
+
+/// The PNG written from memory is the same bytes plotters' bitmap backend writes to a file
+/// (same encoder, same defaults): encoding in memory changed how errors surface, not one byte
+/// of any committed figure.
+#[test]
+fn png_bytes_equal_the_bitmap_backends() {
+    let fig = sample_msd();
+    let dir = out_dir("png-bytes");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let files = check_written(&fig, "msd", &[]);
+    let (pixels, size) = render_rgb(&fig, &Style::default()).expect("renders");
+    let direct = dir.join("direct.png");
+    {
+        let mut b = BitMapBackend::new(&direct, size);
+        b.blit_bitmap((0, 0), size, &pixels).expect("blit");
+        b.present().expect("present");
+    }
+    assert_eq!(
+        std::fs::read(&files[0]).expect("ours"),
+        std::fs::read(&direct).expect("plotters'")
+    );
 }

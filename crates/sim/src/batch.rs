@@ -71,6 +71,14 @@ impl Batch {
         dispatch::steps(plan, &mut self.engine, isa, n);
     }
 
+    /// Makes lane `lane` non-finite (bot 0's x becomes NaN), so that it fails in the next step
+    /// exactly as a blow-up would: the ensemble's `inject_failure`, which proves that a failed
+    /// run is counted wherever results are shown. Other lanes are untouched (lanes never
+    /// interact).
+    pub fn poison(&mut self, lane: usize) {
+        self.engine.state.x[0][lane] = f64::NAN;
+    }
+
     /// Number of real replicas.
     pub fn lanes(&self) -> usize {
         self.replicas.len()

@@ -41,7 +41,7 @@ pub fn run(scene: &Path, replicas: u64, duration: f64, out: &Path) -> Result<(),
     );
     for (name, text) in [("accuracy.csv", outcome.csv()), ("accuracy.md", md.clone())] {
         let p = out.join(name);
-        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        linkbots_formats::write_atomic(&p, text.as_bytes())?;
     }
     print!("{md}");
     Ok(())

@@ -32,6 +32,21 @@ pub fn merge(dir: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// `linkbots ensemble estimate SWEEP [--seeds N]`: the disk its point files take, the
+/// estimate `run` checks against the free space before it starts (the datasets' raw bytes;
+/// `docs/performance.md`, "Resource limits", compares it with files written).
+pub fn estimate(sweep: &Path, seeds: Option<u64>) -> Result<String, String> {
+    let s = load(sweep, seeds)?;
+    let bytes = linkbots_ensemble::exec::estimate_sweep(&s);
+    Ok(format!(
+        "{}: {} point(s) x {} seed(s): about {:.1} MiB of point files (the datasets' raw size; the largest point's blocks counted twice, as they wait beside its point file until the merge)",
+        sweep.display(),
+        s.points.len(),
+        s.seeds,
+        bytes as f64 / 1048576.0
+    ))
+}
+
 /// Parses `--shard I/N`.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let bad = || format!("--shard {s}: expected I/N with N >= 1 and 0 <= I < N, e.g. 0/4");

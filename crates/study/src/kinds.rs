@@ -163,9 +163,14 @@ pub fn prepare_ensemble_dir(sweep: &linkbots_ensemble::Sweep, out: &Path) -> Res
             )
         })?;
     }
-    std::fs::create_dir_all(out)
-        .and_then(|()| std::fs::write(&marker, &code))
-        .map_err(|e| format!("{}: cannot write: {e}", marker.display()))
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: cannot create: {e}", out.display()))?;
+    // Written only when it changes, and whole (temporary name, then rename): a kill while it is
+    // written must not leave an empty marker, which the next run would read as other code and
+    // answer by deleting every finished block.
+    if same_code && same_sweep {
+        return Ok(());
+    }
+    linkbots_formats::write_atomic(&marker, code.as_bytes())
 }
 
 /// Runs one stage with the paths the pipeline resolved for this profile (`ins` in the stage's

@@ -451,7 +451,7 @@ impl<'a> Graph<'a> {
                 }
                 None => {
                     println!(
-                        "  {name}: failed: job {job} ended without a completion record (see {}){}",
+                        "  {name}: failed: job {job} ended without a readable completion record (see {}){}",
                         self.state
                             .join(format!("{}-{job}.log", job_name(name)))
                             .display(),
