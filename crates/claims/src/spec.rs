@@ -294,20 +294,23 @@ pub fn load(path: &Path) -> Result<Spec, Error> {
     parse(&text, path)
 }
 
+/// A TOML error of `text` as one line, `line L: message` (the parser's own `Display` quotes the
+/// line with a caret under it, over several lines). Also the design goals' reader's.
+pub fn syntax_message(text: &str, e: &toml::de::Error) -> String {
+    let at = e.span().map_or(0, |s| s.start.min(text.len()));
+    let line = text.as_bytes()[..at]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1;
+    format!("line {line}: {}", e.message().replace('\n', " "))
+}
+
 /// Parses and checks claims text (`path` names errors).
 pub fn parse(text: &str, path: &Path) -> Result<Spec, Error> {
-    let file: File = toml::from_str(text).map_err(|e| {
-        // One line: the parser's `Display` quotes the line with a caret under it.
-        let at = e.span().map_or(0, |s| s.start.min(text.len()));
-        let line = text.as_bytes()[..at]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1;
-        Error::Syntax {
-            path: path.to_path_buf(),
-            message: format!("line {line}: {}", e.message().replace('\n', " ")),
-        }
+    let file: File = toml::from_str(text).map_err(|e| Error::Syntax {
+        path: path.to_path_buf(),
+        message: syntax_message(text, &e),
     })?;
     if !(file.alpha > 0.0 && file.alpha < 0.5) {
         return Err(Error::Syntax {

@@ -137,13 +137,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Goal, Error> {
         problem,
     };
     let root: Table = text.parse().map_err(|e: toml::de::Error| {
-        let at = e.span().map_or(0, |s| s.start.min(text.len()));
-        let line = text.as_bytes()[..at]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1;
-        err("(syntax)", format!("line {line}: {}", e.message()))
+        err("(syntax)", linkbots_claims::spec::syntax_message(text, &e))
     })?;
     for k in root.keys() {
         if !TOP_KEYS.contains(&k.as_str()) {

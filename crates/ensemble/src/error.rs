@@ -10,7 +10,7 @@ use crate::sweep::{EditError, MAX_SEEDS};
 use linkbots_h5::H5Error;
 use linkbots_scene::SceneError;
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// An ensemble error: one line for the user, naming the file and what is wrong.
 #[derive(Debug)]
@@ -290,6 +290,17 @@ fn scene_msg(e: &SceneError) -> String {
     format!("{}: {}: {}", e.file, e.field, e.message)
 }
 
+/// A path as a message shows it: as written, unless it holds a control character (a newline
+/// in a sweep's `scene = "..."`), which is shown escaped so the message stays one line.
+fn one_line_path(p: &Path) -> String {
+    let shown = p.display().to_string();
+    if shown.chars().any(char::is_control) {
+        format!("{shown:?}")
+    } else {
+        shown
+    }
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -313,7 +324,7 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "{file}: scene: cannot read scene file {}: {source}",
-                scene_file.display()
+                one_line_path(scene_file)
             ),
             Error::SceneSyntax { scene_file, source } => write!(
                 f,
