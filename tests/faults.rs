@@ -336,6 +336,24 @@ fn a_read_only_workdir_is_refused_and_the_rerun_equals_the_reference() {
     assert_eq!(outputs(&w), want);
 }
 
+/// The pipeline's lock cannot be replaced (its temporary name is taken by a directory, as a
+/// write that keeps failing would leave it): the stage that just finished fails naming the lock,
+/// its outputs are not recorded, and the rerun redoes that stage and equals the reference.
+#[test]
+fn a_lock_that_cannot_be_written_loses_nothing() {
+    let dir = pipeline("lock", 16);
+    let (want, _) = reference(&dir);
+    let w = dir.join("w");
+    std::fs::create_dir_all(w.join("pipeline.quick.lock.partial/x")).unwrap();
+    let o = run(&mut reproduce(&dir, &w));
+    failed_cleanly(&o, &w, "pipeline.quick.lock: cannot write lock file");
+    nothing_half_written(&w);
+    std::fs::remove_dir_all(w.join("pipeline.quick.lock.partial")).unwrap();
+    let o = run(&mut reproduce(&dir, &w));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(outputs(&w), want);
+}
+
 /// The times at which the kills land: spread over the reference run's length by a fixed
 /// sequence (a Weyl sequence of the golden ratio), so the cases are the same on every machine
 /// relative to its own speed, and cover early, middle and late.

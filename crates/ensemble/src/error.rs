@@ -508,7 +508,12 @@ impl fmt::Display for Error {
                 )
             }
             Error::NoBlocks { point } => write!(f, "point {point}: no blocks"),
-            Error::Write(e) => write!(f, "{e}"),
+            // A write that failed (a full disk, a read-only directory) left nothing under its
+            // name: say so, and what to do.
+            Error::Write(e) => write!(
+                f,
+                "{e}; nothing half-written was kept: free space (or make the directory writable) and run again, finished blocks are kept"
+            ),
         }
     }
 }

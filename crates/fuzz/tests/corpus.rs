@@ -51,6 +51,97 @@ fn shown(p: &Path) -> String {
     p.display().to_string()
 }
 
+/// The committed inputs of `target` (its corpus and regressions), sorted.
+fn inputs(target: &str) -> Vec<Vec<u8>> {
+    let root = linkbots_fuzz::repo().join("fuzz");
+    let mut files: Vec<_> = ["corpus", "regressions"]
+        .iter()
+        .filter_map(|k| std::fs::read_dir(root.join(k).join(target)).ok())
+        .flatten()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|f| std::fs::read(f).expect("corpus file"))
+        .collect()
+}
+
+/// xorshift64*: the mutation sequence is the same on every machine.
+fn next(s: &mut u64) -> u64 {
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    s.wrapping_mul(0x2545_F491_4F6C_DD1D)
+}
+
+/// One mutant of `base`: a few bytes flipped, a run deleted or repeated, or a run replaced by
+/// bytes of `other` (libFuzzer's basic mutations, without its coverage feedback).
+fn mutate(base: &[u8], other: &[u8], s: &mut u64) -> Vec<u8> {
+    let mut m = base.to_vec();
+    for _ in 0..1 + next(s) % 4 {
+        let n = m.len().max(1);
+        let at = (next(s) as usize) % n;
+        let len = 1 + (next(s) as usize) % 16;
+        match next(s) % 4 {
+            0 if !m.is_empty() => m[at] ^= 1 << (next(s) % 8),
+            1 if !m.is_empty() => {
+                m.drain(at..(at + len).min(m.len()));
+            }
+            2 if !m.is_empty() => {
+                let run: Vec<u8> = m[at..(at + len).min(m.len())].to_vec();
+                m.splice(at..at, run);
+            }
+            _ if !other.is_empty() => {
+                let from = (next(s) as usize) % other.len();
+                let run = &other[from..(from + len).min(other.len())];
+                let end = (at + run.len()).min(m.len());
+                m.splice(at.min(m.len())..end, run.iter().copied());
+            }
+            _ => {}
+        }
+    }
+    m
+}
+
+/// Every target, claims, design and labels included (CI's coverage-guided phase builds the other
+/// seven: their instrumented build is without polars), on 150 seeded mutants of its committed
+/// inputs each, in the ordinary build: no panic, and each within 5 s.
+#[test]
+fn seeded_mutants_of_every_target_pass() {
+    let mut ran = 0;
+    for (k, target) in linkbots_fuzz::TARGETS.iter().enumerate() {
+        let corpus = inputs(target);
+        let mut s = 0x9E37_79B9_7F4A_7C15 ^ (k as u64 + 1);
+        for _ in 0..150 {
+            let base = &corpus[(next(&mut s) as usize) % corpus.len()];
+            let other = &corpus[(next(&mut s) as usize) % corpus.len()];
+            let m = mutate(base, other, &mut s);
+            let t0 = Instant::now();
+            let result = std::panic::catch_unwind(|| linkbots_fuzz::run(target, &m));
+            assert!(
+                result.is_ok(),
+                "target {target} failed on a mutant; it is in {}",
+                keep(target, &m)
+            );
+            assert!(
+                t0.elapsed() < Duration::from_secs(5),
+                "target {target}: {:?}",
+                t0.elapsed()
+            );
+            ran += 1;
+        }
+    }
+    eprintln!("{ran} mutants run");
+}
+
+/// Writes a failing mutant where the fuzz harness keeps its findings, for fuzz/regressions.
+fn keep(target: &str, m: &[u8]) -> String {
+    let p = std::env::temp_dir().join(format!("linkbots-fuzz-mutant-{target}"));
+    let _ = std::fs::write(&p, m);
+    p.display().to_string()
+}
+
 /// A target reports what it checks: an input that breaks an invariant makes it panic.
 #[test]
 fn a_target_fails_on_a_message_that_does_not_name_the_file() {

@@ -268,7 +268,9 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The executor failed a stage.
-    #[error("stage \"{stage}\" failed: {message}")]
+    #[error(
+        "stage \"{stage}\" failed: {message} (run `linkbots reproduce` again once that is fixed: finished stages and blocks are kept)"
+    )]
     StageFailed {
         /// The stage.
         stage: String,

@@ -106,9 +106,13 @@ impl Lock {
         let tmp = path.with_extension("lock.partial");
         std::fs::write(&tmp, text)
             .and_then(|()| std::fs::rename(&tmp, path))
-            .map_err(|source| Error::WriteLock {
-                path: path.to_path_buf(),
-                source,
+            .map_err(|source| {
+                // A full disk leaves no partial lock behind; the old lock stays whole.
+                let _ = std::fs::remove_file(&tmp);
+                Error::WriteLock {
+                    path: path.to_path_buf(),
+                    source,
+                }
             })
     }
 }

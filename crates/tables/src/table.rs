@@ -51,6 +51,15 @@ pub enum Error {
         /// What polars found (its dtype).
         found: String,
     },
+    /// A header cell holds a control character (a quoted newline): no column of ours has one,
+    /// and every message that lists the columns must stay one line.
+    #[error("{}: column name {name:?} holds a control character: not a table linkbots wrote", path.display())]
+    ColumnName {
+        /// The file.
+        path: PathBuf,
+        /// The name, as read.
+        name: String,
+    },
     /// A reader asked for a column the file does not have.
     #[error("{}: no column \"{column}\" (it has {})", path.display(), known.join(", "))]
     Column {
@@ -169,6 +178,9 @@ impl Table {
         let mut cols = Vec::with_capacity(df.width());
         for c in df.columns() {
             let name = c.name().to_string();
+            if name.chars().any(char::is_control) {
+                return Err(Error::ColumnName { path: shown, name });
+            }
             let kind = schema.and_then(|t| t.kind(&name));
             cols.push(values(&shown, schema, &name, kind, c)?);
             names.push(name);

@@ -152,5 +152,8 @@ pub fn write_record(path: &Path, text: &str) -> Result<(), String> {
     tmp.push(".partial");
     std::fs::write(&tmp, text)
         .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| format!("{}: cannot write: {e}", path.display()))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            format!("{}: cannot write: {e}", path.display())
+        })
 }
