@@ -40,13 +40,15 @@ fi
 t0=$(date +%s)
 # Stable toolchain, no sanitizer: coverage instrumentation (sancov) needs no nightly flag, and
 # the workspace forbids unsafe code, which is what AddressSanitizer would watch.
-cargo fuzz build -s none --release "${features[@]}"
+cargo fuzz build -s none --release ${features[@]+"${features[@]}"}
 echo "=== fuzz: built in $(( $(date +%s) - t0 )) s"
 status=0
 for t in "${targets[@]}"; do
+  # This run's findings only: an artifact left by an earlier run (fixed since) is not copied.
+  rm -rf "$work/artifacts/$t"
   mkdir -p "$work/corpus/$t" "$work/artifacts/$t" "regressions/$t"
   log="$work/$t.log"
-  if cargo fuzz run -s none --release "${features[@]}" "$t" "$work/corpus/$t" "corpus/$t" "regressions/$t" -- \
+  if cargo fuzz run -s none --release ${features[@]+"${features[@]}"} "$t" "$work/corpus/$t" "corpus/$t" "regressions/$t" -- \
       -max_total_time="$secs" -timeout=1 -malloc_limit_mb=1024 -rss_limit_mb=2048 \
       -artifact_prefix="$work/artifacts/$t/" -print_final_stats=1 >"$log" 2>&1; then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")

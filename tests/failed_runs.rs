@@ -124,7 +124,7 @@ fn an_injected_failure_is_recorded_counted_and_shown_by_every_stage() {
     // The claim rests on 15 runs and says that one failed.
     let report = std::fs::read_to_string(dir.join("claims/claims.md")).unwrap();
     assert!(
-        report.contains("n = 15 (**1 failed run(s)** not counted)"),
+        report.contains("n = 15 (**1 failed run(s)** in its points)"),
         "{report}"
     );
 }
@@ -164,4 +164,21 @@ fn an_injection_out_of_range_is_refused_naming_the_field() {
             .unwrap();
         common::fails_with(&o, &["s.toml", field]);
     }
+}
+
+/// The frame a failure is injected at is the first recorded frame at or after its time, also
+/// where the division lands a hair above a whole number (0.07 s / 0.01 s = 7.000000000000001).
+#[test]
+fn the_injected_frame_is_the_first_at_or_after_the_time() {
+    let frame = |t: f64| {
+        linkbots_ensemble::sweep::Injection {
+            seed_index: 0,
+            time: t,
+        }
+        .frame(1e-3, 10)
+    };
+    assert_eq!(
+        [0.0, 0.07, 0.14, 0.5, 0.0701, 1.12].map(frame),
+        [0, 7, 14, 50, 8, 112]
+    );
 }

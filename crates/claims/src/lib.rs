@@ -76,8 +76,9 @@ pub struct Evaluated {
     /// round ([`reliability`]); empty when none does or no reliability file was given.
     pub weak: Vec<reliability::Weak>,
     /// Runs of the points it reads that failed (a non-finite state, a broken link, no initial
-    /// condition: `status != 0` in runs.csv). They are in no class and no sample; the report
-    /// shows the count wherever it is not zero, so a claim never rests silently on fewer runs.
+    /// condition: `status != 0` in runs.csv; they are in no class, and the default `among`
+    /// leaves them out of every sample). The report shows the count wherever it is not zero, so
+    /// a claim never rests silently on fewer runs than its points ran.
     pub failed: usize,
 }
 

@@ -51,7 +51,7 @@ fn cell(e: &Evaluated) -> String {
     // Failed runs are in no class and no sample: shown wherever there are any.
     let failed = match e.failed {
         0 => String::new(),
-        k => format!(" (**{k} failed run(s)** not counted)"),
+        k => format!(" (**{k} failed run(s)** in its points)"),
     };
     format!(
         "{}{}, n = {}{failed}{corrected} | {} / {} | **{}**{raw}",

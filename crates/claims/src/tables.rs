@@ -143,12 +143,16 @@ impl Store {
                 problem: format!("no point matches select {:?}", sel.select),
             });
         }
+        // Every claim reads its points through here, whatever it reads of them (runs, cells,
+        // the MSD table): each selected point's failed runs count for the claim.
+        for p in &out {
+            self.note_failed(p, id)?;
+        }
         Ok(out)
     }
 
     /// A points.csv cell of a selected point.
     pub fn point_cell(&mut self, p: &Point, column: &str, id: &str) -> Result<Level, Error> {
-        self.note_failed(p, id)?;
         let pts = self.file(&p.table, "points", id)?;
         let c = need(pts, column, id)?;
         Ok(Level::of(pts.cell(p.row, c)))
@@ -161,7 +165,6 @@ impl Store {
         among: &[Condition],
         id: &str,
     ) -> Result<(&Table, Vec<usize>), Error> {
-        self.note_failed(p, id)?;
         let runs = self.file(&p.table, "runs", id)?;
         let pc = need(runs, "point", id)?;
         let conds: Vec<(usize, &Condition)> = among

@@ -121,18 +121,33 @@ fn stale(point: usize, which: StaleFile, e: Error) -> Error {
 }
 
 /// The bytes the pending blocks will write, estimated as their datasets' raw size (8 bytes a
-/// value): each point with a pending block once (its point file; a shard's blocks are the same
-/// values), plus its blocks for the largest point (they are on disk beside their point file
-/// until the merge removes them). Metadata (about 100 KB a file, mostly the scene and sweep
+/// value). A whole run: each point with a pending block once (its point file), plus the blocks
+/// of the largest point (they are on disk beside its point file until the merge removes them);
+/// a shard (`shard`): its own blocks only (the merge job writes the point files). Metadata (about 100 KB a file, mostly the scene and sweep
 /// text) is left out and deflate takes some back, so it is an estimate, not a bound
 /// (`docs/performance.md`, "Resource limits", compares it with the files written).
-pub fn estimate_bytes(sweep: &Sweep, dims: &[Dims], pending: &[(usize, usize)]) -> u64 {
+pub fn estimate_bytes(
+    sweep: &Sweep,
+    dims: &[Dims],
+    pending: &[(usize, usize)],
+    shard: bool,
+) -> u64 {
     let raw = |d: &Dims, runs: usize, full: usize| -> u64 {
         datasets(d, runs, full)
             .iter()
             .map(|s| 8 * s.shape.iter().product::<usize>() as u64)
             .sum()
     };
+    if shard {
+        // A shard writes only its own blocks; the merge job writes the point files later.
+        return pending
+            .iter()
+            .map(|&(p, b)| {
+                let seeds = sweep.block_seeds(b);
+                raw(&dims[p], seeds.len(), full_rows(sweep, &seeds))
+            })
+            .sum();
+    }
     let mut points: Vec<usize> = pending.iter().map(|&(p, _)| p).collect();
     points.dedup();
     let all: Vec<u64> = (0..sweep.seeds).collect();
@@ -150,7 +165,7 @@ pub fn estimate_sweep(sweep: &Sweep) -> u64 {
     let all: Vec<(usize, usize)> = (0..sweep.points.len())
         .flat_map(|p| (0..sweep.blocks_per_point()).map(move |b| (p, b)))
         .collect();
-    estimate_bytes(sweep, &dims, &all)
+    estimate_bytes(sweep, &dims, &all, false)
 }
 
 /// Free bytes on the file system of `dir`, from `df` (std has no `statvfs`, and the compiled
@@ -163,13 +178,11 @@ fn free_bytes(dir: &Path) -> Option<u64> {
         .output()
         .ok()?;
     let text = String::from_utf8_lossy(&o.stdout);
-    let kib: u64 = text
-        .lines()
-        .nth(1)?
-        .split_whitespace()
-        .nth(3)?
-        .parse()
-        .ok()?;
+    // Read from the right: a file system's name may hold spaces; "Available" is the field
+    // before the capacity ("NN%").
+    let fields: Vec<&str> = text.lines().nth(1)?.split_whitespace().collect();
+    let cap = fields.iter().rposition(|f| f.ends_with('%'))?;
+    let kib: u64 = fields.get(cap.checked_sub(1)?)?.parse().ok()?;
     Some(kib * 1024)
 }
 
@@ -179,12 +192,13 @@ fn check_disk(
     dir: &Path,
     jobs: &[PointJob],
     pending: &[(usize, usize)],
+    shard: bool,
 ) -> Result<(), Error> {
     if pending.is_empty() {
         return Ok(());
     }
     let dims: Vec<Dims> = jobs.iter().map(|j| j.dims.clone()).collect();
-    let need = estimate_bytes(sweep, &dims, pending);
+    let need = estimate_bytes(sweep, &dims, pending, shard);
     match free_bytes(dir) {
         Some(free) if free < need => Err(Error::Disk {
             dir: dir.to_path_buf(),
@@ -283,7 +297,7 @@ pub fn run(
     // compressed). Merging reads the blocks back in order, so the point file is the same
     // bytes whichever thread merges it, whenever.
     let local = opts.shard.is_none();
-    check_disk(sweep, dir, &jobs, &pending)?;
+    check_disk(sweep, dir, &jobs, &pending, !local)?;
     let left: Vec<AtomicUsize> = (0..jobs.len()).map(|_| AtomicUsize::new(0)).collect();
     for &(p, _) in &pending {
         left[p].fetch_add(1, Ordering::Relaxed);
@@ -323,10 +337,9 @@ pub fn run(
                 events: &sweep.events,
                 dims: &job.dims,
                 full_tracks: sweep.full_tracks,
-                inject: sweep.inject_failure.map(|i| {
-                    let frame_s = job.plan.dt * job.dims.every as f64;
-                    (i.seed_index, (i.time / frame_s).ceil() as usize)
-                }),
+                inject: sweep
+                    .inject_failure
+                    .map(|i| (i.seed_index, i.frame(job.plan.dt, job.dims.every))),
             };
             let (rec, w) = run_block(&bj, sweep.base_seed, &seeds);
             let path = block_path(dir, p, b);

@@ -118,8 +118,11 @@ pub fn hold(dir: &Path, shared: bool) -> Result<Option<std::fs::File>, Error> {
         source,
     })?;
     let path = dir.join(WRITER);
+    // Read and write: on NFS, Linux emulates flock with byte-range locks, whose shared kind
+    // needs a descriptor open for reading.
     let file = match std::fs::OpenOptions::new()
         .create(true)
+        .read(true)
         .write(true)
         .truncate(false)
         .open(&path)
@@ -151,15 +154,21 @@ pub fn hold(dir: &Path, shared: bool) -> Result<Option<std::fs::File>, Error> {
         Err(std::fs::TryLockError::WouldBlock) => Err(Error::Busy {
             dir: dir.to_path_buf(),
         }),
-        Err(std::fs::TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
-            Ok(None)
-        }
+        Err(std::fs::TryLockError::Error(e)) if no_locks(&e) => Ok(None),
         Err(std::fs::TryLockError::Error(source)) => Err(Error::Io {
             path,
             action: "cannot take the writer lock",
             source,
         }),
     }
+}
+
+/// Whether a lock error means "this file system has no locks" (Lustre without its `flock`
+/// mount option, NFSv3 without a reachable lock daemon): then the run goes on unlocked, as
+/// before locks existed, rather than being refused.
+pub fn no_locks(e: &std::io::Error) -> bool {
+    // ENOLCK 37, ENOSYS 38, EOPNOTSUPP 95 on Linux.
+    e.kind() == std::io::ErrorKind::Unsupported || matches!(e.raw_os_error(), Some(37 | 38 | 95))
 }
 
 /// Creates `dir` and its lock, or checks that an existing lock belongs to this sweep.

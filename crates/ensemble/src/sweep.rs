@@ -110,6 +110,15 @@ pub struct Sweep {
     pub inject_failure: Option<Injection>,
 }
 
+impl Injection {
+    /// The recorded frame the run is poisoned at: the first at or after `time` (a billionth of
+    /// a frame of slack, so that 0.07 s at 0.01 s frames is frame 7, not 8).
+    pub fn frame(&self, dt: f64, every: u64) -> usize {
+        let frames = self.time / (dt * every.max(1) as f64);
+        (frames - 1e-9).ceil().max(0.0) as usize
+    }
+}
+
 /// `inject_failure = { seed_index = K, time = T }`: run K of every point is made non-finite at
 /// its first recorded frame at or after T s, so it fails in the next step exactly as a
 /// blow-up would (status non-finite, that step recorded). For tests of the failure path
@@ -438,23 +447,30 @@ fn injection(
         }
         None => return Err(err("time", "missing: when the run fails (s)".into())),
     };
-    // The run must step at least once after the frame it is poisoned at.
+    // The run must take a step after the frame it is poisoned at, at every point.
+    let inj = Injection { seed_index, time };
     let last = points
         .iter()
         .map(|p| {
             let it = &p.scene.integrator;
-            it.duration - it.dt * it.record_every as f64
+            (it.steps().saturating_sub(1) / it.record_every.max(1)) as f64
+                * it.dt
+                * it.record_every as f64
         })
         .fold(f64::INFINITY, f64::min);
-    if !(time >= 0.0 && time < last) {
+    let fits = |p: &Point| {
+        let it = &p.scene.integrator;
+        (inj.frame(it.dt, it.record_every) as u64) * it.record_every.max(1) < it.steps()
+    };
+    if !(time >= 0.0 && time.is_finite() && points.iter().all(fits)) {
         return Err(err(
             "time",
             format!(
-                "{time} s is out of range; allowed: [0, {last}) s (before the last recorded frame of the shortest point)"
+                "{time} s is out of range; allowed: [0, {last}] s (a recorded frame after which the shortest point still steps)"
             ),
         ));
     }
-    Ok(Some(Injection { seed_index, time }))
+    Ok(Some(inj))
 }
 
 /// A problem with `field` of the sweep file `file`.

@@ -237,7 +237,7 @@ fn failed_note(inputs: &[PathBuf]) -> Result<String, String> {
     Ok(match failed {
         0 => String::new(),
         k => format!(
-            " **{k} of {runs} runs failed** (stopped by the engine: a non-finite state, a broken link or no initial condition; `failed_runs` in points.csv, `status` in runs.csv): they are in no gait, class or sample shown here."
+            " **{k} of {runs} runs failed** in the ensembles this figure reads (stopped by the engine: a non-finite state, a broken link or no initial condition; `failed_runs` in points.csv, `status` in runs.csv): they are in no gait, class or sample."
         ),
     })
 }

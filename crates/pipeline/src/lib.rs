@@ -293,19 +293,38 @@ pub fn hold(m: &Manifest, opts: &Options) -> Result<Option<std::fs::File>, Error
             source,
         })?;
     }
-    let file = std::fs::OpenOptions::new()
+    let opened = std::fs::OpenOptions::new()
         .create(true)
+        .read(true)
         .write(true)
         .truncate(false)
-        .open(&path)
-        .map_err(|source| Error::Hold {
-            path: path.clone(),
-            source,
-        })?;
+        .open(&path);
+    let file = match opened {
+        Ok(f) => f,
+        // A read-only checkout (an archived study, a read-only mount) still reproduces when
+        // nothing is stale: lock an existing file through a read-only descriptor, or run
+        // unlocked; a stage that has to write fails on its own, naming its file.
+        Err(e)
+            if matches!(
+                e.kind(),
+                std::io::ErrorKind::ReadOnlyFilesystem | std::io::ErrorKind::PermissionDenied
+            ) =>
+        {
+            match std::fs::File::open(&path) {
+                Ok(f) => f,
+                Err(_) => return Ok(None),
+            }
+        }
+        Err(source) => return Err(Error::Hold { path, source }),
+    };
     match file.try_lock() {
         Ok(()) => Ok(Some(file)),
         Err(std::fs::TryLockError::WouldBlock) => Err(Error::Busy { path }),
-        Err(std::fs::TryLockError::Error(e)) if e.kind() == std::io::ErrorKind::Unsupported => {
+        // No locks on this file system (ENOLCK 37, ENOSYS 38, EOPNOTSUPP 95): run unlocked.
+        Err(std::fs::TryLockError::Error(e))
+            if e.kind() == std::io::ErrorKind::Unsupported
+                || matches!(e.raw_os_error(), Some(37 | 38 | 95)) =>
+        {
             Ok(None)
         }
         Err(std::fs::TryLockError::Error(source)) => Err(Error::Hold { path, source }),

@@ -156,7 +156,27 @@ pub fn prepare_ensemble_dir(sweep: &linkbots_ensemble::Sweep, out: &Path) -> Res
         .flatten()
         .is_some_and(|fp| fp == sweep.fingerprint());
     if out.exists() && !(same_code && same_sweep) {
-        std::fs::remove_dir_all(out).map_err(|e| {
+        // Under the directory's writer lock, so results another process is still writing are
+        // never deleted (it is refused instead), and the lock file itself stays: a new one
+        // would be a new lock that the other process does not hold.
+        let _writer = linkbots_ensemble::store::hold(out, false).map_err(|e| e.to_string())?;
+        let clear = || -> std::io::Result<()> {
+            for e in std::fs::read_dir(out)? {
+                let p = e?.path();
+                if p.file_name()
+                    .is_some_and(|n| n == linkbots_ensemble::store::WRITER)
+                {
+                    continue;
+                }
+                if p.is_dir() {
+                    std::fs::remove_dir_all(&p)?;
+                } else {
+                    std::fs::remove_file(&p)?;
+                }
+            }
+            Ok(())
+        };
+        clear().map_err(|e| {
             format!(
                 "{}: cannot clear the results of the previous sweep or code: {e}",
                 out.display()
