@@ -18,6 +18,7 @@ secs=${1:?usage: fuzz/run.sh SECONDS [--all] [TARGET...]}
 shift
 features=()
 targets=()
+# The targets whose readers are built without polars (crates/fuzz: all but claims, design, labels).
 light=(scene sweep manifest cluster point_file run_file export)
 for a in "$@"; do
   if [[ $a == --all ]]; then

@@ -254,20 +254,21 @@ fn write(
             source,
         })?;
         // A failed write leaves nothing behind: the partial file goes too.
-        std::fs::write(&tmp, &bytes).map_err(|source| {
-            let _ = std::fs::remove_file(&tmp);
-            Error::Create {
+        let put = std::fs::write(&tmp, &bytes)
+            .map_err(|source| Error::Create {
                 path: p.clone(),
                 source,
-            }
-        })?;
-        std::fs::rename(&tmp, &p).map_err(|source| {
+            })
+            .and_then(|()| {
+                std::fs::rename(&tmp, &p).map_err(|source| Error::Rename {
+                    path: p.clone(),
+                    source,
+                })
+            });
+        if let Err(e) = put {
             let _ = std::fs::remove_file(&tmp);
-            Error::Rename {
-                path: p.clone(),
-                source,
-            }
-        })?;
+            return Err(e);
+        }
         written.push(p);
     }
     Ok(())

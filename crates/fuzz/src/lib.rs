@@ -30,17 +30,6 @@ pub const TARGETS: &[&str] = &[
     "export",
 ];
 
-/// The targets whose readers are built without polars (the set CI fuzzes coverage-guided).
-pub const LIGHT_TARGETS: &[&str] = &[
-    "scene",
-    "sweep",
-    "manifest",
-    "cluster",
-    "point_file",
-    "run_file",
-    "export",
-];
-
 /// Runs target `name` on `data`. Returns false for an unknown name or a target this build
 /// leaves out (the `table-readers` feature).
 pub fn run(name: &str, data: &[u8]) -> bool {
