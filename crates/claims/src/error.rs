@@ -1,12 +1,13 @@
 //! Why claims could not be evaluated: each message names the file, the claim and the field.
 
+use linkbots_message::one_line;
 use std::path::PathBuf;
 
 /// A claims error.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The claims file could not be read.
-    #[error("{}: cannot read: {source}", path.display())]
+    #[error("{}: cannot read: {source}", one_line(path.display()), source = one_line(.source))]
     Read {
         /// The file.
         path: PathBuf,
@@ -14,7 +15,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The claims file is not valid TOML or does not have the claims' fields.
-    #[error("{}: {message}", path.display())]
+    #[error("{}: {message}", one_line(path.display()), message = one_line(.message))]
     Syntax {
         /// The file.
         path: PathBuf,
@@ -22,7 +23,7 @@ pub enum Error {
         message: String,
     },
     /// A claim's fields do not make a statement of its kind.
-    #[error("{}: claim \"{id}\": {field}: {problem}", path.display())]
+    #[error("{}: claim \"{id}\": {field}: {problem}", one_line(path.display()), id = one_line(.id), field = one_line(.field), problem = one_line(.problem))]
     Claim {
         /// The claims file.
         path: PathBuf,
@@ -34,7 +35,7 @@ pub enum Error {
         problem: String,
     },
     /// A claim names a column its table does not have (`linkbots_tables::schema`).
-    #[error("{}:{line}: claim \"{id}\": {field}: {problem}", path.display())]
+    #[error("{}:{line}: claim \"{id}\": {field}: {problem}", one_line(path.display()), id = one_line(.id), field = one_line(.field), problem = one_line(.problem))]
     Column {
         /// The claims file.
         path: PathBuf,
@@ -48,7 +49,7 @@ pub enum Error {
         problem: String,
     },
     /// A table the claim reads could not be read.
-    #[error("claim \"{id}\": {source}")]
+    #[error("claim \"{id}\": {source}", id = one_line(.id), source = one_line(.source))]
     Table {
         /// The claim's id.
         id: String,
@@ -56,7 +57,7 @@ pub enum Error {
         source: Box<linkbots_tables::Error>,
     },
     /// A table lacks a column the claim names, or holds none of the points it selects.
-    #[error("claim \"{id}\": {}: {problem}", path.display())]
+    #[error("claim \"{id}\": {}: {problem}", one_line(path.display()), id = one_line(.id), problem = one_line(.problem))]
     Data {
         /// The claim's id.
         id: String,
@@ -66,7 +67,7 @@ pub enum Error {
         problem: String,
     },
     /// `--only` named a claim the file does not have.
-    #[error("no claim \"{id}\" in the claims file; it has: {}", known.join(", "))]
+    #[error("no claim \"{id}\" in the claims file; it has: {}", one_line(known.join(", ")), id = one_line(.id))]
     UnknownClaim {
         /// The id asked for.
         id: String,
@@ -74,7 +75,7 @@ pub enum Error {
         known: Vec<String>,
     },
     /// The error-model file (`linkbots labels --error-model`) is unreadable or malformed.
-    #[error("{}{}: {problem}", path.display(), at_line(*line))]
+    #[error("{}{}: {problem}", one_line(path.display()), one_line(at_line(*line)), problem = one_line(.problem))]
     Model {
         /// The file.
         path: PathBuf,
@@ -84,7 +85,7 @@ pub enum Error {
         problem: String,
     },
     /// A report file could not be written.
-    #[error("{}: cannot write: {source}", path.display())]
+    #[error("{}: cannot write: {source}", one_line(path.display()), source = one_line(.source))]
     Write {
         /// The file.
         path: PathBuf,

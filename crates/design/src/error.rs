@@ -1,13 +1,14 @@
 //! Why a design search could not run: each message is one line naming the file, the field and
 //! what is allowed, or the ensemble's or the analysis's own message.
 
+use linkbots_message::one_line;
 use std::path::PathBuf;
 
 /// A design error.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A goal file field is missing, of the wrong type or out of range.
-    #[error("{}: {field}: {problem}", file.display())]
+    #[error("{}: {field}: {problem}", one_line(file.display()), field = one_line(.field), problem = one_line(.problem))]
     Goal {
         /// The goal file.
         file: PathBuf,
@@ -17,7 +18,7 @@ pub enum Error {
         problem: String,
     },
     /// A file or directory could not be read or written.
-    #[error("{}: {doing}: {source}", path.display())]
+    #[error("{}: {doing}: {source}", one_line(path.display()), source = one_line(.source))]
     Io {
         /// The path.
         path: PathBuf,
@@ -27,7 +28,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The budget cannot pay for what the goal asks.
-    #[error("--budget {budget} bot-steps is below the {needed} that {what} needs; raise --budget")]
+    #[error("--budget {budget} bot-steps is below the {needed} that {what} needs; raise --budget", what = one_line(.what))]
     Budget {
         /// The budget given (bot-steps).
         budget: u64,
@@ -37,13 +38,13 @@ pub enum Error {
         what: String,
     },
     /// The ensemble runner refused or failed (its message names the file).
-    #[error("{0}")]
+    #[error("{inner}", inner = one_line(.0))]
     Ensemble(Box<linkbots_ensemble::Error>),
     /// The analysis of a batch failed (its message names the file).
-    #[error("{0}")]
+    #[error("{inner}", inner = one_line(.0))]
     Analysis(Box<linkbots_analysis::Error>),
     /// A stored batch tally is unreadable: it names the file and says to delete it.
-    #[error("{}: {problem}; delete it to recompute that batch", path.display())]
+    #[error("{}: {problem}; delete it to recompute that batch", one_line(path.display()), problem = one_line(.problem))]
     Tally {
         /// The file.
         path: PathBuf,
@@ -51,7 +52,7 @@ pub enum Error {
         problem: String,
     },
     /// The figure could not be drawn.
-    #[error("design figure: {0}")]
+    #[error("design figure: {inner}", inner = one_line(.0))]
     Figure(String),
 }
 

@@ -8,9 +8,10 @@
 use crate::store::LOCK;
 use crate::sweep::{EditError, MAX_SEEDS};
 use linkbots_h5::H5Error;
+use linkbots_message::one_line;
 use linkbots_scene::SceneError;
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// An ensemble error: one line for the user, naming the file and what is wrong.
 #[derive(Debug)]
@@ -290,20 +291,20 @@ fn scene_msg(e: &SceneError) -> String {
     format!("{}: {}: {}", e.file, e.field, e.message)
 }
 
-/// A path as a message shows it: as written, unless it holds a control character (a newline
-/// in a sweep's `scene = "..."`), which is shown escaped so the message stays one line.
-fn one_line_path(p: &Path) -> String {
-    let shown = p.display().to_string();
-    if shown.chars().any(char::is_control) {
-        format!("{shown:?}")
-    } else {
-        shown
+/// One line per message, whatever the sweep quoted: a control character in a key, a value or a
+/// path (a newline in `scene = "..."`) is shown escaped.
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", one_line(Raw(self)))
     }
 }
 
-impl fmt::Display for Error {
+/// An [`Error`]'s message as written, before [`one_line`].
+struct Raw<'a>(&'a Error);
+
+impl fmt::Display for Raw<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
+        match self.0 {
             Error::Sweep {
                 file,
                 field,
@@ -324,7 +325,7 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "{file}: scene: cannot read scene file {}: {source}",
-                one_line_path(scene_file)
+                scene_file.display()
             ),
             Error::SceneSyntax { scene_file, source } => write!(
                 f,

@@ -6,6 +6,7 @@
 //! into point files, bit-identical to a single-machine run. This module only writes text and
 //! plans; submitting (running `sbatch`) is the command line's job.
 
+use linkbots_message::one_line;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -61,18 +62,15 @@ pub struct ClusterError {
     pub problem: String,
 }
 
+/// One line, whatever the settings quoted (a key or value holding a newline is shown escaped).
 impl fmt::Display for ClusterError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let file = one_line(self.file.display());
+        let problem = one_line(&self.problem);
         if self.field.is_empty() {
-            write!(f, "{}: {}", self.file.display(), self.problem)
+            write!(f, "{file}: {problem}")
         } else {
-            write!(
-                f,
-                "{}: {}: {}",
-                self.file.display(),
-                self.field,
-                self.problem
-            )
+            write!(f, "{file}: {}: {problem}", one_line(&self.field))
         }
     }
 }

@@ -152,3 +152,62 @@ fn a_target_fails_on_a_message_that_does_not_name_the_file() {
     }
     assert!(!linkbots_fuzz::run("no-such-target", b""));
 }
+
+/// The mutation the fuzzers found three times (a label cell, a scene path, a cluster setting): a
+/// newline or carriage return inside a TOML string, which a message that shows the value breaks
+/// over lines. Here it is put everywhere at once rather than found by chance: in every text
+/// input of the TOML targets, each `key = value` line in turn gets a string, a list, an inline
+/// table and a quoted key holding one, and every rejection must still be one line.
+#[test]
+fn a_line_break_in_any_value_or_key_of_a_toml_input_gives_a_one_line_rejection() {
+    const BREAK: &str = r#""a\nb\rc""#;
+    let mut ran = 0;
+    let mut failed = Vec::new();
+    for target in ["scene", "sweep", "manifest", "cluster", "claims", "design"] {
+        if !linkbots_fuzz::TARGETS.contains(&target) {
+            continue;
+        }
+        for base in inputs(target) {
+            let Ok(text) = String::from_utf8(base) else {
+                continue;
+            };
+            let lines: Vec<&str> = text.lines().collect();
+            for (i, line) in lines.iter().enumerate() {
+                let Some((key, _)) = line.split_once('=') else {
+                    continue;
+                };
+                let key = key.trim();
+                if key.is_empty() || key.starts_with(['#', '[']) {
+                    continue;
+                }
+                for variant in [
+                    format!("{key} = {BREAK}"),
+                    format!("{key} = [{BREAK}, 1]"),
+                    format!("{key} = {{ k = {BREAK} }}"),
+                    format!("{BREAK} = 1"),
+                ] {
+                    let mut m = lines.clone();
+                    m[i] = &variant;
+                    let m = m.join("\n");
+                    let result =
+                        std::panic::catch_unwind(|| linkbots_fuzz::run(target, m.as_bytes()));
+                    if result.is_err() {
+                        failed.push(format!(
+                            "target {target}, line {} set to {variant}: the input is in {}",
+                            i + 1,
+                            keep(target, m.as_bytes())
+                        ));
+                    }
+                    ran += 1;
+                }
+            }
+        }
+    }
+    eprintln!("{ran} inputs with a line break run");
+    assert!(
+        failed.is_empty(),
+        "{} of {ran} failed, the first: {:#?}",
+        failed.len(),
+        &failed[..failed.len().min(8)]
+    );
+}

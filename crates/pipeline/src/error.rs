@@ -1,6 +1,7 @@
 //! What can go wrong in a manifest, a lock file or a run, with the fields each message names,
 //! so callers can react to a kind of problem without parsing text.
 
+use linkbots_message::one_line;
 use std::path::PathBuf;
 
 /// An error of this crate. Display gives the message a user sees (`file: problem` or
@@ -8,7 +9,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The manifest file could not be read.
-    #[error("{}: cannot read manifest: {source}", .path.display())]
+    #[error("{}: cannot read manifest: {source}", one_line(.path.display()), source = one_line(.source))]
     ReadManifest {
         /// The manifest file.
         path: PathBuf,
@@ -16,7 +17,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The manifest is not valid TOML.
-    #[error("{}:{line}: not valid TOML: {message}", .path.display())]
+    #[error("{}:{line}: not valid TOML: {message}", one_line(.path.display()), message = one_line(.message))]
     Syntax {
         /// The manifest file.
         path: PathBuf,
@@ -26,7 +27,7 @@ pub enum Error {
         message: String,
     },
     /// A top-level key the manifest does not define.
-    #[error("{}: unknown top-level key `{key}`; allowed: root, lock, description, [profile.NAME], [[stage]]", .path.display())]
+    #[error("{}: unknown top-level key `{key}`; allowed: root, lock, description, [profile.NAME], [[stage]]", one_line(.path.display()), key = one_line(.key))]
     UnknownKey {
         /// The manifest file.
         path: PathBuf,
@@ -34,13 +35,13 @@ pub enum Error {
         key: String,
     },
     /// `profile` is not a table of tables.
-    #[error("{}: [profile.NAME] must be tables", .path.display())]
+    #[error("{}: [profile.NAME] must be tables", one_line(.path.display()))]
     ProfilesNotTables {
         /// The manifest file.
         path: PathBuf,
     },
     /// `[profile.NAME]` is not a table.
-    #[error("{}: profile \"{profile}\" must be a table", .path.display())]
+    #[error("{}: profile \"{profile}\" must be a table", one_line(.path.display()), profile = one_line(.profile))]
     ProfileNotTable {
         /// The manifest file.
         path: PathBuf,
@@ -48,7 +49,7 @@ pub enum Error {
         profile: String,
     },
     /// A profile's `workdir` is not a string (a path).
-    #[error("{}: profile \"{profile}\": workdir must be a path (a string)", .path.display())]
+    #[error("{}: profile \"{profile}\": workdir must be a path (a string)", one_line(.path.display()), profile = one_line(.profile))]
     WorkdirNotString {
         /// The manifest file.
         path: PathBuf,
@@ -56,19 +57,19 @@ pub enum Error {
         profile: String,
     },
     /// No `[profile.NAME]` table at all.
-    #[error("{}: no [profile.NAME] table: define at least one profile", .path.display())]
+    #[error("{}: no [profile.NAME] table: define at least one profile", one_line(.path.display()))]
     NoProfile {
         /// The manifest file.
         path: PathBuf,
     },
     /// No `[[stage]]` tables at all.
-    #[error("{}: no [[stage]] tables", .path.display())]
+    #[error("{}: no [[stage]] tables", one_line(.path.display()))]
     NoStages {
         /// The manifest file.
         path: PathBuf,
     },
     /// A `[[stage]]` entry is not a table.
-    #[error("{}: stage {index} is not a table", .path.display())]
+    #[error("{}: stage {index} is not a table", one_line(.path.display()))]
     StageNotTable {
         /// The manifest file.
         path: PathBuf,
@@ -76,7 +77,7 @@ pub enum Error {
         index: usize,
     },
     /// A stage has no `name`.
-    #[error("{}: stage {index} has no name", .path.display())]
+    #[error("{}: stage {index} has no name", one_line(.path.display()))]
     StageWithoutName {
         /// The manifest file.
         path: PathBuf,
@@ -84,7 +85,7 @@ pub enum Error {
         index: usize,
     },
     /// A stage has no `kind`.
-    #[error("{}: stage \"{stage}\" has no kind", .path.display())]
+    #[error("{}: stage \"{stage}\" has no kind", one_line(.path.display()), stage = one_line(.stage))]
     StageWithoutKind {
         /// The manifest file.
         path: PathBuf,
@@ -92,7 +93,7 @@ pub enum Error {
         stage: String,
     },
     /// A stage's `inputs` or `outputs` is not a list of strings.
-    #[error("{}: stage \"{stage}\": {key} must be a list of paths{}", .path.display(), strings_note(*.item_not_string))]
+    #[error("{}: stage \"{stage}\": {key} must be a list of paths{}", one_line(.path.display()), one_line(strings_note(*.item_not_string)), stage = one_line(.stage), key = one_line(.key))]
     NotPathList {
         /// The manifest file.
         path: PathBuf,
@@ -104,7 +105,7 @@ pub enum Error {
         item_not_string: bool,
     },
     /// A stage declares no outputs (so it could never be fresh).
-    #[error("{}: stage \"{stage}\" declares no outputs", .path.display())]
+    #[error("{}: stage \"{stage}\" declares no outputs", one_line(.path.display()), stage = one_line(.stage))]
     NoOutputs {
         /// The manifest file.
         path: PathBuf,
@@ -112,7 +113,7 @@ pub enum Error {
         stage: String,
     },
     /// Two stages share a name.
-    #[error("{}: two stages are named \"{stage}\"", .path.display())]
+    #[error("{}: two stages are named \"{stage}\"", one_line(.path.display()), stage = one_line(.stage))]
     DuplicateStage {
         /// The manifest file.
         path: PathBuf,
@@ -120,7 +121,7 @@ pub enum Error {
         stage: String,
     },
     /// Two stages write the same output.
-    #[error("{}: stages \"{first}\" and \"{second}\" both write {output}", .path.display())]
+    #[error("{}: stages \"{first}\" and \"{second}\" both write {output}", one_line(.path.display()), first = one_line(.first), second = one_line(.second), output = one_line(.output))]
     DuplicateOutput {
         /// The manifest file.
         path: PathBuf,
@@ -132,7 +133,7 @@ pub enum Error {
         output: String,
     },
     /// An input no stage makes and that does not exist.
-    #[error("{}: stage \"{stage}\": input {input} is produced by no stage and does not exist ({})", .path.display(), .resolved.display())]
+    #[error("{}: stage \"{stage}\": input {input} is produced by no stage and does not exist ({})", one_line(.path.display()), one_line(.resolved.display()), stage = one_line(.stage), input = one_line(.input))]
     UnmadeInput {
         /// The manifest file.
         path: PathBuf,
@@ -144,7 +145,7 @@ pub enum Error {
         resolved: PathBuf,
     },
     /// A stage depends on its own outputs.
-    #[error("{}: stage \"{stage}\" is on a cycle (it depends on its own outputs)", .path.display())]
+    #[error("{}: stage \"{stage}\" is on a cycle (it depends on its own outputs)", one_line(.path.display()), stage = one_line(.stage))]
     Cycle {
         /// The manifest file.
         path: PathBuf,
@@ -152,7 +153,7 @@ pub enum Error {
         stage: String,
     },
     /// The profile asked for is not in the manifest.
-    #[error("{}: unknown profile \"{profile}\"; the manifest defines: {defined:?}", .path.display())]
+    #[error("{}: unknown profile \"{profile}\"; the manifest defines: {defined:?}", one_line(.path.display()), profile = one_line(.profile))]
     UnknownProfile {
         /// The manifest file.
         path: PathBuf,
@@ -162,7 +163,7 @@ pub enum Error {
         defined: Vec<String>,
     },
     /// A stage asked for (`--only`) is not in the manifest.
-    #[error("{}: no stage \"{stage}\"; {}", .path.display(), stage_hint(.close, .defined))]
+    #[error("{}: no stage \"{stage}\"; {}", one_line(.path.display()), one_line(stage_hint(.close, .defined)), stage = one_line(.stage))]
     UnknownStage {
         /// The manifest file.
         path: PathBuf,
@@ -174,7 +175,7 @@ pub enum Error {
         defined: Vec<String>,
     },
     /// The shared lock of before per-profile locks could not be renamed to the profile's lock.
-    #[error("cannot rename the shared lock {} to {}: {source}", .from.display(), .to.display())]
+    #[error("cannot rename the shared lock {} to {}: {source}", one_line(.from.display()), one_line(.to.display()), source = one_line(.source))]
     AdoptLock {
         /// The old shared lock.
         from: PathBuf,
@@ -185,16 +186,13 @@ pub enum Error {
     },
     /// Another `linkbots reproduce` (or Slurm driver) of this profile is running: it holds the
     /// writer lock beside the profile's lock.
-    #[error(
-        "{}: another linkbots reproduce of this profile is running (it holds this lock): wait for it to finish or stop it, then run again; finished stages are kept",
-        .path.display()
-    )]
+    #[error("{}: another linkbots reproduce of this profile is running (it holds this lock): wait for it to finish or stop it, then run again; finished stages are kept", one_line(.path.display()))]
     Busy {
         /// The writer lock.
         path: PathBuf,
     },
     /// The writer lock beside the profile's lock cannot be opened or taken.
-    #[error("{}: cannot take the writer lock: {source}", .path.display())]
+    #[error("{}: cannot take the writer lock: {source}", one_line(.path.display()), source = one_line(.source))]
     Hold {
         /// The writer lock.
         path: PathBuf,
@@ -202,7 +200,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The lock file exists but could not be read.
-    #[error("{}: cannot read lock file: {source}", .path.display())]
+    #[error("{}: cannot read lock file: {source}", one_line(.path.display()), source = one_line(.source))]
     ReadLock {
         /// The lock file.
         path: PathBuf,
@@ -210,7 +208,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The lock file is not valid TOML.
-    #[error("{}: corrupt lock file ({source}); delete it to rerun everything", .path.display())]
+    #[error("{}: corrupt lock file ({source}); delete it to rerun everything", one_line(.path.display()), source = one_line(.source))]
     CorruptLock {
         /// The lock file.
         path: PathBuf,
@@ -218,7 +216,7 @@ pub enum Error {
         source: toml::de::Error,
     },
     /// The lock file could not be written.
-    #[error("{}: cannot write lock file: {source}", .path.display())]
+    #[error("{}: cannot write lock file: {source}", one_line(.path.display()), source = one_line(.source))]
     WriteLock {
         /// The lock file.
         path: PathBuf,
@@ -226,7 +224,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A file could not be read while hashing.
-    #[error("cannot read {}: {source}", .path.display())]
+    #[error("cannot read {}: {source}", one_line(.path.display()), source = one_line(.source))]
     ReadFile {
         /// The file.
         path: PathBuf,
@@ -234,7 +232,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A directory could not be listed while hashing.
-    #[error("cannot list {}: {source}", .path.display())]
+    #[error("cannot list {}: {source}", one_line(.path.display()), source = one_line(.source))]
     ListDir {
         /// The directory.
         path: PathBuf,
@@ -242,7 +240,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// An input of a stage about to run does not exist.
-    #[error("stage \"{stage}\": input {} does not exist", .input.display())]
+    #[error("stage \"{stage}\": input {} does not exist", one_line(.input.display()), stage = one_line(.stage))]
     MissingInput {
         /// The stage.
         stage: String,
@@ -250,7 +248,7 @@ pub enum Error {
         input: PathBuf,
     },
     /// Hashing an input of a stage failed.
-    #[error("stage \"{stage}\": {source}")]
+    #[error("stage \"{stage}\": {source}", stage = one_line(.stage), source = one_line(.source))]
     HashInput {
         /// The stage.
         stage: String,
@@ -258,7 +256,7 @@ pub enum Error {
         source: Box<Error>,
     },
     /// An output's directory could not be created.
-    #[error("stage \"{stage}\": cannot create {}: {source}", .dir.display())]
+    #[error("stage \"{stage}\": cannot create {}: {source}", one_line(.dir.display()), stage = one_line(.stage), source = one_line(.source))]
     CreateDir {
         /// The stage.
         stage: String,
@@ -268,9 +266,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The executor failed a stage.
-    #[error(
-        "stage \"{stage}\" failed: {message} (run `linkbots reproduce` again once that is fixed: finished stages and blocks are kept)"
-    )]
+    #[error("stage \"{stage}\" failed: {message} (run `linkbots reproduce` again once that is fixed: finished stages and blocks are kept)", stage = one_line(.stage), message = one_line(.message))]
     StageFailed {
         /// The stage.
         stage: String,
@@ -278,7 +274,7 @@ pub enum Error {
         message: String,
     },
     /// A stage finished without writing every declared output.
-    #[error("stage \"{stage}\" finished but did not write all of its outputs {outputs:?}")]
+    #[error("stage \"{stage}\" finished but did not write all of its outputs {outputs:?}", stage = one_line(.stage))]
     OutputsNotWritten {
         /// The stage.
         stage: String,
@@ -286,7 +282,7 @@ pub enum Error {
         outputs: Vec<String>,
     },
     /// A worker thread panicked while holding shared state; the text says which.
-    #[error("{0}")]
+    #[error("{inner}", inner = one_line(.0))]
     Poisoned(&'static str),
 }
 

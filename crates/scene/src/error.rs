@@ -2,9 +2,12 @@
 //! wrong and allowed ([`Problem`]), with the values a message names kept as fields so callers
 //! and tests can check them without parsing text.
 
-/// A problem with a scene file. Display gives `file:line: field: message`.
+use linkbots_message::one_line;
+
+/// A problem with a scene file. Display gives `file:line: field: message`, on one line (a key or
+/// value quoted from the file shows its control characters escaped).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}{}: {field}: {message}", at_line(*line))]
+#[error("{file}{}: {field}: {message}", at_line(*line), file = one_line(.file), field = one_line(.field), message = one_line(.message))]
 pub struct SceneError {
     /// The scene file (or `<string>`).
     pub file: String,
