@@ -12,18 +12,21 @@
 # fuzz/regressions/TARGET/ for the corpus test to replay once it is fixed. Without --all or a
 # target list, the targets built without polars (CI's set); --all adds claims, design and labels
 # (their build compiles polars under the coverage flags: about 16 minutes on 2 cores).
-# --ci makes the run a reproducible check rather than a search: seed 1, a fixed number of
-# executions per target (about 15 s each on the 2-core machine of docs/reliability.md), and a
-# fresh working corpus, so the same commit passes or fails the same way here and in CI. A
+# --ci makes the run a repeatable check rather than a search: seed 1, a fixed number of
+# executions per target (8 to 17 s each on the 2-core machine of docs/reliability.md), and a
+# fresh working corpus, so the same commit takes nearly the same path here and in CI (hash maps
+# seeded per process still vary it slightly). A
 # time-boxed random search once failed CI on a finding unrelated to the change under test
 # (fuzz/regressions/cluster): searching is for `fuzz/run.sh SECONDS`, and what it finds is
 # fixed and committed to fuzz/regressions, which every run replays.
 # Instrumented builds go to $FUZZ_TARGET_DIR (default $HOME/.cache/linkbots-fuzz-target).
 set -euo pipefail
 cd "$(dirname "$0")"
-mode=${1:?usage: fuzz/run.sh SECONDS|--ci [--all] [TARGET...]}
+usage="usage: fuzz/run.sh SECONDS|--ci [--all] [TARGET...]"
+mode=${1:?$usage}
 shift
-# Executions per target in --ci mode: about 15 s each at the rates docs/reliability.md lists.
+[[ $mode == --ci || $mode =~ ^[1-9][0-9]*$ ]] || { echo "$usage (got $mode first)" >&2; exit 2; }
+# Executions per target in --ci mode: 8 to 17 s each on the 2-core VM of docs/reliability.md.
 ci_runs() {
   case $1 in
     point_file) echo 30000 ;;

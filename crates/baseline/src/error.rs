@@ -293,7 +293,7 @@ impl fmt::Display for Error {
                         name,
                         problem,
                     } => {
-                        write!(f, "stat[{index}] ({name}): ")?;
+                        write!(f, "stat[{index}] ({}): ", linkbots_message::one_line(name))?;
                         match problem {
                             StatProblem::MsdLag => f.write_str("msd needs lag_s > 0 (s)"),
                             StatProblem::LagNotMsd => {

@@ -297,12 +297,7 @@ pub fn load(path: &Path) -> Result<Spec, Error> {
 /// A TOML error of `text` as one line, `line L: message` (the parser's own `Display` quotes the
 /// line with a caret under it, over several lines). Also the design goals' reader's.
 pub fn syntax_message(text: &str, e: &toml::de::Error) -> String {
-    let at = e.span().map_or(0, |s| s.start.min(text.len()));
-    let line = text.as_bytes()[..at]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1;
+    let line = linkbots_message::line_at(text, e.span().map_or(0, |s| s.start));
     format!("line {line}: {}", e.message().replace('\n', " "))
 }
 

@@ -211,7 +211,9 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(msg) => {
-            eprintln!("linkbots: error: {msg}");
+            // One line, whatever a message quotes (the libraries' errors already are; this holds
+            // for every message that reaches the user, the Slurm executor's included).
+            eprintln!("linkbots: error: {}", linkbots_message::one_line(&msg));
             ExitCode::FAILURE
         }
     }

@@ -61,8 +61,11 @@ pub fn repo() -> PathBuf {
 fn rejected(message: &str, file: &Path) {
     let file = file.display().to_string();
     assert!(
-        !message.trim_end().contains('\n'),
-        "a rejection must be one line:\n{message}"
+        !message
+            .trim_end()
+            .chars()
+            .any(|c| c.is_control() || c == '\u{2028}' || c == '\u{2029}'),
+        "a rejection must be one line, without control characters:\n{message}"
     );
     assert!(
         message.contains(&file),

@@ -153,7 +153,7 @@ fn a_target_fails_on_a_message_that_does_not_name_the_file() {
     assert!(!linkbots_fuzz::run("no-such-target", b""));
 }
 
-/// The mutation the fuzzers found three times (a label cell, a scene path, a cluster setting): a
+/// The mutation the fuzzers found four times (two label-CSV cells, a scene path, a cluster setting): a
 /// newline or carriage return inside a TOML string, which a message that shows the value breaks
 /// over lines. Here it is put everywhere at once rather than found by chance: in every text
 /// input of the TOML targets, each `key = value` line in turn gets a string, a list, an inline

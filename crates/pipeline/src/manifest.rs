@@ -70,12 +70,7 @@ fn strings(v: Option<&Value>, path: &Path, stage: &str, key: &str) -> Result<Vec
 /// The 1-based line of a TOML error (its span's start; line 1 when it has none). The parser's
 /// own `Display` quotes the line with a caret under it, several lines: messages here are one.
 fn line_of(text: &str, e: &toml::de::Error) -> usize {
-    let at = e.span().map_or(0, |s| s.start.min(text.len()));
-    text.as_bytes()[..at]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+    linkbots_message::line_at(text, e.span().map_or(0, |s| s.start))
 }
 
 /// Reads and validates a manifest file.

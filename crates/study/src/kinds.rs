@@ -129,9 +129,10 @@ pub fn stage_sweep(
 ) -> Result<linkbots_ensemble::Sweep, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("{}: cannot read sweep: {e}", path.display()))?;
-    let mut doc: toml::Table = text
-        .parse()
-        .map_err(|e| format!("{}: not valid TOML: {e}", path.display()))?;
+    let mut doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let line = linkbots_message::line_at(&text, e.span().map_or(0, |s| s.start));
+        format!("{}:{line}: not valid TOML: {}", path.display(), e.message())
+    })?;
     if let Some(d) = number(param(st, profile_name, profile, "duration"), st, "duration")? {
         doc.insert("duration".into(), Value::Float(d));
     }
