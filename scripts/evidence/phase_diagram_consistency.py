@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""The 25 cells that the full phase diagram (phase-diagram-full, 100 seeds, 0.1 s frames) shares
-with gaits-phase (1000 seeds, 0.02 s frames): a run is fixed by (scene, parameters, seed), so
-seeds 0-99 of a shared cell are the same runs in both sweeps, recorded at two frame spacings.
+"""The 25 cells that the full phase diagram (phase-diagram-full: 1000 seeds and 0.02 s frames since
+2026-12-25; first 100 seeds at 0.1 s frames, then at 0.02 s) shares with gaits-phase (1000
+seeds, 0.02 s frames): a run is fixed by (scene, parameters, seed), so the seeds both have of a
+shared cell are the same runs in both sweeps (recorded at two frame spacings, in the first run).
 Prints, per cell, how many of those runs get the same gait label, and the cell's translation /
 oscillation / stationary fractions in both.
 
@@ -20,9 +21,16 @@ def load(name):
         for r in csv.DictReader(f):
             pts[r["point"]] = (float(r["linkbot0.theta_c"]), float(r["linkbot0.alpha_s"]))
     runs = {}
-    with open(f"{root}/{name}/runs.csv") as f:
-        for r in csv.DictReader(f):
-            runs[(pts[r["point"]], int(r["seed_index"]))] = r["gait"]
+    try:
+        with open(f"{root}/{name}/runs.csv") as f:
+            rows = list(csv.DictReader(f))
+    except FileNotFoundError:
+        # The committed tables keep runs as Parquet only (.gitignore): read it with polars.
+        import polars as pl
+
+        rows = pl.read_parquet(f"{root}/{name}/runs.parquet").cast(pl.Utf8).to_dicts()
+    for r in rows:
+        runs[(pts[r["point"]], int(r["seed_index"]))] = r["gait"]
     return runs
 
 
