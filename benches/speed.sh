@@ -17,16 +17,8 @@ out=benches/results/speed/$(date -u +%Y-%m-%d)-speed-$machine.csv
 echo "binary,case,repeat,bot_steps_per_s" > "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-anchor=../shared/peers/lammps_chains.py
-have_lammps=no
-python3 -c "import lammps" 2>/dev/null && [ -f "$anchor" ] && have_lammps=yes
-ensemble_rate() {  # BIN SWEEP SEEDS -> bot-steps per CPU second
-  rm -rf "$tmp/e"
-  /usr/bin/time -f "%U" -o "$tmp/t" "$1" ensemble run "pipelines/sweeps/$2.toml" --seeds "$3" \
-    --threads 1 --out "$tmp/e" > "$tmp/log" 2>&1
-  steps=$(grep -o '[0-9.e+]* bot-steps in' "$tmp/log" | tail -1 | awk '{print $1}')
-  python3 -c "print(f'{float(\"$steps\") / float(\"$(cat "$tmp/t")\"):.4e}')"
-}
+# shellcheck source=benches/common.sh
+source benches/common.sh
 for rep in $(seq 1 "$reps"); do
   for which in old new; do
     bin=$old; [ "$which" = new ] && bin=$new
@@ -39,14 +31,13 @@ for rep in $(seq 1 "$reps"); do
     # The closed maze (sweep broken-walls since 2026-12-24, 15 designs) and the open-ended one
     # (broken-walls-open); results before that date name them broken-walls-closed (3 designs)
     # and broken-walls.
-    echo "$which,maze-closed,$rep,$(ensemble_rate "$bin" broken-walls 8)" >> "$out"
-    echo "$which,maze-open,$rep,$(ensemble_rate "$bin" broken-walls-open 8)" >> "$out"
-    echo "$which,gaits-phase-ensemble,$rep,$(ensemble_rate "$bin" gaits-phase 8)" >> "$out"
-    echo "$which,wall-theta-c-ensemble,$rep,$(ensemble_rate "$bin" wall-theta-c 16)" >> "$out"
+    echo "$which,maze-closed,$rep,$(ensemble_rate "$bin" pipelines/sweeps/broken-walls.toml 8)" >> "$out"
+    echo "$which,maze-open,$rep,$(ensemble_rate "$bin" pipelines/sweeps/broken-walls-open.toml 8)" >> "$out"
+    echo "$which,gaits-phase-ensemble,$rep,$(ensemble_rate "$bin" pipelines/sweeps/gaits-phase.toml 8)" >> "$out"
+    echo "$which,wall-theta-c-ensemble,$rep,$(ensemble_rate "$bin" pipelines/sweeps/wall-theta-c.toml 16)" >> "$out"
   done
   if [ "$have_lammps" = yes ]; then
-    rate=$(LD_LIBRARY_PATH="$HOME/mpilink" python3 "$anchor" 64 7 20000 1 | sed -n 's/.*bot_steps_per_s=//p')
-    echo "lammps,lammps-64x7,$rep,$rate" >> "$out"
+    echo "lammps,lammps-64x7,$rep,$(lammps_rate)" >> "$out"
   fi
 done
 python3 - "$out" <<'PY'

@@ -19,7 +19,7 @@
 pub mod error;
 
 pub use error::Error;
-use linkbots_sim::scene::{Scene, Scheme};
+use linkbots_sim::scene::{ClosingWalls, Increments, Scene, Scheme};
 use linkbots_sim::{Plan, Track, run_batch};
 use std::time::Instant;
 
@@ -38,15 +38,33 @@ pub struct Setting {
     pub dt: f64,
     /// Stiff sub-steps (`Scheme::Substep` only).
     pub substeps: u64,
+    /// Noise increments (the opt-in uniform ones cannot share the reference's normals, so a
+    /// setting with them is compared unpaired, like the paper map).
+    pub increments: Increments,
+    /// The closing wall projection.
+    pub closing_walls: ClosingWalls,
 }
 
 impl Setting {
-    /// A short label, e.g. `substep(4)`.
+    /// A short label, e.g. `substep(4)`, `consistent+uniform`, `consistent+closing-walls-off`.
     pub fn method(&self) -> String {
-        match self.scheme {
+        let mut m = match self.scheme {
             Scheme::Substep => format!("substep({})", self.substeps),
             s => s.name().to_string(),
+        };
+        if self.increments != Increments::Normal {
+            m.push_str(&format!("+{}", self.increments.name()));
         }
+        if self.closing_walls != ClosingWalls::On {
+            m.push_str(&format!("+closing-walls-{}", self.closing_walls.name()));
+        }
+        m
+    }
+
+    /// Whether the setting runs on the reference's Brownian increments (summed), so that its
+    /// error is measured run by run.
+    pub fn paired(&self) -> bool {
+        self.scheme != Scheme::Paper && self.increments == Increments::Normal
     }
 }
 
@@ -73,22 +91,23 @@ pub struct Study {
 
 impl Study {
     /// The default study: EM at 2.5e-4 to 1e-3 s, sub-stepping at 1e-3 to 8e-3 s, the paper's
-    /// map at 2.5e-4 to 1e-3 s, against EM at 1.25e-4 s.
+    /// map at 2.5e-4 to 1e-3 s, and EM at 1e-3 s with each opt-in engine option and both,
+    /// against EM at 1.25e-4 s.
     pub fn standard(scene: Scene) -> Study {
-        let em = |dt| Setting {
-            scheme: Scheme::Consistent,
+        let setting = |scheme, dt, substeps| Setting {
+            scheme,
             dt,
-            substeps: 1,
+            substeps,
+            increments: Increments::Normal,
+            closing_walls: ClosingWalls::On,
         };
-        let sub = |dt, m| Setting {
-            scheme: Scheme::Substep,
-            dt,
-            substeps: m,
-        };
-        let paper = |dt| Setting {
-            scheme: Scheme::Paper,
-            dt,
-            substeps: 1,
+        let em = |dt| setting(Scheme::Consistent, dt, 1);
+        let sub = |dt, m| setting(Scheme::Substep, dt, m);
+        let paper = |dt| setting(Scheme::Paper, dt, 1);
+        let em_with = |increments, closing_walls| Setting {
+            increments,
+            closing_walls,
+            ..em(1e-3)
         };
         Study {
             scene,
@@ -107,6 +126,9 @@ impl Study {
                 paper(2.5e-4),
                 paper(5e-4),
                 paper(1e-3),
+                em_with(Increments::Uniform, ClosingWalls::On),
+                em_with(Increments::Normal, ClosingWalls::Off),
+                em_with(Increments::Uniform, ClosingWalls::Off),
             ],
             repeats: 3,
             seed: 11,
@@ -207,16 +229,17 @@ fn run_stats(plan: &Plan, t: &Track, transient: f64) -> PerRun {
 /// Runs one setting: per-run statistics (None for failed runs) and the median wall time.
 fn run_setting(
     study: &Study,
-    scheme: Scheme,
-    dt: f64,
-    substeps: u64,
+    setting: &Setting,
     noise_substeps: usize,
 ) -> Result<(Vec<Option<PerRun>>, f64), Error> {
+    let (scheme, dt) = (setting.scheme, setting.dt);
     let mut scene = study.scene.clone();
     scene.integrator.scheme = scheme;
     scene.integrator.dt = dt;
     scene.integrator.duration = study.duration;
-    scene.integrator.substeps = substeps;
+    scene.integrator.substeps = setting.substeps;
+    scene.integrator.increments = setting.increments;
+    scene.integrator.closing_walls = setting.closing_walls;
     let mut plan = Plan::compile(&scene);
     let lim = plan.stability_limit();
     if dt >= lim.dt_max {
@@ -260,13 +283,19 @@ fn run_setting(
 
 /// Runs the study.
 pub fn run(study: &Study) -> Result<Outcome, Error> {
-    let (reference, reference_wall_s) =
-        run_setting(study, Scheme::Consistent, study.reference_dt, 1, 1)?;
+    let reference_setting = Setting {
+        scheme: Scheme::Consistent,
+        dt: study.reference_dt,
+        substeps: 1,
+        increments: Increments::Normal,
+        closing_walls: ClosingWalls::On,
+    };
+    let (reference, reference_wall_s) = run_setting(study, &reference_setting, 1)?;
     let ref_col = |k: usize| -> Vec<f64> { reference.iter().flatten().map(|s| s[k]).collect() };
     let reference_means: Vec<(f64, f64)> = (0..4).map(|k| mean_se(&ref_col(k))).collect();
     let mut rows = Vec::new();
     for s in &study.settings {
-        let coupled = s.scheme != Scheme::Paper;
+        let coupled = s.paired();
         let c = (s.dt / study.reference_dt).round() as usize;
         if coupled && ((c as f64) * study.reference_dt - s.dt).abs() > 1e-12 {
             return Err(Error::NotMultiple {
@@ -274,13 +303,7 @@ pub fn run(study: &Study) -> Result<Outcome, Error> {
                 reference_dt: study.reference_dt,
             });
         }
-        let (stats, wall_s) = run_setting(
-            study,
-            s.scheme,
-            s.dt,
-            s.substeps,
-            if coupled { c } else { 1 },
-        )?;
+        let (stats, wall_s) = run_setting(study, s, if coupled { c } else { 1 })?;
         let failed = stats.iter().filter(|x| x.is_none()).count();
         let cells = (0..4)
             .map(|k| {

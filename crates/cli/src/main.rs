@@ -161,6 +161,12 @@ enum Command {
         /// SIMD instruction set (default: the widest this CPU has).
         #[arg(long, value_enum)]
         isa: Option<IsaArg>,
+        /// Noise increments, as `[integrator] increments` (normal, the default, or uniform).
+        #[arg(long)]
+        increments: Option<String>,
+        /// The closing wall projection, as `[integrator] closing_walls` (on, the default, or off).
+        #[arg(long)]
+        closing_walls: Option<String>,
     },
     /// Run a sweep of a scene over parameters and seeds into one HDF5 file per point; resumable,
     /// shardable (`ensemble run`, `ensemble slurm`, `ensemble merge`).
@@ -363,22 +369,31 @@ fn run(cli: Cli) -> Result<(), String> {
             threads,
             work,
             isa,
-        } => linkbots_study::bench::run(
-            scene.as_deref(),
-            threads,
-            work,
-            isa.map(|i| match i {
-                IsaArg::Baseline => linkbots_sim::dispatch::Isa::Baseline,
-                IsaArg::Avx2 => linkbots_sim::dispatch::Isa::Avx2,
-                IsaArg::Avx512 => linkbots_sim::dispatch::Isa::Avx512,
-            }),
-            &mut |r| {
-                println!(
-                    "{} {:.4e} bot-steps/s  ({} threads, {:.2} s, {} failed)",
-                    r.scene, r.rate, r.threads, r.seconds, r.failed
-                )
-            },
-        ),
+            increments,
+            closing_walls,
+        } => linkbots_study::bench::EngineOptions::from_names(
+            increments.as_deref(),
+            closing_walls.as_deref(),
+        )
+        .and_then(|engine| {
+            linkbots_study::bench::run(
+                scene.as_deref(),
+                threads,
+                work,
+                isa.map(|i| match i {
+                    IsaArg::Baseline => linkbots_sim::dispatch::Isa::Baseline,
+                    IsaArg::Avx2 => linkbots_sim::dispatch::Isa::Avx2,
+                    IsaArg::Avx512 => linkbots_sim::dispatch::Isa::Avx512,
+                }),
+                engine,
+                &mut |r| {
+                    println!(
+                        "{} {:.4e} bot-steps/s  ({} threads, {:.2} s, {} failed)",
+                        r.scene, r.rate, r.threads, r.seconds, r.failed
+                    )
+                },
+            )
+        }),
         Command::Ensemble(a) => ensemble_cmd::run(a),
         Command::Analyze(a) => analyze_cmd::run(a),
         Command::Audit(a) => audit_cmd::run(a),

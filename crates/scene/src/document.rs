@@ -5,7 +5,9 @@ use crate::field::FieldPath;
 use crate::read::{Cx, section_keys, wrong_type};
 use crate::{Problem, SceneError};
 use linkbots_sim::params::{Fields, Section};
-use linkbots_sim::scene::{Jitter, LinkbotSpec, NotchForm, Scene, Scheme};
+use linkbots_sim::scene::{
+    ClosingWalls, Increments, Jitter, LinkbotSpec, NotchForm, Scene, Scheme,
+};
 use toml::{Table, Value};
 
 /// Keys allowed at the top of a scene file.
@@ -40,11 +42,28 @@ impl Cx<'_> {
             let at = FieldPath::table("integrator");
             self.unknown_keys(
                 t,
-                &["scheme", "dt", "duration", "record_every", "substeps"],
+                &[
+                    "scheme",
+                    "dt",
+                    "duration",
+                    "record_every",
+                    "substeps",
+                    "increments",
+                    "closing_walls",
+                ],
                 &at,
             )?;
             let it = &mut scene.integrator;
             it.scheme = self.choice(t, "scheme", &Scheme::ALL, Scheme::Consistent, &at)?;
+            it.increments =
+                self.choice(t, "increments", &Increments::ALL, Increments::Normal, &at)?;
+            it.closing_walls = self.choice(
+                t,
+                "closing_walls",
+                &ClosingWalls::ALL,
+                ClosingWalls::On,
+                &at,
+            )?;
             it.set_all(|s| self.param(t, s, &at))?;
         }
         if let Some(t) = self.subtable(root, "physics")? {

@@ -111,6 +111,14 @@ fn parse_messages_keep_their_text() {
             "bad.toml:2: integrator.scheme: unknown value \"rk9\"; allowed: consistent, paper, substep",
         ),
         (
+            format!("[integrator]\nincrements = \"gauss\"\n{}", after_integrator),
+            "bad.toml:2: integrator.increments: unknown value \"gauss\"; allowed: normal, uniform",
+        ),
+        (
+            format!("[integrator]\nclosing_walls = true\n{}", after_integrator),
+            "bad.toml:2: integrator.closing_walls: expected a string, found boolean",
+        ),
+        (
             format!("[integrator]\ndt = 0.5\n{}", after_integrator),
             "bad.toml:2: integrator.dt: dt = 0.5 s is out of range; allowed: (0, 0.1] s",
         ),
@@ -120,7 +128,7 @@ fn parse_messages_keep_their_text() {
         ),
         (
             format!("[integrator]\nfoo = 0.5\n{}", after_integrator),
-            "bad.toml:2: integrator.foo: unknown field `foo`; allowed here: scheme, dt, duration, record_every, substeps",
+            "bad.toml:2: integrator.foo: unknown field `foo`; allowed here: scheme, dt, duration, record_every, substeps, increments, closing_walls",
         ),
         (
             format!("integrator = 3\n{g}"),

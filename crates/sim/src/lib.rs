@@ -55,7 +55,7 @@ pub use init::{InitError, check_initial_overlap};
 pub use plan::{Kernel, KernelKind, Plan, StabilityLimit};
 pub use rng::LANES;
 pub use run::{Track, run_batch, run_one};
-pub use scene::{LinkbotSpec, Scene, Scheme};
+pub use scene::{ClosingWalls, Increments, LinkbotSpec, Scene, Scheme};
 
 /// The engine's version, recorded in every output file.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -48,8 +48,9 @@ impl Noise {
         let per = 2 * usize::from(trans) + usize::from(rot);
         let total = per * nb;
         let c = plan.noise_substeps;
+        let uniform = plan.uniform_increments;
         if c <= 1 {
-            self.at = self.take(total);
+            self.at = self.take(total, uniform);
         } else {
             // Sum c fine draws per slot: the coarse step's increment is exactly the sum of the c fine
             // increments a run at dt / c with the same seed would use.
@@ -57,7 +58,7 @@ impl Noise {
             self.sum[..total].fill([0.0; LANES]);
             let mut at = 0;
             for _ in 0..c {
-                at = self.take(total);
+                at = self.take(total, uniform);
                 for k in 0..total {
                     for l in 0..LANES {
                         self.sum[k][l] += self.normals[at + k][l];
@@ -90,13 +91,14 @@ impl Noise {
         }
     }
 
-    /// Takes the next `total` normals of every lane's stream and returns where they start in
-    /// `normals`. Normals come in Box-Muller pairs; a pool refilled with just enough whole pairs
-    /// keeps the odd one left over for the next call, so every normal of a replica's stream is used
-    /// once and in order, however the stream is cut into steps. (Drawing further ahead was measured
-    /// slower: a step's own draws overlap with its update on an out-of-order CPU, a burst does not.)
+    /// Takes the next `total` normals (or, with `uniform`, unit-variance uniforms) of every
+    /// lane's stream and returns where they start in `normals`. Both come in pairs; a pool
+    /// refilled with just enough whole pairs keeps the odd one left over for the next call, so
+    /// every number of a replica's stream is used once and in order, however the stream is cut
+    /// into steps. (Drawing further ahead was measured slower: a step's own draws overlap with
+    /// its update on an out-of-order CPU, a burst does not.)
     #[inline(always)]
-    fn take(&mut self, total: usize) -> usize {
+    fn take(&mut self, total: usize, uniform: bool) -> usize {
         if self.filled - self.next < total {
             self.normals.copy_within(self.next..self.filled, 0);
             self.filled -= self.next;
@@ -106,7 +108,11 @@ impl Noise {
                 self.normals.resize(end, [0.0; LANES]);
             }
             for k in (self.filled..end).step_by(2) {
-                let (z0, z1) = self.rng.normal_pair();
+                let (z0, z1) = if uniform {
+                    self.rng.uniform_pair()
+                } else {
+                    self.rng.normal_pair()
+                };
                 self.normals[k] = z0;
                 self.normals[k + 1] = z1;
             }

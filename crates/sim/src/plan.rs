@@ -6,7 +6,9 @@
 //! are k*dt and its noise is a per-step velocity kick; the consistent model keeps rates fixed.
 
 use crate::geometry::{bounding_radius, radius_of_gyration};
-use crate::scene::{NotchForm, ObjectShape, ObjectSpec, Scene, Scheme, Wall};
+use crate::scene::{
+    ClosingWalls, Increments, NotchForm, ObjectShape, ObjectSpec, Scene, Scheme, Wall,
+};
 use crate::topology::Topology;
 
 /// One effect of the model. A plan lists its kernels in the order the step runs them, which is
@@ -303,6 +305,13 @@ pub struct Plan {
     /// root: a run at dt = c dt_f then uses exactly the summed Brownian increments of the run at
     /// dt_f with the same seed (strong-convergence studies; 1 otherwise).
     pub noise_substeps: usize,
+    /// Noise increments are uniforms of variance 1 instead of normals (`[integrator]
+    /// increments = "uniform"`, consistent and sub-stepped schemes only).
+    pub uniform_increments: bool,
+    /// Whether the step ends with a wall projection after the rigid-link solve and the
+    /// contacts: false only with `[integrator] closing_walls = "off"` in a plan that has rigid
+    /// links and walls (without rigid links that projection is the step's only wall pass).
+    pub closing_walls: bool,
     /// Whether any force kernel runs (cached: asked every step).
     forces: bool,
     /// Which kernels run, as bits indexed by `Kernel as u32` (cached: asked every step).
@@ -493,6 +502,11 @@ impl Plan {
                 1
             },
             noise_substeps: 1,
+            uniform_increments: !paper && it.increments == Increments::Uniform,
+            closing_walls: !(it.closing_walls == ClosingWalls::Off
+                && chains
+                && link_iterations > 0
+                && !scene.walls.is_empty()),
             scene: scene.clone(),
         }
     }

@@ -118,6 +118,24 @@ impl LaneRng {
         }
         (z0, z1)
     }
+
+    /// Two independent uniforms of mean 0 and variance 1 per lane, on [-sqrt 3, sqrt 3), from
+    /// the two 32-bit halves of one draw (at the centres of 2^32 equal cells, so the set of
+    /// values is symmetric about 0 and the mean is exactly 0): the increments of
+    /// `[integrator] increments = "uniform"`, with no transcendental function.
+    #[inline(always)]
+    pub fn uniform_pair(&mut self) -> ([f64; LANES], [f64; LANES]) {
+        const HALF_WIDTH: f64 = 1.732_050_807_568_877_2; // sqrt 3
+        const CELL: f64 = 2.0 * HALF_WIDTH / 4_294_967_296.0;
+        let a = self.next_all();
+        let mut z0 = [0.0; LANES];
+        let mut z1 = [0.0; LANES];
+        for l in 0..LANES {
+            z0[l] = ((a[l] >> 32) as f64 + 0.5) * CELL - HALF_WIDTH;
+            z1[l] = ((a[l] & 0xffff_ffff) as f64 + 0.5) * CELL - HALF_WIDTH;
+        }
+        (z0, z1)
+    }
 }
 
 #[cfg(test)]
@@ -177,6 +195,47 @@ mod tests {
             c.normal_pair().0[0],
             LaneRng::new(7, &[3; LANES]).normal_pair().0[0]
         );
+    }
+
+    /// The uniform increments have mean 0, variance 1, no skew and the uniform's fourth
+    /// moment 9/5 (a normal's is 3), within 5 standard errors; and the two halves of a draw
+    /// are uncorrelated.
+    #[test]
+    fn uniform_increments_have_the_uniform_moments() {
+        let mut r = LaneRng::new(1, &[0, 1, 2, 3, 4, 5, 6, 7]);
+        let (mut m1, mut m2, mut m3, mut m4, mut c, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0_f64);
+        let mut extreme = 0.0_f64;
+        for _ in 0..50_000 {
+            let (a, b) = r.uniform_pair();
+            for (x, y) in a.into_iter().zip(b) {
+                for z in [x, y] {
+                    m1 += z;
+                    m2 += z * z;
+                    m3 += z * z * z;
+                    m4 += z * z * z * z;
+                    extreme = extreme.max(z.abs());
+                    n += 1.0;
+                }
+                c += x * y;
+            }
+        }
+        let se = (1.0 / n).sqrt();
+        // Standard deviations of the sample moments of a unit uniform: var(z^2) = 9/5 - 1,
+        // var(z^3) = 27/7, var(z^4) = 81/9 - 81/25.
+        assert!((m1 / n).abs() < 5.0 * se, "mean {}", m1 / n);
+        assert!(
+            (m2 / n - 1.0).abs() < 5.0 * se * 0.8f64.sqrt(),
+            "var {}",
+            m2 / n
+        );
+        assert!((m3 / n).abs() < 5.0 * se * (27.0f64 / 7.0).sqrt());
+        assert!(
+            (m4 / n - 1.8).abs() < 5.0 * se * (9.0f64 - 81.0 / 25.0).sqrt(),
+            "{}",
+            m4 / n
+        );
+        assert!((c / (n / 2.0)).abs() < 5.0 * se * 2f64.sqrt());
+        assert!(extreme < 3f64.sqrt());
     }
 
     #[test]

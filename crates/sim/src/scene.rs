@@ -40,6 +40,66 @@ impl Scheme {
     }
 }
 
+/// How the noise increments of the consistent and sub-stepped schemes are drawn. Both have mean
+/// 0 and variance 1 per slot, which is all the weak (in distribution) first order of
+/// Euler-Maruyama asks of them (Kloeden & Platen, *Numerical Solution of Stochastic Differential
+/// Equations*, 1992, sec. 14.1: the simplified weak Euler scheme); only `Normal` gives the
+/// strong (pathwise) convergence to the Brownian paths, and it is the default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Increments {
+    /// Standard normals (Box-Muller): two 64-bit draws, a logarithm, a square root, a sine and
+    /// a cosine per pair.
+    Normal,
+    /// Uniforms on [-sqrt 3, sqrt 3) (variance 1), two from the halves of one 64-bit draw and
+    /// no transcendental function: an opt-in for speed (`docs/accuracy.md` measures what it
+    /// costs in accuracy).
+    Uniform,
+}
+
+impl Increments {
+    /// Every kind with its scene-file name, the one place the names are spelled.
+    pub const ALL: [(&'static str, Increments); 2] = [
+        ("normal", Increments::Normal),
+        ("uniform", Increments::Uniform),
+    ];
+
+    /// The scene-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Increments::Normal => "normal",
+            Increments::Uniform => "uniform",
+        }
+    }
+}
+
+/// Whether a step with rigid links and walls ends with a wall projection after the rigid-link
+/// solve and the contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClosingWalls {
+    /// Walls are projected before each rigid-link solve and once more at the end of the step,
+    /// so no bot ends a step inside a wall (the default).
+    On,
+    /// Walls are projected before each rigid-link solve only: a bot can end a step inside a
+    /// wall by what the solve and the bar contacts moved it after that projection (about one
+    /// step of self-propulsion for a bot the solve pulls toward the wall; bots already on it
+    /// slide along it), which the next step's first projection undoes. An opt-in for speed.
+    Off,
+}
+
+impl ClosingWalls {
+    /// Every setting with its scene-file name.
+    pub const ALL: [(&'static str, ClosingWalls); 2] =
+        [("on", ClosingWalls::On), ("off", ClosingWalls::Off)];
+
+    /// The scene-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ClosingWalls::On => "on",
+            ClosingWalls::Off => "off",
+        }
+    }
+}
+
 /// How the notch barrier grows past the limit (excess angle g, radians).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NotchForm {
@@ -132,6 +192,11 @@ pub struct Integrator {
     pub record_every: u64,
     /// Stiff sub-steps per step (`Scheme::Substep` only).
     pub substeps: u64,
+    /// Noise increments (consistent and sub-stepped schemes; the paper map's kick is always
+    /// normal).
+    pub increments: Increments,
+    /// The wall projection at the end of a step with rigid links.
+    pub closing_walls: ClosingWalls,
 }
 
 /// The defaults of [`PARAMS`], with the consistent scheme.
@@ -143,6 +208,8 @@ impl Default for Integrator {
             duration: 0.0,
             record_every: 0,
             substeps: 0,
+            increments: Increments::Normal,
+            closing_walls: ClosingWalls::On,
         }
         .with_defaults()
     }
@@ -456,6 +523,21 @@ pub fn resolved(scene: &Scene) -> Vec<(String, Resolved)> {
         "integrator.scheme".into(),
         Resolved::Text(scene.integrator.scheme.name()),
     ));
+    // The opt-in engine options are listed only where a scene sets them: files written with
+    // the defaults keep the bytes they had before the options existed, which is what keeps
+    // the engine probe's version (and so every committed result) unchanged.
+    if scene.integrator.increments != Increments::Normal {
+        v.push((
+            "integrator.increments".into(),
+            Resolved::Text(scene.integrator.increments.name()),
+        ));
+    }
+    if scene.integrator.closing_walls != ClosingWalls::On {
+        v.push((
+            "integrator.closing_walls".into(),
+            Resolved::Text(scene.integrator.closing_walls.name()),
+        ));
+    }
     v.push((
         "physics.notch_form".into(),
         Resolved::Text(match scene.physics.notch_form {

@@ -184,7 +184,8 @@ impl Engine {
     /// The plan's projections in order. The displacement of the contacts that stand for forces
     /// ([`Projection::turns`]) and of each rigid-link solve turns the next headings like a
     /// force, when `turn`, as a velocity (`inv` = 1 / time step). Walls come last, so no bot
-    /// ends a step inside a wall.
+    /// ends a step inside a wall, unless the plan opts out of that closing projection
+    /// ([`Plan::closing_walls`]).
     #[inline(always)]
     fn projections(&mut self, plan: &Plan, turn: bool, inv: f64) {
         let mut marked = false;
@@ -232,13 +233,15 @@ impl Engine {
                 Projection::ObjectObjects => objects::object_objects(plan, &mut self.state),
                 Projection::LinkWalls => contacts::link_walls(plan, &mut self.state),
                 Projection::Walls => {
-                    walls::walls(
-                        plan,
-                        &mut self.state,
-                        &self.prev,
-                        &mut self.wall_hits,
-                        false,
-                    );
+                    if plan.closing_walls {
+                        walls::walls(
+                            plan,
+                            &mut self.state,
+                            &self.prev,
+                            &mut self.wall_hits,
+                            false,
+                        );
+                    }
                     if plan.runs(Kernel::Objects) {
                         objects::object_walls(plan, &mut self.state);
                     }

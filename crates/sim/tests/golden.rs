@@ -9,7 +9,7 @@
 
 use linkbots_sim::geometry::named_shape;
 use linkbots_sim::plan::NoiseFrame;
-use linkbots_sim::scene::{LinkbotSpec, ObjectSpec, Scene, Scheme, Wall};
+use linkbots_sim::scene::{ClosingWalls, Increments, LinkbotSpec, ObjectSpec, Scene, Scheme, Wall};
 use linkbots_sim::standard::standard_scenes;
 use linkbots_sim::{Batch, Kernel, Plan, Track, run_batch};
 
@@ -277,6 +277,29 @@ fn cases() -> Vec<(String, u64, Vec<Kernel>)> {
         hash_batch(&b),
         plan.kernels.clone(),
     ));
+    // The opt-in engine options (`[integrator] increments`, `closing_walls`): not in the
+    // engine probe's set (that would change the version of every result made with the
+    // defaults), so these hashes are what pins them.
+    let mut s = n7_wall.clone();
+    s.integrator.increments = Increments::Uniform;
+    let (h, k) = hash_scene(&s, 400, 11, &EIGHT);
+    out.push(("n7-wall/uniform-increments".into(), h, k));
+    let mut s = n7_wall.clone();
+    s.integrator.scheme = Scheme::Substep;
+    s.integrator.increments = Increments::Uniform;
+    let (h, k) = hash_scene(&s, 400, 11, &EIGHT);
+    out.push(("n7-wall/substep-uniform-increments".into(), h, k));
+    for (name, scene) in variants() {
+        if matches!(
+            name,
+            "gap-two-chains-objects" | "arena-arc-square" | "narrow-gap-corner"
+        ) {
+            let mut s = scene;
+            s.integrator.closing_walls = ClosingWalls::Off;
+            let (h, k) = hash_scene(&s, 1500, 23, &EIGHT);
+            out.push((format!("{name}/closing-walls-off"), h, k));
+        }
+    }
     out
 }
 
@@ -308,6 +331,15 @@ const GOLDEN: &[(&str, u64)] = &[
     ("paper-free-bots/3", 0xcb38470165318b2e),
     ("n7-wall/noise-substeps", 0xa87587673ff37d68),
     ("n7-wall/noise-frame", 0xfe5683900370d289),
+    // Recorded 2026-12-25 when the opt-in options were added (the defaults above unchanged).
+    ("n7-wall/uniform-increments", 0x78fc06f61ec1ea89),
+    ("n7-wall/substep-uniform-increments", 0x6241df0c14efca95),
+    (
+        "gap-two-chains-objects/closing-walls-off",
+        0xeac07dd7dae0861c,
+    ),
+    ("narrow-gap-corner/closing-walls-off", 0xbfe72444dc475b16),
+    ("arena-arc-square/closing-walls-off", 0xa5ffaac07ac39a2c),
 ];
 
 #[test]

@@ -4,7 +4,7 @@
 mod common;
 
 use linkbots_sim::geometry::dist2;
-use linkbots_sim::scene::{ObjectSpec, Scene, Wall};
+use linkbots_sim::scene::{ClosingWalls, Increments, ObjectSpec, Scene, Wall};
 use linkbots_sim::topology::{Topology, v_angle, wrap_half_open};
 use linkbots_sim::{Plan, Track, run_batch};
 use std::f64::consts::PI;
@@ -38,7 +38,22 @@ fn mean_se(v: &[f64]) -> (f64, f64) {
 
 #[test]
 fn single_bot_msd_matches_active_brownian_theory() {
-    let scene = common::free_bot_scene(20.0);
+    single_bot_msd_check(Increments::Normal);
+}
+
+/// With uniform increments of variance 1 the free bot is the same active Brownian particle to
+/// first order in dt: its MSD keeps the theory at every lag (its heading correlation per step
+/// is sin(a)/a with a = sqrt(6 D_r dt) instead of exp(-D_r dt), a relative difference of
+/// D_r dt / 5 = 4e-4 in the decay rate, far below these error bars). A wrong variance (a
+/// missing factor sqrt 3) would move the MSD by a factor 3 at every lag.
+#[test]
+fn single_bot_msd_with_uniform_increments_matches_active_brownian_theory() {
+    single_bot_msd_check(Increments::Uniform);
+}
+
+fn single_bot_msd_check(increments: Increments) {
+    let mut scene = common::free_bot_scene(20.0);
+    scene.integrator.increments = increments;
     let ph = scene.physics.clone();
     let plan = Plan::compile(&scene);
     let tracks = run_batch(&plan, 11, &replicas(256), 10).unwrap();
@@ -269,4 +284,76 @@ fn mirrored_scene_with_mirrored_noise_gives_the_mirrored_trajectory() {
     assert_tracks_match(&t0, &t1, |p| [-p[0], p[1]], 7);
     // And the mirror is not trivially the same trajectory.
     assert!((t0.x[7 * 30] + t1.x[7 * 30]).abs() < 1e-6 && t0.x[7 * 30].abs() > 1e-3);
+}
+
+/// Without the closing wall projection (`closing_walls = "off"`) a chain driven into a wall
+/// still never crosses it: the projection before the rigid-link solve puts every bot back at
+/// d/2, and what the solve moves it after that is about one step's motion (a bot the solve
+/// pulls toward the wall was not touching it, so it is not held to the wall's tangent).
+/// Measured at every step's end over 4 s of 64 replicas pushing into the wall (2026-12-25):
+/// with the closing pass on, no bot is inside and the worst link is 0.9997 % off (the settle
+/// rounds' 1 % tolerance); with it off, 7.8 % of the bot-frames at the wall are inside, by
+/// 0.0048 cm on average and 0.022 cm at most (0.3 % and 1.4 % of d; one step of
+/// self-propulsion is v0 dt = 0.008 cm), and the worst link is 0.08 % off. The bounds are 4
+/// steps of propulsion for the deepest and one for the mean. If the option dropped the wall
+/// pass before the solve as well, bots would walk through the wall.
+#[test]
+fn without_the_closing_wall_pass_bots_stay_at_the_wall() {
+    for closing in [ClosingWalls::On, ClosingWalls::Off] {
+        let mut scene = common::wall_scene(40.0, 30.0, 4.0);
+        scene.integrator.closing_walls = closing;
+        let plan = Plan::compile(&scene);
+        assert_eq!(plan.closing_walls, closing == ClosingWalls::On);
+        let r = plan.radius;
+        let tracks = run_batch(&plan, 5, &replicas(64), 1).unwrap();
+        let bots = plan.topo.bots;
+        let (mut deepest, mut worst_link, mut touching) = (0.0_f64, 0.0_f64, 0usize);
+        let (mut inside, mut sum_depth) = (0usize, 0.0_f64);
+        for t in &tracks {
+            assert!(t.failure.is_none());
+            for f in 0..t.frames() {
+                for i in 0..bots {
+                    // The wall is y = 0, approached from below.
+                    let depth = t.y[f * bots + i] + r;
+                    deepest = deepest.max(depth);
+                    touching += usize::from(depth > -1e-6);
+                    if depth > 1e-9 {
+                        inside += 1;
+                        sum_depth += depth;
+                    }
+                }
+                for link in &plan.topo.links {
+                    let (a, b) = (f * bots + link.inner, f * bots + link.outer);
+                    let len = dist2([t.x[a], t.y[a]], [t.x[b], t.y[b]]).sqrt();
+                    worst_link = worst_link.max((len / link.rest - 1.0).abs());
+                }
+            }
+        }
+        eprintln!(
+            "{closing:?}: touching {touching}, inside {inside}, mean depth {:e}, deepest {deepest:e}, worst link {worst_link:e}",
+            sum_depth / inside.max(1) as f64
+        );
+        assert!(
+            touching > 1000,
+            "{closing:?}: the chains must reach the wall ({touching})"
+        );
+        let step = plan.v0 * plan.dt;
+        if closing == ClosingWalls::On {
+            assert!(
+                deepest <= 1e-9,
+                "closing pass on: a bot {deepest:e} cm inside"
+            );
+        } else {
+            let mean = sum_depth / inside.max(1) as f64;
+            assert!(
+                deepest < 4.0 * step,
+                "closing pass off: {deepest:e} cm inside"
+            );
+            assert!(
+                mean < step,
+                "closing pass off: {mean:e} cm inside on average"
+            );
+        }
+        assert!(worst_link < 0.01, "{closing:?}: link off by {worst_link:e}");
+    }
 }

@@ -3,7 +3,7 @@
 
 use linkbots_sim::dispatch::Isa;
 use linkbots_sim::standard::standard_scenes;
-use linkbots_sim::{Batch, Plan};
+use linkbots_sim::{Batch, ClosingWalls, Increments, Plan};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -25,14 +25,72 @@ pub struct Rate {
     pub failed: usize,
 }
 
+/// The opt-in engine options a bench runs the standard scenes with (`--increments`,
+/// `--closing-walls`; the defaults are the scenes' own).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EngineOptions {
+    /// `[integrator] increments`.
+    pub increments: Increments,
+    /// `[integrator] closing_walls`.
+    pub closing_walls: ClosingWalls,
+}
+
+impl Default for EngineOptions {
+    fn default() -> Self {
+        EngineOptions {
+            increments: Increments::Normal,
+            closing_walls: ClosingWalls::On,
+        }
+    }
+}
+
+impl EngineOptions {
+    /// The options from their scene-file names (`None`: the default), or what is allowed.
+    pub fn from_names(
+        increments: Option<&str>,
+        closing_walls: Option<&str>,
+    ) -> Result<EngineOptions, String> {
+        fn pick<T: Copy>(
+            flag: &str,
+            name: Option<&str>,
+            all: &[(&str, T)],
+            d: T,
+        ) -> Result<T, String> {
+            let Some(name) = name else { return Ok(d) };
+            all.iter()
+                .find(|(n, _)| *n == name)
+                .map(|&(_, v)| v)
+                .ok_or_else(|| {
+                    let names: Vec<&str> = all.iter().map(|(n, _)| *n).collect();
+                    format!(
+                        "{flag} {}: unknown value; allowed: {}",
+                        linkbots_message::one_line(name),
+                        names.join(", ")
+                    )
+                })
+        }
+        let d = EngineOptions::default();
+        Ok(EngineOptions {
+            increments: pick("--increments", increments, &Increments::ALL, d.increments)?,
+            closing_walls: pick(
+                "--closing-walls",
+                closing_walls,
+                &ClosingWalls::ALL,
+                d.closing_walls,
+            )?,
+        })
+    }
+}
+
 /// Runs every (or one) standard scene with about `work` bot-steps each, on `threads` threads
-/// (default: all cores) and instruction set `isa` (default: the best this CPU runs), calling
-/// `on_rate` as each scene finishes.
+/// (default: all cores) and instruction set `isa` (default: the best this CPU runs), with the
+/// engine options `engine`, calling `on_rate` as each scene finishes.
 pub fn run(
     only: Option<&str>,
     threads: Option<usize>,
     work: u64,
     isa: Option<Isa>,
+    engine: EngineOptions,
     on_rate: &mut dyn FnMut(&Rate),
 ) -> Result<(), String> {
     let isa = isa.unwrap_or_else(Isa::best);
@@ -54,10 +112,12 @@ pub fn run(
         .build()
         .map_err(|e| format!("cannot start {threads:?} threads: {e}"))?;
     let nthreads = pool.current_num_threads();
-    for (name, scene) in scenes {
+    for (name, mut scene) in scenes {
         if only.is_some_and(|o| o != name) {
             continue;
         }
+        scene.integrator.increments = engine.increments;
+        scene.integrator.closing_walls = engine.closing_walls;
         let plan = Plan::compile(&scene);
         let bots = plan.topo.bots as u64;
         // Batches of LANES replicas, 10 000 steps each, enough batches to cover the work and
