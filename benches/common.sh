@@ -7,9 +7,12 @@ anchor=../shared/peers/lammps_chains.py
 have_lammps=no
 python3 -c "import lammps" 2>/dev/null && [ -f "$anchor" ] && have_lammps=yes
 
-# lammps_rate: the anchor's bot-steps per second (64 chains of 7, 20000 steps, 1 thread).
-lammps_rate() {
-  LD_LIBRARY_PATH="$HOME/mpilink" python3 "$anchor" 64 7 20000 1 | sed -n 's/.*bot_steps_per_s=//p'
+# lammps_row REPEAT CSV: appends the anchor's bot-steps per second (64 chains of 7, 20000
+# steps, 1 thread) as row "lammps,lammps-64x7,REPEAT,RATE" when the anchor can run.
+lammps_row() {
+  [ "$have_lammps" = yes ] || return 0
+  rate=$(LD_LIBRARY_PATH="$HOME/mpilink" python3 "$anchor" 64 7 20000 1 | sed -n 's/.*bot_steps_per_s=//p')
+  echo "lammps,lammps-64x7,$1,$rate" >> "$2"
 }
 
 # ensemble_rate BIN SWEEP_FILE SEEDS: `ensemble run` on 1 thread, in bot-steps per CPU second

@@ -58,9 +58,7 @@ for rep in $(seq 1 "$reps"); do
     echo "$c,maze-closed,$rep,$(ensemble_rate "$bin" "$tmp/$c/pipelines/sweeps/broken-walls.toml" 8)" >> "$out"
     echo "$c,maze-open,$rep,$(ensemble_rate "$bin" "$tmp/$c/pipelines/sweeps/broken-walls-open.toml" 8)" >> "$out"
   done
-  if [ "$have_lammps" = yes ]; then
-    echo "lammps,lammps-64x7,$rep,$(lammps_rate)" >> "$out"
-  fi
+  lammps_row "$rep" "$out"
 done
 python3 - "$out" <<'PY'
 import csv, statistics, sys

@@ -36,9 +36,7 @@ for rep in $(seq 1 "$reps"); do
     echo "$which,gaits-phase-ensemble,$rep,$(ensemble_rate "$bin" pipelines/sweeps/gaits-phase.toml 8)" >> "$out"
     echo "$which,wall-theta-c-ensemble,$rep,$(ensemble_rate "$bin" pipelines/sweeps/wall-theta-c.toml 16)" >> "$out"
   done
-  if [ "$have_lammps" = yes ]; then
-    echo "lammps,lammps-64x7,$rep,$(lammps_rate)" >> "$out"
-  fi
+  lammps_row "$rep" "$out"
 done
 python3 - "$out" <<'PY'
 import csv, statistics, sys

@@ -461,6 +461,10 @@ impl Plan {
         let mut projections: Vec<Projection> =
             kernels.iter().filter_map(|k| k.projection()).collect();
         projections.dedup();
+        // The closing projection can only be skipped where a wall pass runs before each
+        // rigid-link solve, i.e. where the plan has both kernels.
+        let closing_walls = it.closing_walls == ClosingWalls::On
+            || !(kernels.contains(&Kernel::RigidLinks) && kernels.contains(&Kernel::Walls));
         Plan {
             topo,
             force_passes,
@@ -503,10 +507,7 @@ impl Plan {
             },
             noise_substeps: 1,
             uniform_increments: !paper && it.increments == Increments::Uniform,
-            closing_walls: !(it.closing_walls == ClosingWalls::Off
-                && chains
-                && link_iterations > 0
-                && !scene.walls.is_empty()),
+            closing_walls,
             scene: scene.clone(),
         }
     }

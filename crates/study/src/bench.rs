@@ -2,6 +2,7 @@
 //! The figure of merit of every speed claim (`docs/performance.md`).
 
 use linkbots_sim::dispatch::Isa;
+use linkbots_sim::scene::Integrator;
 use linkbots_sim::standard::standard_scenes;
 use linkbots_sim::{Batch, ClosingWalls, Increments, Plan};
 use rayon::prelude::*;
@@ -26,7 +27,7 @@ pub struct Rate {
 }
 
 /// The opt-in engine options a bench runs the standard scenes with (`--increments`,
-/// `--closing-walls`; the defaults are the scenes' own).
+/// `--closing-walls`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct EngineOptions {
     /// `[integrator] increments`.
@@ -35,17 +36,9 @@ pub struct EngineOptions {
     pub closing_walls: ClosingWalls,
 }
 
-impl Default for EngineOptions {
-    fn default() -> Self {
-        EngineOptions {
-            increments: Increments::Normal,
-            closing_walls: ClosingWalls::On,
-        }
-    }
-}
-
 impl EngineOptions {
-    /// The options from their scene-file names (`None`: the default), or what is allowed.
+    /// The options from their scene-file names (`None`: the scene default, from
+    /// [`Integrator::default`]), or what is allowed.
     pub fn from_names(
         increments: Option<&str>,
         closing_walls: Option<&str>,
@@ -69,7 +62,7 @@ impl EngineOptions {
                     )
                 })
         }
-        let d = EngineOptions::default();
+        let d = Integrator::default();
         Ok(EngineOptions {
             increments: pick("--increments", increments, &Increments::ALL, d.increments)?,
             closing_walls: pick(
